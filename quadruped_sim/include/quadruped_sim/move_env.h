@@ -1,0 +1,105 @@
+// The control-suite quadruped's Move task (walk 0.5 m/s, run 5 m/s) on MuJoCo 2.2: the one
+// implementation of the environment, used in-process by the study runner and by the sim node.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "quadruped_sim/observation_layout.h"
+
+namespace quadruped_sim {
+
+enum class Task { kWalk, kRun };
+
+// Parses "walk" or "run"; throws std::invalid_argument naming the bad value.
+Task parseTask(const std::string& name);
+const char* toString(Task task);
+// 0.5 m/s for walk, 5 m/s for run.
+double desiredSpeed(Task task);
+
+struct MoveEnvConfig {
+  Task task = Task::kWalk;
+  std::string model_path;  // empty: the installed (or source-tree) MJCF, see defaultModelPath()
+  int episode_steps = 1000;
+  int physics_steps_per_control = 4;
+};
+
+// The MJCF shipped with quadruped_sim: its installed share path if present, else the source tree.
+std::string defaultModelPath();
+// The URDF shipped with quadruped_sim, found the same way.
+std::string defaultUrdfPath();
+
+// Why an episode ended.
+enum class EndReason { kNone, kTimeLimit, kDiverged };
+
+struct TimeStep {
+  std::vector<double> observation;  // 78 values, order of layout()
+  double reward = 0.0;              // upright * move, in [0, 1]; 0 on the first step
+  double discount = 1.0;            // 1 always: the task has no terminations
+  bool first = false;               // the step returned by reset()
+  bool last = false;                // the episode is over (time limit or divergence)
+  bool truncated = false;           // last because of the time limit: bootstrap through it
+  EndReason end_reason = EndReason::kNone;
+  std::string message;              // why a diverged episode ended
+  int step_index = 0;               // 0 for reset(), 1..episode_steps for step()
+};
+
+// The full physics state, enough to restore an episode exactly (and to mirror it).
+struct PhysicsState {
+  std::vector<double> qpos;  // nq = 23
+  std::vector<double> qvel;  // nv = 22
+  std::vector<double> act;   // na = 12
+  double time = 0.0;
+};
+
+class MoveEnv {
+ public:
+  static constexpr int kObservationSize = 78;
+  static constexpr int kActionSize = 12;
+
+  // Loads the model; throws std::runtime_error naming the file when it is missing or invalid.
+  explicit MoveEnv(const MoveEnvConfig& config);
+  ~MoveEnv();
+  MoveEnv(const MoveEnv&) = delete;
+  MoveEnv& operator=(const MoveEnv&) = delete;
+
+  // Starts an episode: uniformly random orientation from seed, lifted in 1 cm steps until free.
+  TimeStep reset(uint64_t seed);
+
+  // Clips action to the control ranges and advances 4 physics steps of 5 ms. Throws
+  // std::invalid_argument naming the problem for a wrong size or a NaN/infinite entry; the
+  // simulation is then unchanged. A diverging simulation ends the episode (end_reason kDiverged)
+  // with the last finite observation; it never returns NaN.
+  TimeStep step(const double* action, int size);
+  TimeStep step(const std::vector<double>& action) { return step(action.data(), static_cast<int>(action.size())); }
+
+  // The observation and reward of the current state without stepping (after setState, say).
+  TimeStep observe() const;
+
+  PhysicsState state() const;
+  // Restores a state (sizes checked); the step counter is kept.
+  void setState(const PhysicsState& state);
+
+  const ObservationLayout& layout() const { return layout_; }
+  const std::vector<ActuatorInfo>& actuators() const { return actuators_; }
+  const MoveEnvConfig& config() const { return config_; }
+  int stepIndex() const { return step_index_; }
+
+  // Direct MuJoCo access for the sim node (joint states, sensors, tf) and for tests.
+  const mjModel* model() const { return model_; }
+  const mjData* data() const { return data_; }
+
+ private:
+  MoveEnvConfig config_;
+  mjModel* model_ = nullptr;
+  mjData* data_ = nullptr;
+  ObservationLayout layout_;
+  std::vector<ActuatorInfo> actuators_;
+  int step_index_ = 0;
+};
+
+}  // namespace quadruped_sim

@@ -1,0 +1,14 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>quadruped_common</name>
+  <version>0.1.0</version>
+  <description>
+    What the quadruped packages share and no single one owns: crash-safe file writing with
+    checksums (checkpoints, learning curves) and CSV output. ROS-free.
+  </description>
+  <maintainer email="quadruped-mirror@example.com">Quadruped symmetry team</maintainer>
+  <license>BSD</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <test_depend>rosunit</test_depend>
+</package>
