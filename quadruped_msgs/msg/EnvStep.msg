@@ -1,0 +1,12 @@
+# One environment step, bundled so that a learner receives it atomically.
+# header.stamp is the simulation time (it never jumps backwards across episodes).
+std_msgs/Header header
+uint64 episode_id        # counts episodes of this sim node since it started
+uint32 step_index        # 0 for the first step after a reset, then 1..episode_steps
+float32[] observation    # 78 values in the Move layout order
+float64 reward           # reward for reaching this step (0 on the first step)
+float64 discount         # 1 within an episode (the Move task has no terminations)
+bool first               # returned by a reset
+bool last                # the episode is over
+bool truncated           # last because of the time limit: bootstrap through it
+string end_reason        # "", "time_limit" or "diverged: <message>"

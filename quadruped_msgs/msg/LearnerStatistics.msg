@@ -1,0 +1,20 @@
+# What the learner reports after its gradient steps.
+std_msgs/Header header
+string condition                 # normal or augmented
+uint64 gradient_steps
+uint64 environment_steps
+uint64 episodes
+float64 episode_return           # return of the last finished training episode (NaN if none yet)
+float64 evaluation_return        # return of the last evaluation episode with the mean policy (NaN if none)
+float64 critic_loss
+float64 policy_loss
+float64 kl_mean                  # mean over action dimensions of KL(pi_target || pi_mu)
+float64 kl_stddev                # mean over action dimensions of KL(pi_target || pi_sigma)
+float64 kl_e_step                # KL(q || pi_target) of the E-step weights
+float64 temperature
+float64 alpha_mean
+float64 alpha_stddev
+float64 q_mean
+float64 policy_mirror_error      # E||mu(M s) - M mu(s)|| on the last batch
+float64 gradient_steps_per_second
+uint64 replay_size
