@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.0.2)
+cmake_minimum_required(VERSION 3.10)
 project(quadruped_launch)
 
 find_package(catkin REQUIRED)
@@ -6,7 +6,4 @@ catkin_package()
 
 install(DIRECTORY launch rviz
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(PROGRAMS scripts/setup.sh scripts/test.sh scripts/train.sh
-  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
-install(FILES scripts/debian_packages.txt
-  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
+# The README's scripts work on a source checkout (they build it); they are not installed.

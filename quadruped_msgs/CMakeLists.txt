@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.0.2)
+cmake_minimum_required(VERSION 3.10)
 project(quadruped_msgs)
 
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
