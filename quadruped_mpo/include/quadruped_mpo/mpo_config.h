@@ -1,0 +1,77 @@
+// Every hyper-parameter of the MPO learner with its reference default (shared/reference/mpo.md,
+// i.e. DeepMind Acme's MPO for the control suite, with the paper's target period of 250).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace quadruped_mpo {
+
+struct MpoConfig {
+  // Problem sizes: the quadruped's observation (observation_layout.h) and its 12 joints.
+  int observation_dim = 78;
+  int action_dim = 12;
+
+  // Networks: first layer Linear -> LayerNorm -> tanh, the others Linear -> ELU.
+  std::vector<int> policy_layers{256, 256, 256};
+  std::vector<int> critic_layers{512, 512, 256};
+  // Hidden weights: uniform variance scaling, variance init_scale / fan_out (Acme's LayerNormMLP).
+  float init_scale = 0.333f;
+  // Output weights: uniform variance scaling, variance output_init_scale / fan_in (Acme's heads).
+  float output_init_scale = 1e-4f;
+  // Gaussian head: stddev = softplus(x) * init_stddev / softplus(0) + min_stddev.
+  float init_stddev = 0.7f;
+  float min_stddev = 1e-6f;
+
+  // E-step and M-step.
+  int num_samples = 20;            // N actions per state from the target policy
+  float epsilon = 0.1f;            // E-step KL bound
+  float epsilon_mean = 2.5e-3f;    // M-step mean KL bound (whole action)
+  // Per-dimension constraints compare each dimension's KL with epsilon_mean / action_dim when
+  // true (the reference's "divide by the action dimension"), with epsilon_mean itself otherwise.
+  bool divide_epsilon_mean_by_action_dim = true;
+  float epsilon_stddev = 1e-6f;    // M-step stddev KL bound (per dimension)
+  bool action_penalization = true;
+  float epsilon_penalty = 1e-3f;   // bound of the action-penalisation E-step
+  // Initial raw duals, mapped through softplus(x) + 1e-8: eta, alpha_mean, alpha_stddev.
+  float init_log_temperature = 10.0f;
+  float init_log_alpha_mean = 10.0f;
+  float init_log_alpha_stddev = 1000.0f;
+  float dual_floor = -18.0f;       // raw duals are clamped from below after each step
+
+  // Optimisation.
+  float policy_learning_rate = 1e-4f;
+  float critic_learning_rate = 1e-4f;
+  float dual_learning_rate = 1e-2f;
+  float adam_beta1 = 0.9f;
+  float adam_beta2 = 0.999f;
+  float adam_epsilon = 1e-8f;
+  float max_gradient_norm = 40.0f;   // global norm, policy and critic separately
+  int target_update_period = 250;    // learner steps between hard target copies (the paper)
+  int batch_size = 256;
+
+  // Data: what the replay and the actor loop use (the learner reads the discount from the batch).
+  float discount = 0.99f;
+  int n_step = 5;
+  int replay_size = 1000000;
+  int min_replay_size = 1000;
+  float samples_per_insert = 32.0f;  // one learner step per batch_size / samples_per_insert env steps
+
+  std::uint64_t seed = 0;
+  bool augmentation = false;         // the paper's mirrored data (needs a mirror at construction)
+
+  // Throws std::invalid_argument naming the first bad field and its value.
+  void validate() const;
+
+  // Per-dimension mean KL bound as the loss uses it.
+  float epsilonMeanPerDimension() const;
+
+  // Learner steps per environment step implied by samples_per_insert and batch_size.
+  double learnerStepsPerEnvironmentStep() const { return samples_per_insert / batch_size; }
+};
+
+// A text listing of every field, one "name=value" per line (logs, checkpoint fingerprints).
+std::string describe(const MpoConfig& config);
+
+}  // namespace quadruped_mpo

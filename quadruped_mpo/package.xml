@@ -1,0 +1,18 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>quadruped_mpo</name>
+  <version>0.1.0</version>
+  <description>
+    The MPO learner (Abdolmaleki et al. 2018, decoupled KL of 1812.02256) with the paper's mirrored-data
+    augmentation, as a ROS-free C++17/Eigen float32 library: networks with hand-written backward passes,
+    the losses as free functions, the learner with checkpoints, and the replay buffer it learns from.
+  </description>
+  <maintainer email="quadruped-mirror@example.com">Quadruped symmetry team</maintainer>
+  <license>BSD</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>eigen</depend>
+  <depend>quadruped_common</depend>
+  <depend>quadruped_symmetry</depend>
+  <test_depend>rosunit</test_depend>
+</package>

@@ -1,0 +1,125 @@
+#include "quadruped_mpo/mpo_config.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace quadruped_mpo {
+
+namespace {
+
+// The one way to fail: the field's name and the value it had.
+template <typename T>
+[[noreturn]] void reject(const char* field, const T& value, const char* requirement) {
+  std::ostringstream message;
+  message << "MpoConfig." << field << " = " << value << " is invalid: " << requirement;
+  throw std::invalid_argument(message.str());
+}
+
+void requirePositive(const char* field, double value) {
+  if (!(std::isfinite(value) && value > 0)) reject(field, value, "must be finite and > 0");
+}
+
+void requireFinite(const char* field, double value) {
+  if (!std::isfinite(value)) reject(field, value, "must be finite");
+}
+
+void requireLayers(const char* field, const std::vector<int>& layers) {
+  if (layers.empty()) reject(field, "[]", "needs at least one hidden layer");
+  for (int size : layers) {
+    if (size <= 0) reject(field, size, "every layer size must be > 0");
+  }
+}
+
+void requireUnitOpen(const char* field, double value) {
+  if (!(value >= 0 && value < 1)) reject(field, value, "must be in [0, 1)");
+}
+
+}  // namespace
+
+void MpoConfig::validate() const {
+  if (observation_dim <= 0) reject("observation_dim", observation_dim, "must be > 0");
+  if (action_dim <= 0) reject("action_dim", action_dim, "must be > 0");
+  requireLayers("policy_layers", policy_layers);
+  requireLayers("critic_layers", critic_layers);
+  requirePositive("init_scale", init_scale);
+  requirePositive("output_init_scale", output_init_scale);
+  requirePositive("init_stddev", init_stddev);
+  if (!(min_stddev >= 0 && std::isfinite(min_stddev))) reject("min_stddev", min_stddev, "must be >= 0");
+  if (num_samples < 1) reject("num_samples", num_samples, "must be >= 1");
+  requirePositive("epsilon", epsilon);
+  requirePositive("epsilon_mean", epsilon_mean);
+  requirePositive("epsilon_stddev", epsilon_stddev);
+  requirePositive("epsilon_penalty", epsilon_penalty);
+  requireFinite("init_log_temperature", init_log_temperature);
+  requireFinite("init_log_alpha_mean", init_log_alpha_mean);
+  requireFinite("init_log_alpha_stddev", init_log_alpha_stddev);
+  requireFinite("dual_floor", dual_floor);
+  requirePositive("policy_learning_rate", policy_learning_rate);
+  requirePositive("critic_learning_rate", critic_learning_rate);
+  requirePositive("dual_learning_rate", dual_learning_rate);
+  requireUnitOpen("adam_beta1", adam_beta1);
+  requireUnitOpen("adam_beta2", adam_beta2);
+  requirePositive("adam_epsilon", adam_epsilon);
+  requirePositive("max_gradient_norm", max_gradient_norm);
+  if (target_update_period < 1) reject("target_update_period", target_update_period, "must be >= 1");
+  if (batch_size < 1) reject("batch_size", batch_size, "must be >= 1");
+  if (!(discount >= 0 && discount <= 1)) reject("discount", discount, "must be in [0, 1]");
+  if (n_step < 1) reject("n_step", n_step, "must be >= 1");
+  if (replay_size < 1) reject("replay_size", replay_size, "must be >= 1");
+  if (min_replay_size < 1 || min_replay_size > replay_size) {
+    reject("min_replay_size", min_replay_size, "must be in [1, replay_size]");
+  }
+  requirePositive("samples_per_insert", samples_per_insert);
+}
+
+float MpoConfig::epsilonMeanPerDimension() const {
+  return divide_epsilon_mean_by_action_dim ? epsilon_mean / static_cast<float>(action_dim) : epsilon_mean;
+}
+
+std::string describe(const MpoConfig& c) {
+  std::ostringstream out;
+  out.precision(9);
+  auto layers = [&out](const char* name, const std::vector<int>& sizes) {
+    out << name << '=';
+    for (std::size_t i = 0; i < sizes.size(); ++i) out << (i ? "," : "") << sizes[i];
+    out << '\n';
+  };
+  out << "observation_dim=" << c.observation_dim << '\n' << "action_dim=" << c.action_dim << '\n';
+  layers("policy_layers", c.policy_layers);
+  layers("critic_layers", c.critic_layers);
+  out << "init_scale=" << c.init_scale << '\n'
+      << "output_init_scale=" << c.output_init_scale << '\n'
+      << "init_stddev=" << c.init_stddev << '\n'
+      << "min_stddev=" << c.min_stddev << '\n'
+      << "num_samples=" << c.num_samples << '\n'
+      << "epsilon=" << c.epsilon << '\n'
+      << "epsilon_mean=" << c.epsilon_mean << '\n'
+      << "divide_epsilon_mean_by_action_dim=" << c.divide_epsilon_mean_by_action_dim << '\n'
+      << "epsilon_stddev=" << c.epsilon_stddev << '\n'
+      << "action_penalization=" << c.action_penalization << '\n'
+      << "epsilon_penalty=" << c.epsilon_penalty << '\n'
+      << "init_log_temperature=" << c.init_log_temperature << '\n'
+      << "init_log_alpha_mean=" << c.init_log_alpha_mean << '\n'
+      << "init_log_alpha_stddev=" << c.init_log_alpha_stddev << '\n'
+      << "dual_floor=" << c.dual_floor << '\n'
+      << "policy_learning_rate=" << c.policy_learning_rate << '\n'
+      << "critic_learning_rate=" << c.critic_learning_rate << '\n'
+      << "dual_learning_rate=" << c.dual_learning_rate << '\n'
+      << "adam_beta1=" << c.adam_beta1 << '\n'
+      << "adam_beta2=" << c.adam_beta2 << '\n'
+      << "adam_epsilon=" << c.adam_epsilon << '\n'
+      << "max_gradient_norm=" << c.max_gradient_norm << '\n'
+      << "target_update_period=" << c.target_update_period << '\n'
+      << "batch_size=" << c.batch_size << '\n'
+      << "discount=" << c.discount << '\n'
+      << "n_step=" << c.n_step << '\n'
+      << "replay_size=" << c.replay_size << '\n'
+      << "min_replay_size=" << c.min_replay_size << '\n'
+      << "samples_per_insert=" << c.samples_per_insert << '\n'
+      << "seed=" << c.seed << '\n'
+      << "augmentation=" << c.augmentation << '\n';
+  return out.str();
+}
+
+}  // namespace quadruped_mpo
