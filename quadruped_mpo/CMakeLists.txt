@@ -33,6 +33,7 @@ foreach(source
     src/mpo_learner.cpp
     src/checkpoint.cpp
     src/replay_buffer.cpp
+    src/n_step_adder.cpp
     )
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
     list(APPEND quadruped_mpo_core_sources ${source})
@@ -78,6 +79,7 @@ if(CATKIN_ENABLE_TESTING)
       test_checkpoint
       test_mpo_config
       test_replay_buffer
+      test_n_step_adder
       )
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/${test_name}.cpp)
       catkin_add_gtest(${test_name} test/${test_name}.cpp)
