@@ -10,3 +10,4 @@ bool first               # returned by a reset
 bool last                # the episode is over
 bool truncated           # last because of the time limit: bootstrap through it
 string end_reason        # "", "time_limit" or "diverged: <message>"
+uint64 seed              # the seed of this episode's reset (to replay it in-process)
