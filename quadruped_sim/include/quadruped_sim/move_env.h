@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "quadruped_sim/observation_index.h"
 #include "quadruped_sim/observation_layout.h"
 
 namespace quadruped_sim {
@@ -26,9 +27,14 @@ struct MoveEnvConfig {
   std::string model_path;  // empty: the installed (or source-tree) MJCF, see defaultModelPath()
   int episode_steps = 1000;
   int physics_steps_per_control = 4;
+
+  // Throws std::invalid_argument naming the field and its value when episode_steps or
+  // physics_steps_per_control is below 1.
+  void validate() const;
 };
 
-// The MJCF shipped with quadruped_sim: its installed share path if present, else the source tree.
+// The MJCF shipped with quadruped_sim: the first of $QUADRUPED_SIM_SHARE_DIR/models, the installed
+// share directory and the source tree that holds the file (the source tree's path if none does).
 std::string defaultModelPath();
 // The URDF shipped with quadruped_sim, found the same way.
 std::string defaultUrdfPath();
@@ -54,6 +60,10 @@ struct PhysicsState {
   std::vector<double> qvel;  // nv = 22
   std::vector<double> act;   // na = 12
   double time = 0.0;
+  // The constraint solver's warm start (nv); optional: empty restores with a cold start, which
+  // changes the continuation at solver-tolerance level. state() fills it, so that
+  // setState(state()) continues bit-identically.
+  std::vector<double> qacc_warmstart;
 };
 
 class MoveEnv {
@@ -76,13 +86,22 @@ class MoveEnv {
   // with the last finite observation; it never returns NaN.
   TimeStep step(const double* action, int size);
   TimeStep step(const std::vector<double>& action) { return step(action.data(), static_cast<int>(action.size())); }
+  // The same, writing into *out and reusing its storage: no allocation per step in a loop.
+  void step(TimeStep* out, const double* action, int size);
 
   // The observation and reward of the current state without stepping (after setState, say).
   TimeStep observe() const;
+  // The same, into *out (reusing its storage).
+  void observe(TimeStep* out) const;
 
   PhysicsState state() const;
-  // Restores a state (sizes checked); the step counter is kept.
+  // Restores a state (sizes checked); the step counter is kept. Runs mj_forward so that observe() is
+  // current. Throws std::invalid_argument for a wrong size or a non-finite entry (naming it), and when
+  // MuJoCo rejects the state as unstable; the simulation is then unchanged.
   void setState(const PhysicsState& state);
+
+  // True after reset() until the episode ends: step() is allowed.
+  bool episodeRunning() const { return running_; }
 
   const ObservationLayout& layout() const { return layout_; }
   const std::vector<ActuatorInfo>& actuators() const { return actuators_; }
@@ -100,6 +119,22 @@ class MoveEnv {
   ObservationLayout layout_;
   std::vector<ActuatorInfo> actuators_;
   int step_index_ = 0;
+
+  ObservationIndex index_;
+  double desired_speed_ = 0.5;
+  int root_qpos_ = 0;                 // qpos address of the torso's free joint
+  int forward_velocity_entry_ = 0;    // observation index of the velocimeter x
+  int upright_entry_ = 0;             // observation index of torso_upright
+  bool running_ = false;              // reset() called and the episode not over
+  std::vector<double> last_observation_;  // the last finite observation, for a diverged step
+  std::vector<double> saved_qpos_;    // scratch for setState's roll-back
+  std::vector<double> saved_qvel_;
+  std::vector<double> saved_act_;
+
+  // Fills out with the observation and reward of the current mjData (first/last flags untouched).
+  void writeTimeStep(TimeStep* out) const;
+  // Ends the episode with a diverged step: last finite observation, reward 0.
+  void endDiverged(TimeStep* out, const std::string& what);
 };
 
 }  // namespace quadruped_sim

@@ -1,0 +1,95 @@
+cmake_minimum_required(VERSION 3.10)
+project(quadruped_sim)
+
+# ---------------------------------------------------------------------------------------------
+# Dependencies
+# ---------------------------------------------------------------------------------------------
+find_package(catkin REQUIRED)
+# MuJoCo 2.2 (Debian's libmujoco-dev) provides the imported target mujoco::mujoco; catkin_package
+# exports plain variables, so they are filled from the target.
+# (GLVND: the OpenGL that MuJoCo's config looks for, chosen here to keep CMake quiet about it.)
+set(OpenGL_GL_PREFERENCE GLVND)
+find_package(mujoco REQUIRED)
+get_target_property(mujoco_INCLUDE_DIRS mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+set(mujoco_LIBRARIES mujoco::mujoco)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES quadruped_move_env
+  DEPENDS mujoco
+)
+
+# ---------------------------------------------------------------------------------------------
+# ROS-free environment library: the Move task on MuJoCo. Sources are listed explicitly (nodes of
+# this package must not land in it); the guard keeps this file valid while they are written.
+# ---------------------------------------------------------------------------------------------
+set(quadruped_move_env_sources)
+foreach(source
+    src/task.cpp
+    src/model_paths.cpp
+    src/move_reward.cpp
+    src/random_orientation.cpp
+    src/divergence.cpp
+    src/observation_index.cpp
+    src/move_env.cpp
+    )
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${source}")
+    list(APPEND quadruped_move_env_sources ${source})
+  endif()
+endforeach()
+
+add_library(quadruped_move_env ${quadruped_move_env_sources})
+target_include_directories(quadruped_move_env PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(quadruped_move_env PUBLIC mujoco::mujoco)
+target_compile_features(quadruped_move_env PUBLIC cxx_std_17)
+# Where defaultModelPath()/defaultUrdfPath() look (after $QUADRUPED_SIM_SHARE_DIR).
+target_compile_definitions(quadruped_move_env PRIVATE
+  QUADRUPED_SIM_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}"
+  QUADRUPED_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+install(TARGETS quadruped_move_env
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY models urdf
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---------------------------------------------------------------------------------------------
+# Benchmark: env steps per second against raw MuJoCo (a program, not a test)
+# ---------------------------------------------------------------------------------------------
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_move_env.cpp")
+  add_executable(bench_move_env bench/bench_move_env.cpp)
+  target_link_libraries(bench_move_env quadruped_move_env)
+  install(TARGETS bench_move_env RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Tests (gtest)
+# ---------------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  foreach(test_name
+      test_move_reward
+      test_move_env
+      )
+    if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test/${test_name}.cpp")
+      catkin_add_gtest(${test_name} test/${test_name}.cpp)
+      target_link_libraries(${test_name} quadruped_move_env ${GTEST_MAIN_LIBRARIES})
+    endif()
+  endforeach()
+
+  # URDF and MJCF describe one robot: urdfdom parses, Eigen does the forward kinematics.
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test/test_model_consistency.cpp")
+    find_package(urdfdom REQUIRED)
+    find_package(Eigen3 REQUIRED)
+    catkin_add_gtest(test_model_consistency test/test_model_consistency.cpp)
+    target_include_directories(test_model_consistency PRIVATE ${urdfdom_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+    target_link_libraries(test_model_consistency quadruped_move_env ${urdfdom_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+  endif()
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# ROS nodes (appended by the sim node's author)
+# ---------------------------------------------------------------------------------------------
