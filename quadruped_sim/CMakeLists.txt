@@ -4,7 +4,9 @@ project(quadruped_sim)
 # ---------------------------------------------------------------------------------------------
 # Dependencies
 # ---------------------------------------------------------------------------------------------
-find_package(catkin REQUIRED)
+# The components are the ROS nodes' (section "ROS nodes" at the end); the library uses none.
+find_package(catkin REQUIRED COMPONENTS
+  geometry_msgs quadruped_msgs rosgraph_msgs roscpp sensor_msgs std_srvs tf2_ros)
 # MuJoCo 2.2 (Debian's libmujoco-dev) provides the imported target mujoco::mujoco; catkin_package
 # exports plain variables, so they are filled from the target.
 # (GLVND: the OpenGL that MuJoCo's config looks for, chosen here to keep CMake quiet about it.)
@@ -15,7 +17,7 @@ set(mujoco_LIBRARIES mujoco::mujoco)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES quadruped_move_env
+  LIBRARIES quadruped_move_env quadruped_sim_node_logic
   DEPENDS mujoco
 )
 
@@ -93,3 +95,39 @@ endif()
 # ---------------------------------------------------------------------------------------------
 # ROS nodes (appended by the sim node's author)
 # ---------------------------------------------------------------------------------------------
+# The sim node's logic without ROS (action gate, seed sequences, monotonic sim clock): unit-tested
+# here, and linked by the rostest nodes of quadruped_launch.
+add_library(quadruped_sim_node_logic
+  src/action_gate.cpp
+  src/seed_sequence.cpp
+  src/sim_clock.cpp
+)
+target_include_directories(quadruped_sim_node_logic PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_compile_features(quadruped_sim_node_logic PUBLIC cxx_std_17)
+
+# sim_node puts the environment on the ROS graph; lockstep_driver answers its steps (recording, demos).
+add_executable(sim_node
+  nodes/sim_node.cpp
+  nodes/robot_topics.cpp
+  nodes/env_step_message.cpp
+)
+add_executable(lockstep_driver nodes/lockstep_driver.cpp)
+# Lockstep over ROS against the library in-process (a program, run by bench/bench_lockstep_ros.sh).
+add_executable(bench_lockstep_ros bench/bench_lockstep_ros.cpp)
+foreach(node sim_node lockstep_driver bench_lockstep_ros)
+  target_include_directories(${node} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${node} quadruped_move_env quadruped_sim_node_logic ${catkin_LIBRARIES})
+  add_dependencies(${node} ${catkin_EXPORTED_TARGETS})
+endforeach()
+
+install(TARGETS quadruped_sim_node_logic sim_node lockstep_driver bench_lockstep_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# bench/bench_lockstep_ros.sh works on a source checkout (it sources a devel space); not installed.
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_sim_node_logic test/test_sim_node_logic.cpp)
+  target_link_libraries(test_sim_node_logic quadruped_sim_node_logic ${GTEST_MAIN_LIBRARIES})
+endif()

@@ -15,6 +15,15 @@
   <!-- Environment library -->
   <depend>mujoco</depend>
 
+  <!-- ROS nodes: sim_node, lockstep_driver, bench_lockstep_ros -->
+  <depend>roscpp</depend>
+  <depend>quadruped_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>tf2_ros</depend>
+
   <!-- Tests: URDF forward kinematics against MuJoCo -->
   <test_depend>eigen</test_depend>
   <test_depend>urdfdom</test_depend>

@@ -1,0 +1,360 @@
+// Puts the MuJoCo Move environment on the ROS graph. lockstep: one environment step per action
+// that answers the latest step (training, tests, recording); paced: a fixed real-time rate with
+// the latest valid action held (watching in rviz). The physics is quadruped_move_env's; this node
+// only moves messages, and the ROS-free ActionGate, SimClock and episodeSeed hold its logic.
+#include <quadruped_msgs/Action.h>
+#include <quadruped_msgs/EnvStep.h>
+#include <quadruped_msgs/RefusedActions.h>
+#include <quadruped_msgs/Reset.h>
+#include <quadruped_msgs/Step.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <std_srvs/Empty.h>
+
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "env_step_message.h"
+#include "quadruped_sim/action_gate.h"
+#include "logged_param.h"
+#include "quadruped_sim/move_env.h"
+#include "quadruped_sim/seed_sequence.h"
+#include "quadruped_sim/sim_clock.h"
+#include "robot_topics.h"
+
+namespace quadruped_sim {
+
+// Every private parameter of the node, with its default.
+struct SimNodeConfig {
+  std::string task = "walk";         // walk | run
+  int seed = 0;                      // base of the episode seed sequence
+  std::string model;                 // MJCF; empty: defaultModelPath()
+  std::string urdf;                  // URDF for robot_description; empty: defaultUrdfPath()
+  std::string mode = "lockstep";     // lockstep | paced
+  double pace = 1000.0 / 30.0;       // paced: environment steps per second (the paper's data-limited regime)
+  int episode_steps = 1000;
+  double publish_rate = 0.0;         // Hz (wall) of the robot topics and tf; 0: every step
+  bool publish_clock = true;         // /clock from sim time (one sim per master should)
+  std::string world_frame = "world";
+  std::string frame_prefix;          // prepended to the robot's tf frames (side-by-side sims)
+  int wait_for_subscribers = 0;      // hold the first step until this many step subscribers (recording)
+
+  // Throws std::invalid_argument naming the first bad parameter and its value.
+  void validate() const {
+    const auto bad = [](const std::string& name, const std::string& value, const std::string& why) {
+      throw std::invalid_argument("sim_node: parameter ~" + name + " = " + value + " " + why);
+    };
+    parseTask(task);
+    parseSimMode(mode);
+    if (seed < 0) bad("seed", std::to_string(seed), "is negative");
+    if (!(std::isfinite(pace) && pace > 0.0)) bad("pace", std::to_string(pace), "is not a positive rate");
+    if (episode_steps <= 0) bad("episode_steps", std::to_string(episode_steps), "is not positive");
+    if (!(std::isfinite(publish_rate) && publish_rate >= 0.0)) {
+      bad("publish_rate", std::to_string(publish_rate), "is negative (0 publishes every step)");
+    }
+    if (world_frame.empty()) bad("world_frame", "''", "is empty");
+    if (wait_for_subscribers < 0) bad("wait_for_subscribers", std::to_string(wait_for_subscribers), "is negative");
+  }
+};
+
+namespace {
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+class SimNode {
+ public:
+  SimNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh) {
+    readParameters(pnh);
+    // The environment: quadruped_move_env does all the physics.
+    MoveEnvConfig env_config;
+    env_config.task = parseTask(config_.task);
+    env_config.model_path = config_.model;
+    env_config.episode_steps = config_.episode_steps;
+    env_ = std::make_unique<MoveEnv>(env_config);
+    mode_ = parseSimMode(config_.mode);
+    gate_ = std::make_unique<ActionGate>(mode_, MoveEnv::kActionSize);
+    clock_ = std::make_unique<SimClock>(env_->model()->opt.timestep * env_config.physics_steps_per_control);
+    held_action_.assign(MoveEnv::kActionSize, 0.0);
+    publishRobotDescription();
+
+    // Topics (relative, so that sims can run side by side in namespaces).
+    RobotTopicsConfig topics;
+    topics.world_frame = config_.world_frame;
+    topics.frame_prefix = config_.frame_prefix;
+    robot_ = std::make_unique<RobotTopics>(nh_, env_->model(), topics);
+    step_pub_ = nh_.advertise<quadruped_msgs::EnvStep>("step", 100, /*latch=*/true);
+    refused_pub_ = nh_.advertise<quadruped_msgs::RefusedActions>("refused_actions", 1, /*latch=*/true);
+    if (config_.publish_clock) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    action_sub_ = nh_.subscribe("action", 10, &SimNode::onAction, this, ros::TransportHints().tcpNoDelay());
+    reset_srv_ = nh_.advertiseService("reset", &SimNode::onReset, this);
+    step_srv_ = nh_.advertiseService("step", &SimNode::onStep, this);
+    pause_srv_ = nh_.advertiseService("pause", &SimNode::onPause, this);
+    unpause_srv_ = nh_.advertiseService("unpause", &SimNode::onUnpause, this);
+    publishRefused();
+
+    // The first episode starts now, or once enough subscribers listen (so a recorder misses nothing).
+    if (config_.wait_for_subscribers > 0) {
+      ROS_INFO("sim_node: waiting for %d subscribers to %s", config_.wait_for_subscribers,
+               step_pub_.getTopic().c_str());
+      wait_timer_ = nh_.createWallTimer(ros::WallDuration(0.01), &SimNode::onWaitTick, this);
+    } else {
+      begin();
+    }
+  }
+
+ private:
+  void readParameters(ros::NodeHandle& pnh) {
+    loggedParam(pnh, "sim_node", "task", &config_.task);
+    loggedParam(pnh, "sim_node", "seed", &config_.seed);
+    config_.model = defaultModelPath();
+    loggedParam(pnh, "sim_node", "model", &config_.model);
+    config_.urdf = defaultUrdfPath();
+    loggedParam(pnh, "sim_node", "urdf", &config_.urdf);
+    loggedParam(pnh, "sim_node", "mode", &config_.mode);
+    loggedParam(pnh, "sim_node", "pace", &config_.pace);
+    loggedParam(pnh, "sim_node", "episode_steps", &config_.episode_steps);
+    loggedParam(pnh, "sim_node", "publish_rate", &config_.publish_rate);
+    loggedParam(pnh, "sim_node", "publish_clock", &config_.publish_clock);
+    loggedParam(pnh, "sim_node", "world_frame", &config_.world_frame);
+    loggedParam(pnh, "sim_node", "frame_prefix", &config_.frame_prefix);
+    loggedParam(pnh, "sim_node", "wait_for_subscribers", &config_.wait_for_subscribers);
+    config_.validate();
+  }
+
+  // robot_description from the URDF unless a launch file already set it.
+  void publishRobotDescription() {
+    if (nh_.hasParam("robot_description")) {
+      ROS_INFO("sim_node: robot_description already set; not replacing it with %s", config_.urdf.c_str());
+      return;
+    }
+    try {
+      nh_.setParam("robot_description", readFile(config_.urdf));
+      ROS_INFO("sim_node: robot_description set from %s", config_.urdf.c_str());
+    } catch (const std::exception& e) {
+      ROS_WARN("sim_node: no robot_description (%s); the sim runs, rviz cannot draw the robot", e.what());
+    }
+  }
+
+  // Stops waiting for subscribers and, in paced mode, starts the clock of the pace.
+  void startRunning() {
+    started_ = true;
+    wait_timer_.stop();
+    if (mode_ == SimMode::kPaced) {
+      pace_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / config_.pace), &SimNode::onPaceTick, this);
+    }
+  }
+
+  void begin() {
+    startRunning();
+    startEpisode(false, 0);
+  }
+
+  void onWaitTick(const ros::WallTimerEvent&) {
+    if (step_pub_.getNumSubscribers() < static_cast<uint32_t>(config_.wait_for_subscribers)) return;
+    ROS_INFO("sim_node: %u subscribers to %s, starting", step_pub_.getNumSubscribers(), step_pub_.getTopic().c_str());
+    begin();
+  }
+
+  // Resets the environment for the next episode (seed given, or the next of the sequence).
+  void startEpisode(bool use_seed, uint64_t seed) {
+    if (have_episode_) ++episode_id_;
+    have_episode_ = true;
+    seed_ = use_seed ? seed : episodeSeed(static_cast<uint64_t>(config_.seed), episode_id_);
+    step_ = env_->reset(seed_);
+    clock_->beginEpisode(env_->data()->time);
+    held_action_.assign(MoveEnv::kActionSize, 0.0);
+    has_pending_ = false;
+    ROS_DEBUG("sim_node: episode %lu, seed %lu", static_cast<unsigned long>(episode_id_),
+              static_cast<unsigned long>(seed_));
+    publish(step_, true);
+  }
+
+  // One environment step with action (already checked).
+  void advance(const std::vector<double>& action) {
+    try {
+      env_->step(&step_, action.data(), static_cast<int>(action.size()));
+    } catch (const std::exception& e) {
+      // The gate checks what the library checks; reaching this is a bug, not bad input.
+      ROS_ERROR("sim_node: the environment refused a checked action: %s", e.what());
+      return;
+    }
+    if (step_.end_reason == EndReason::kDiverged) {
+      ROS_WARN("sim_node: episode %lu diverged at step %d: %s", static_cast<unsigned long>(episode_id_),
+               step_.step_index, step_.message.c_str());
+    }
+    publish(step_, false);
+  }
+
+  // Lockstep's answer to the latest step: a step, or after a last step the next episode.
+  void answer(const std::vector<double>& action) {
+    if (last_msg_.last) {
+      startEpisode(false, 0);
+    } else {
+      advance(action);
+    }
+  }
+
+  // Publishes the bundled step, /clock and (at publish_rate) the robot topics.
+  void publish(const TimeStep& step, bool force_robot) {
+    const ros::Time stamp = ros::Time().fromSec(clock_->stamp(env_->data()->time));
+    toEnvStepMsg(step, episode_id_, seed_, stamp, &last_msg_);
+    gate_->published(last_msg_.episode_id, last_msg_.step_index);
+    step_pub_.publish(last_msg_);
+    if (config_.publish_clock) {
+      rosgraph_msgs::Clock clock;
+      clock.clock = stamp;
+      clock_pub_.publish(clock);
+    }
+    const ros::WallTime now = ros::WallTime::now();
+    if (force_robot || config_.publish_rate <= 0.0 || (now - last_robot_publish_).toSec() >= 1.0 / config_.publish_rate) {
+      last_robot_publish_ = now;
+      robot_->publish(env_->data(), stamp);
+    }
+  }
+
+  void publishRefused() {
+    const RefusalCounts& c = gate_->counts();
+    quadruped_msgs::RefusedActions msg;
+    msg.header.stamp = ros::Time().fromSec(clock_->last());
+    msg.count = c.total;
+    msg.last_reason = c.last_reason;
+    msg.wrong_size = c.wrong_size;
+    msg.not_finite = c.not_finite;
+    msg.stale = c.stale;
+    msg.not_published = c.not_published;
+    refused_pub_.publish(msg);
+  }
+
+  void refuse(const GateVerdict& verdict) {
+    ROS_ERROR_THROTTLE(1.0, "sim_node: refused an action (%s): %s; %lu refused so far", toString(verdict.refusal),
+                       verdict.reason.c_str(), static_cast<unsigned long>(gate_->counts().total));
+    ROS_DEBUG("sim_node: refused an action: %s", verdict.reason.c_str());
+    publishRefused();
+  }
+
+  void onAction(const quadruped_msgs::Action::ConstPtr& msg) {
+    const GateVerdict verdict = gate_->check(msg->episode_id, msg->step_index, msg->action.data(),
+                                             static_cast<int>(msg->action.size()));
+    if (!verdict.accepted()) {
+      refuse(verdict);
+      return;
+    }
+    if (mode_ == SimMode::kPaced) {
+      held_action_ = msg->action;
+    } else if (paused_) {
+      // Kept until unpause: the step it answers stays the latest one.
+      pending_action_ = msg->action;
+      has_pending_ = true;
+    } else {
+      answer(msg->action);
+    }
+  }
+
+  void onPaceTick(const ros::WallTimerEvent&) {
+    if (paused_) return;
+    answer(held_action_);
+  }
+
+  bool onReset(quadruped_msgs::Reset::Request& req, quadruped_msgs::Reset::Response& res) {
+    if (!started_) startRunning();
+    startEpisode(req.use_seed, req.seed);
+    res.step = last_msg_;
+    return true;
+  }
+
+  bool onStep(quadruped_msgs::Step::Request& req, quadruped_msgs::Step::Response& res) {
+    if (!started_) {
+      res.accepted = false;
+      res.error = "no episode has started yet (waiting for subscribers); call reset first";
+      return true;
+    }
+    const GateVerdict verdict = gate_->checkValues(req.action.data(), static_cast<int>(req.action.size()));
+    res.accepted = verdict.accepted();
+    res.error = verdict.reason;
+    if (verdict.accepted()) {
+      has_pending_ = false;
+      answer(req.action);
+    } else {
+      refuse(verdict);
+    }
+    res.step = last_msg_;
+    return true;
+  }
+
+  bool onPause(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
+    paused_ = true;
+    ROS_INFO("sim_node: paused");
+    return true;
+  }
+
+  bool onUnpause(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
+    paused_ = false;
+    ROS_INFO("sim_node: unpaused");
+    if (has_pending_) {
+      has_pending_ = false;
+      answer(pending_action_);
+    }
+    return true;
+  }
+
+  ros::NodeHandle nh_;
+  SimNodeConfig config_;
+  SimMode mode_ = SimMode::kLockstep;
+  std::unique_ptr<MoveEnv> env_;
+  std::unique_ptr<ActionGate> gate_;
+  std::unique_ptr<SimClock> clock_;
+  std::unique_ptr<RobotTopics> robot_;
+
+  bool started_ = false;
+  bool have_episode_ = false;
+  uint64_t episode_id_ = 0;
+  uint64_t seed_ = 0;
+  TimeStep step_;                       // the latest step (storage reused)
+  quadruped_msgs::EnvStep last_msg_;
+  std::vector<double> held_action_;     // paced: applied at every tick
+  std::vector<double> pending_action_;  // lockstep while paused: applied at unpause
+  bool has_pending_ = false;
+  bool paused_ = false;
+  ros::WallTime last_robot_publish_;
+
+  ros::Publisher step_pub_;
+  ros::Publisher refused_pub_;
+  ros::Publisher clock_pub_;
+  ros::Subscriber action_sub_;
+  ros::ServiceServer reset_srv_;
+  ros::ServiceServer step_srv_;
+  ros::ServiceServer pause_srv_;
+  ros::ServiceServer unpause_srv_;
+  ros::WallTimer wait_timer_;
+  ros::WallTimer pace_timer_;
+};
+
+}  // namespace quadruped_sim
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "sim_node");
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  std::unique_ptr<quadruped_sim::SimNode> node;
+  try {
+    node = std::make_unique<quadruped_sim::SimNode>(nh, pnh);
+  } catch (const std::exception& e) {
+    ROS_FATAL("sim_node: %s", e.what());
+    return 1;
+  }
+  ros::spin();
+  return 0;
+}
