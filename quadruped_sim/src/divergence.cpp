@@ -38,16 +38,14 @@ std::string checkDivergence(const mjModel* m, const mjData* d) {
   // MuJoCo's own verdict first: it also explains a state that was reset to finite values.
   for (const WatchedWarning& w : kWatched) {
     if (d->warning[w.id].number > 0) {
-      return std::string("simulation diverged at time ") + std::to_string(d->time) + ": " + w.what +
-             " (index " + std::to_string(d->warning[w.id].lastinfo) + ")";
+      return std::string(w.what) + " (index " + std::to_string(d->warning[w.id].lastinfo) + ")";
     }
   }
   // Then values MuJoCo let through.
   std::string bad = firstNonFinite("qpos", d->qpos, m->nq);
   if (bad.empty()) bad = firstNonFinite("qvel", d->qvel, m->nv);
   if (bad.empty()) bad = firstNonFinite("act", d->act, m->na);
-  if (!bad.empty()) return "simulation diverged at time " + std::to_string(d->time) + ": non-finite " + bad;
-  return std::string();
+  return bad.empty() ? std::string() : "non-finite " + bad;
 }
 
 bool allFinite(const double* values, int n) {

@@ -161,6 +161,7 @@ void MoveEnv::step(TimeStep* out, const double* action, int size) {
   // Advance as the control suite does: the previous call (or mj_forward) already ran the position and
   // velocity stages, so step2 + (n-1) x step + step1 costs n steps and leaves the observed
   // positions, velocities and velocity sensors current.
+  const double start_time = data_->time;
   clearInstabilityWarnings(data_);
   mj_step2(model_, data_);
   for (int k = 1; k < config_.physics_steps_per_control; ++k) mj_step(model_, data_);
@@ -168,14 +169,14 @@ void MoveEnv::step(TimeStep* out, const double* action, int size) {
   ++step_index_;
 
   // A diverged simulation ends the episode with the last finite observation.
-  const std::string diverged = checkDivergence(model_, data_);
-  if (!diverged.empty()) {
-    endDiverged(out, diverged);
-    return;
+  std::string diverged = checkDivergence(model_, data_);
+  if (diverged.empty()) {
+    writeTimeStep(out);
+    if (!allFinite(out->observation.data(), kObservationSize)) diverged = "non-finite sensor reading";
   }
-  writeTimeStep(out);
-  if (!allFinite(out->observation.data(), kObservationSize) || !std::isfinite(out->reward)) {
-    endDiverged(out, "simulation diverged at time " + std::to_string(data_->time) + ": non-finite sensor reading");
+  if (!diverged.empty()) {
+    endDiverged(out, "simulation diverged in step " + std::to_string(step_index_) + " (from t = " +
+                         std::to_string(start_time) + " s): " + diverged);
     return;
   }
   last_observation_ = out->observation;
@@ -250,7 +251,7 @@ void MoveEnv::setState(const PhysicsState& state) {
   std::vector<double> saved_warmstart(data_->qacc_warmstart, data_->qacc_warmstart + model_->nv);
   const double saved_time = data_->time;
 
-  // Write and forward; a cold start when no warm start is given.
+  // Write and forward; without a warm start the solver starts from zero (then from this state's solution).
   std::copy(state.qpos.begin(), state.qpos.end(), data_->qpos);
   std::copy(state.qvel.begin(), state.qvel.end(), data_->qvel);
   std::copy(state.act.begin(), state.act.end(), data_->act);
@@ -261,19 +262,27 @@ void MoveEnv::setState(const PhysicsState& state) {
   }
   data_->time = state.time;
   clearInstabilityWarnings(data_);
+  mj_checkPos(model_, data_);
+  mj_checkVel(model_, data_);
   mj_forward(model_, data_);
+  mj_checkAcc(model_, data_);
 
-  // MuJoCo resets a state it finds unstable: undo and refuse.
+  // MuJoCo's checks (those mj_step runs) reset a state they find unstable: undo and refuse.
   const std::string rejected = checkDivergence(model_, data_);
   if (!rejected.empty()) {
     std::copy(saved_qpos_.begin(), saved_qpos_.end(), data_->qpos);
     std::copy(saved_qvel_.begin(), saved_qvel_.end(), data_->qvel);
     std::copy(saved_act_.begin(), saved_act_.end(), data_->act);
-    std::copy(saved_warmstart.begin(), saved_warmstart.end(), data_->qacc_warmstart);
+    std::fill(data_->qacc_warmstart, data_->qacc_warmstart + model_->nv, 0.0);
     data_->time = saved_time;
     clearInstabilityWarnings(data_);
     mj_forward(model_, data_);
+    std::copy(saved_warmstart.begin(), saved_warmstart.end(), data_->qacc_warmstart);
     throw std::invalid_argument("MoveEnv::setState: MuJoCo rejected the state (" + rejected + "); state unchanged");
+  }
+  // mj_forward's constraint solve overwrote the warm start; the next step must start from the given one.
+  if (!state.qacc_warmstart.empty()) {
+    std::copy(state.qacc_warmstart.begin(), state.qacc_warmstart.end(), data_->qacc_warmstart);
   }
 }
 

@@ -60,8 +60,8 @@ struct PhysicsState {
   std::vector<double> qvel;  // nv = 22
   std::vector<double> act;   // na = 12
   double time = 0.0;
-  // The constraint solver's warm start (nv); optional: empty restores with a cold start, which
-  // changes the continuation at solver-tolerance level. state() fills it, so that
+  // The constraint solver's warm start (nv); optional: empty starts the solver from this state's own
+  // solution, which changes the continuation at solver-tolerance level. state() fills it, so that
   // setState(state()) continues bit-identically.
   std::vector<double> qacc_warmstart;
 };
