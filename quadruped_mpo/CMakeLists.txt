@@ -62,6 +62,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_mpo_step.cpp)
   install(TARGETS bench_mpo_step RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
+# Replay throughput at the reference sizes: adds, sampled batches, checkpoint blobs (a program, not a test).
+add_executable(bench_replay_buffer bench/bench_replay_buffer.cpp)
+target_link_libraries(bench_replay_buffer quadruped_mpo_core)
+install(TARGETS bench_replay_buffer RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 install(TARGETS quadruped_mpo_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

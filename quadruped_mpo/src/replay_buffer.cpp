@@ -1,0 +1,306 @@
+#include "quadruped_mpo/replay_buffer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+
+#include "quadruped_common/crc32.h"
+
+namespace quadruped_mpo {
+
+namespace {
+
+// Blob layout: magic, byte-order mark, sizes, counters, one record per transition (oldest first), CRC-32.
+constexpr char kMagic[8] = {'Q', 'M', 'P', 'O', 'R', 'P', 'L', '1'};
+constexpr uint32_t kByteOrderMark = 0x01020304u;
+constexpr std::size_t kHeaderBytes = sizeof(kMagic) + sizeof(uint32_t) + 2 * sizeof(int32_t) + 2 * sizeof(int64_t);
+constexpr std::size_t kCrcBytes = sizeof(uint32_t);
+
+template <typename T>
+void appendRaw(std::string* out, const T& value) {
+  out->append(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
+template <typename T>
+T readRaw(const std::string& blob, std::size_t* offset) {
+  T value;
+  std::memcpy(&value, blob.data() + *offset, sizeof(T));
+  *offset += sizeof(T);
+  return value;
+}
+
+std::string formatFloat(float value) {
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
+
+}  // namespace
+
+void requireFiniteVector(const ConstVector& v, int expected_size, const std::string& what) {
+  // Size first: a wrong layout is the likelier mistake and makes the entries meaningless.
+  if (v.size() != expected_size) {
+    throw std::invalid_argument(what + " has " + std::to_string(v.size()) + " entries, expected " +
+                                std::to_string(expected_size));
+  }
+  for (int i = 0; i < expected_size; ++i) {
+    if (!std::isfinite(v[i])) {
+      throw std::invalid_argument(what + "[" + std::to_string(i) + "] is " + formatFloat(v[i]));
+    }
+  }
+}
+
+void ReplayBufferConfig::validate() const {
+  // The cap keeps the record arithmetic of serialize() far from overflow.
+  if (capacity < 1 || capacity > (int64_t{1} << 34)) {
+    throw std::invalid_argument("ReplayBufferConfig.capacity must be in [1, 2^34], got " + std::to_string(capacity));
+  }
+  if (min_size < 0) {
+    throw std::invalid_argument("ReplayBufferConfig.min_size must be >= 0, got " + std::to_string(min_size));
+  }
+  if (chunk_size < 1) {
+    throw std::invalid_argument("ReplayBufferConfig.chunk_size must be >= 1, got " + std::to_string(chunk_size));
+  }
+}
+
+ReplayBuffer::ReplayBuffer(int observation_size, int action_size, const ReplayBufferConfig& config)
+    : observation_size_(observation_size), action_size_(action_size), config_(config) {
+  config_.validate();
+  if (observation_size < 1) {
+    throw std::invalid_argument("ReplayBuffer: observation_size must be >= 1, got " + std::to_string(observation_size));
+  }
+  if (action_size < 1) {
+    throw std::invalid_argument("ReplayBuffer: action_size must be >= 1, got " + std::to_string(action_size));
+  }
+  // A chunk larger than the whole buffer would only waste memory.
+  config_.chunk_size = std::min(config_.chunk_size, config_.capacity);
+  const int64_t chunk_count = (config_.capacity + config_.chunk_size - 1) / config_.chunk_size;
+  chunks_.resize(static_cast<std::size_t>(chunk_count));
+}
+
+void ReplayBuffer::add(const ConstVector& observation, const ConstVector& action, float reward, float discount,
+                       const ConstVector& next_observation) {
+  // Check everything before touching the storage, so a refusal loses nothing.
+  requireFiniteVector(observation, observation_size_, "ReplayBuffer::add: observation");
+  requireFiniteVector(action, action_size_, "ReplayBuffer::add: action");
+  if (!std::isfinite(reward)) {
+    throw std::invalid_argument("ReplayBuffer::add: reward is " + formatFloat(reward));
+  }
+  if (!(discount >= 0.0f && discount <= 1.0f)) {
+    throw std::invalid_argument("ReplayBuffer::add: discount must be in [0, 1], got " + formatFloat(discount));
+  }
+  requireFiniteVector(next_observation, observation_size_, "ReplayBuffer::add: next_observation");
+
+  // Overwrite the oldest slot once full: FIFO.
+  Chunk& c = writableChunk(head_);
+  const int64_t col = column(head_);
+  c.observation.col(col) = observation;
+  c.action.col(col) = action;
+  c.reward[col] = reward;
+  c.discount[col] = discount;
+  c.next_observation.col(col) = next_observation;
+  head_ = (head_ + 1) % config_.capacity;
+  size_ = std::min(size_ + 1, config_.capacity);
+  ++total_added_;
+}
+
+void ReplayBuffer::sample(TransitionBatch* batch, int batch_size, std::mt19937_64& rng) const {
+  if (batch_size < 1) {
+    throw std::invalid_argument("ReplayBuffer::sample: batch_size must be >= 1, got " + std::to_string(batch_size));
+  }
+  if (size_ == 0) {
+    throw std::logic_error("ReplayBuffer::sample: the replay is empty");
+  }
+  // Eigen's resize keeps the memory when the shape is unchanged.
+  batch->observation.resize(observation_size_, batch_size);
+  batch->action.resize(action_size_, batch_size);
+  batch->reward.resize(batch_size);
+  batch->discount.resize(batch_size);
+  batch->next_observation.resize(observation_size_, batch_size);
+  // Draw an age (0 the oldest), not a slot: a deserialized copy, whose ring starts elsewhere, then
+  // samples the same transitions from the same seed, so a resumed run repeats the original.
+  for (int j = 0; j < batch_size; ++j) {
+    const int64_t slot = slotOf(uniformIndex(rng, size_));
+    const Chunk& c = chunk(slot);
+    const int64_t col = column(slot);
+    batch->observation.col(j) = c.observation.col(col);
+    batch->action.col(j) = c.action.col(col);
+    batch->reward[j] = c.reward[col];
+    batch->discount[j] = c.discount[col];
+    batch->next_observation.col(j) = c.next_observation.col(col);
+  }
+}
+
+Transition ReplayBuffer::at(int64_t i) const {
+  if (i < 0 || i >= size_) {
+    throw std::out_of_range("ReplayBuffer::at: index " + std::to_string(i) + " outside [0, " + std::to_string(size_) +
+                            ")");
+  }
+  const int64_t slot = slotOf(i);
+  const Chunk& c = chunk(slot);
+  const int64_t col = column(slot);
+  Transition t;
+  t.observation = c.observation.col(col);
+  t.action = c.action.col(col);
+  t.reward = c.reward[col];
+  t.discount = c.discount[col];
+  t.next_observation = c.next_observation.col(col);
+  return t;
+}
+
+int64_t ReplayBuffer::allocatedTransitions() const {
+  int64_t total = 0;
+  for (const Chunk& c : chunks_) total += c.reward.size();
+  return total;
+}
+
+void ReplayBuffer::clear() {
+  head_ = 0;
+  size_ = 0;
+  total_added_ = 0;
+}
+
+std::string ReplayBuffer::serialize() const {
+  const std::size_t record_floats = 2 * static_cast<std::size_t>(observation_size_) + action_size_ + 2;
+  std::string out;
+  // Header: what deserialize() checks before reading any record.
+  out.append(kMagic, sizeof(kMagic));
+  appendRaw(&out, kByteOrderMark);
+  appendRaw(&out, static_cast<int32_t>(observation_size_));
+  appendRaw(&out, static_cast<int32_t>(action_size_));
+  appendRaw(&out, static_cast<int64_t>(size_));
+  appendRaw(&out, static_cast<int64_t>(total_added_));
+  // Records oldest first, so the blob does not depend on where the ring stood; sized once and
+  // filled by memcpy (appending field by field is several times slower at 1e6 records).
+  out.resize(kHeaderBytes + static_cast<std::size_t>(size_) * record_floats * sizeof(float));
+  char* p = &out[kHeaderBytes];
+  const std::size_t obs_bytes = observation_size_ * sizeof(float), act_bytes = action_size_ * sizeof(float);
+  for (int64_t i = 0; i < size_; ++i) {
+    const int64_t slot = slotOf(i);
+    const Chunk& c = chunk(slot);
+    const int64_t col = column(slot);
+    std::memcpy(p, c.observation.col(col).data(), obs_bytes);
+    p += obs_bytes;
+    std::memcpy(p, c.action.col(col).data(), act_bytes);
+    p += act_bytes;
+    std::memcpy(p, &c.reward[col], sizeof(float));
+    p += sizeof(float);
+    std::memcpy(p, &c.discount[col], sizeof(float));
+    p += sizeof(float);
+    std::memcpy(p, c.next_observation.col(col).data(), obs_bytes);
+    p += obs_bytes;
+  }
+  appendRaw(&out, quadruped_common::crc32(out.data(), out.size()));
+  return out;
+}
+
+void ReplayBuffer::deserialize(const std::string& blob) {
+  const std::string where = "ReplayBuffer::deserialize: ";
+  // Header checks, in the order that gives the most telling message.
+  if (blob.size() < kHeaderBytes + kCrcBytes) {
+    throw std::invalid_argument(where + "blob of " + std::to_string(blob.size()) + " bytes is shorter than the " +
+                                std::to_string(kHeaderBytes + kCrcBytes) + "-byte header (truncated)");
+  }
+  if (std::memcmp(blob.data(), kMagic, sizeof(kMagic)) != 0) {
+    throw std::invalid_argument(where + "bad magic: not a replay blob of this version");
+  }
+  std::size_t offset = sizeof(kMagic);
+  if (readRaw<uint32_t>(blob, &offset) != kByteOrderMark) {
+    throw std::invalid_argument(where + "byte-order mark differs: the blob was written on another architecture");
+  }
+  const int32_t observation_size = readRaw<int32_t>(blob, &offset);
+  const int32_t action_size = readRaw<int32_t>(blob, &offset);
+  const int64_t size = readRaw<int64_t>(blob, &offset);
+  const int64_t total_added = readRaw<int64_t>(blob, &offset);
+  if (observation_size != observation_size_ || action_size != action_size_) {
+    throw std::invalid_argument(where + "blob holds observation_size " + std::to_string(observation_size) +
+                                ", action_size " + std::to_string(action_size) + "; this buffer has " +
+                                std::to_string(observation_size_) + ", " + std::to_string(action_size_));
+  }
+  if (size < 0 || size > config_.capacity) {
+    throw std::invalid_argument(where + "blob holds " + std::to_string(size) +
+                                " transitions, outside [0, capacity = " + std::to_string(config_.capacity) + "]");
+  }
+  if (total_added < size) {
+    throw std::invalid_argument(where + "blob counts " + std::to_string(total_added) + " added for " +
+                                std::to_string(size) + " stored (corrupted)");
+  }
+  const std::size_t record_floats = 2 * static_cast<std::size_t>(observation_size_) + action_size_ + 2;
+  const std::size_t expected = kHeaderBytes + static_cast<std::size_t>(size) * record_floats * sizeof(float) + kCrcBytes;
+  if (blob.size() != expected) {
+    throw std::invalid_argument(where + "blob of " + std::to_string(blob.size()) + " bytes, expected " +
+                                std::to_string(expected) + " for " + std::to_string(size) +
+                                " transitions (truncated or trailing data)");
+  }
+  std::size_t crc_offset = expected - kCrcBytes;
+  const uint32_t stored_crc = readRaw<uint32_t>(blob, &crc_offset);
+  if (quadruped_common::crc32(blob.data(), expected - kCrcBytes) != stored_crc) {
+    throw std::invalid_argument(where + "CRC-32 mismatch (corrupted data)");
+  }
+
+  // Fill a fresh buffer and swap it in only when complete, so a failure leaves this one as it was.
+  // Each record is checked once more as add() would: a hand-made blob with a valid CRC can hold a NaN.
+  ReplayBuffer fresh(observation_size_, action_size_, config_);
+  const std::size_t obs_bytes = observation_size_ * sizeof(float), act_bytes = action_size_ * sizeof(float);
+  for (int64_t i = 0; i < size; ++i) {
+    Chunk& c = fresh.writableChunk(i);
+    const int64_t col = fresh.column(i);
+    std::memcpy(c.observation.col(col).data(), blob.data() + offset, obs_bytes);
+    offset += obs_bytes;
+    std::memcpy(c.action.col(col).data(), blob.data() + offset, act_bytes);
+    offset += act_bytes;
+    c.reward[col] = readRaw<float>(blob, &offset);
+    c.discount[col] = readRaw<float>(blob, &offset);
+    std::memcpy(c.next_observation.col(col).data(), blob.data() + offset, obs_bytes);
+    offset += obs_bytes;
+    const float discount = c.discount[col];
+    if (!c.observation.col(col).allFinite() || !c.action.col(col).allFinite() || !std::isfinite(c.reward[col]) ||
+        !(discount >= 0.0f && discount <= 1.0f) || !c.next_observation.col(col).allFinite()) {
+      throw std::invalid_argument(where + "record " + std::to_string(i) +
+                                  " holds a non-finite value or a discount outside [0, 1]");
+    }
+  }
+  fresh.head_ = size % config_.capacity;
+  fresh.size_ = size;
+  fresh.total_added_ = total_added;
+  std::swap(chunks_, fresh.chunks_);
+  head_ = fresh.head_;
+  size_ = fresh.size_;
+  total_added_ = fresh.total_added_;
+}
+
+int64_t ReplayBuffer::slotOf(int64_t i) const {
+  // The oldest sits at head_ once the ring has wrapped, at 0 before.
+  const int64_t oldest = size_ < config_.capacity ? 0 : head_;
+  return (oldest + i) % config_.capacity;
+}
+
+ReplayBuffer::Chunk& ReplayBuffer::writableChunk(int64_t slot) {
+  Chunk& c = chunks_[static_cast<std::size_t>(slot / config_.chunk_size)];
+  // Allocate on first write; the last chunk holds only what remains of the capacity.
+  if (c.reward.size() == 0) {
+    const int64_t start = (slot / config_.chunk_size) * config_.chunk_size;
+    const Eigen::Index columns = static_cast<Eigen::Index>(std::min(config_.chunk_size, config_.capacity - start));
+    c.observation.resize(observation_size_, columns);
+    c.action.resize(action_size_, columns);
+    c.reward.resize(columns);
+    c.discount.resize(columns);
+    c.next_observation.resize(observation_size_, columns);
+  }
+  return c;
+}
+
+int64_t ReplayBuffer::uniformIndex(std::mt19937_64& rng, int64_t n) {
+  // Reject the top partial block of 2^64 so that every index is equally likely.
+  const uint64_t range = static_cast<uint64_t>(n);
+  const uint64_t limit = UINT64_MAX - UINT64_MAX % range;
+  uint64_t r;
+  do {
+    r = rng();
+  } while (r >= limit);
+  return static_cast<int64_t>(r % range);
+}
+
+}  // namespace quadruped_mpo
