@@ -1,0 +1,49 @@
+// The critic Q(s, a): an Mlp on concat(observation, clip(action, -1, 1)) with one linear output.
+#pragma once
+
+#include <vector>
+
+#include "quadruped_mpo/mlp.h"
+
+namespace quadruped_mpo {
+
+template <typename S>
+class Critic {
+ public:
+  struct Workspace {
+    typename Mlp<S>::Workspace net;
+    MatrixX<S> input;              // concat(observation, clipped action), kept for backward
+    MatrixX<S> observation_part;   // forwardSampled: W0_obs s + b0 per state
+  };
+
+  Critic() = default;
+  Critic(int observation_size, int action_size, std::vector<int> hidden_sizes);
+
+  Mlp<S>& network() { return network_; }
+  const Mlp<S>& network() const { return network_; }
+  int observationSize() const { return observation_size_; }
+  int actionSize() const { return action_size_; }
+
+  // Q(s_j, clip(a_j)) for every column j: 1 x B.
+  const MatrixX<S>& forward(Workspace& ws, const ConstMatrixRef<S>& observations,
+                            const ConstMatrixRef<S>& actions) const;
+
+  // Q(s_j, clip(a_ij)) for samples_per_state actions per state, actions laid out state-major
+  // (column j * N + i): 1 x N*B. The observation's share of the first layer is computed once per
+  // state instead of once per sample. Not for backward.
+  const MatrixX<S>& forwardSampled(Workspace& ws, const ConstMatrixRef<S>& observations,
+                                   const ConstMatrixRef<S>& actions, int samples_per_state) const;
+
+  // Back-propagates d loss / d Q (1 x B) of the last forward(ws, ...) into grad_parameters.
+  void backward(VectorRef<S> grad_parameters, Workspace& ws, const ConstMatrixRef<S>& grad_q) const;
+
+ private:
+  Mlp<S> network_;
+  int observation_size_ = 0;
+  int action_size_ = 0;
+};
+
+extern template class Critic<float>;
+extern template class Critic<double>;
+
+}  // namespace quadruped_mpo

@@ -1,0 +1,48 @@
+// The policy: an Mlp whose 2 * action_size outputs are the mean (linear, as Acme's
+// MultivariateNormalDiagHead for the control suite; the environment clips) and the stddev
+// pre-activation of a diagonal Gaussian, stddev = softplus(x) * init_stddev / softplus(0) + min_stddev.
+#pragma once
+
+#include <vector>
+
+#include "quadruped_mpo/mlp.h"
+
+namespace quadruped_mpo {
+
+template <typename S>
+class GaussianPolicy {
+ public:
+  struct Workspace {
+    typename Mlp<S>::Workspace net;
+    MatrixX<S> mean;         // action_size x B
+    MatrixX<S> stddev;       // action_size x B
+    MatrixX<S> grad_output;  // backward scratch
+  };
+
+  GaussianPolicy() = default;
+  GaussianPolicy(int observation_size, std::vector<int> hidden_sizes, int action_size, S init_stddev, S min_stddev);
+
+  Mlp<S>& network() { return network_; }
+  const Mlp<S>& network() const { return network_; }
+  int observationSize() const { return network_.inputSize(); }
+  int actionSize() const { return action_size_; }
+
+  // Mean and stddev of the policy at every column of observations, into ws.mean and ws.stddev.
+  void forward(Workspace& ws, const ConstMatrixRef<S>& observations) const;
+
+  // Back-propagates d loss / d mean and d loss / d stddev of the last forward(ws, observations)
+  // into grad_parameters (accumulated, laid out like network().parameters()).
+  void backward(VectorRef<S> grad_parameters, Workspace& ws, const ConstMatrixRef<S>& observations,
+                const ConstMatrixRef<S>& grad_mean, const ConstMatrixRef<S>& grad_stddev) const;
+
+ private:
+  Mlp<S> network_;
+  int action_size_ = 0;
+  S stddev_scale_ = S(1);  // init_stddev / softplus(0)
+  S min_stddev_ = S(0);
+};
+
+extern template class GaussianPolicy<float>;
+extern template class GaussianPolicy<double>;
+
+}  // namespace quadruped_mpo

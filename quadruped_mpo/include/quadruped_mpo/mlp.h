@@ -1,0 +1,86 @@
+// The MLP of the reference (Acme's LayerNormMLP plus a linear output): Linear -> LayerNorm -> tanh,
+// then Linear -> ELU per further hidden layer, then a linear output layer. All parameters live in
+// one flat vector (Adam, clipping, target copies and checkpoints work on it as a whole); layers
+// are views into it.
+#pragma once
+
+#include <random>
+#include <vector>
+
+#include "quadruped_mpo/eigen_types.h"
+
+namespace quadruped_mpo {
+
+template <typename S>
+class Mlp {
+ public:
+  // Activations of one forward pass, kept for the backward pass; reused between calls.
+  struct Workspace {
+    std::vector<MatrixX<S>> outputs;  // per layer: hidden activations, the last one the network output
+    MatrixX<S> normalized;            // LayerNorm's normalized input of the first layer
+    VectorX<S> inv_stddev;            // LayerNorm's 1/stddev per column
+    MatrixX<S> grad, grad_next;       // backward scratch
+  };
+
+  Mlp() = default;
+  // hidden_sizes must not be empty; every size > 0 (std::invalid_argument).
+  Mlp(int input_size, std::vector<int> hidden_sizes, int output_size);
+
+  // Hidden weights uniform with variance hidden_scale / fan_out, output weights uniform with
+  // variance output_scale / fan_in, biases 0, LayerNorm gain 1 and offset 0.
+  void initialize(std::mt19937_64& rng, S hidden_scale, S output_scale);
+
+  int inputSize() const { return input_size_; }
+  int outputSize() const { return output_size_; }
+  const std::vector<int>& hiddenSizes() const { return hidden_sizes_; }
+  // Linear layers, the output layer included.
+  int numLinear() const { return static_cast<int>(hidden_sizes_.size()) + 1; }
+  Eigen::Index numParameters() const { return num_parameters_; }
+
+  VectorX<S>& parameters() { return parameters_; }
+  const VectorX<S>& parameters() const { return parameters_; }
+
+  // Views of layer l's pieces inside a flat vector laid out like parameters() (the parameters
+  // themselves or a gradient).
+  Eigen::Map<MatrixX<S>> weight(VectorX<S>& flat, int l) const;
+  Eigen::Map<const MatrixX<S>> weight(const VectorX<S>& flat, int l) const;
+  Eigen::Map<VectorX<S>> bias(VectorX<S>& flat, int l) const;
+  Eigen::Map<const VectorX<S>> bias(const VectorX<S>& flat, int l) const;
+  Eigen::Map<VectorX<S>> gain(VectorX<S>& flat) const;
+  Eigen::Map<const VectorX<S>> gain(const VectorX<S>& flat) const;
+  Eigen::Map<VectorX<S>> offset(VectorX<S>& flat) const;
+  Eigen::Map<const VectorX<S>> offset(const VectorX<S>& flat) const;
+
+  // The network output (outputSize() x input.cols()), held in the workspace.
+  const MatrixX<S>& forward(Workspace& ws, const ConstMatrixRef<S>& input) const;
+
+  // The same, starting from the first layer's pre-activation W0 x + b0 already in
+  // ws.outputs[0] (resized by the caller): lets a caller build it more cheaply (see Critic).
+  const MatrixX<S>& forwardFromFirstPreactivation(Workspace& ws) const;
+
+  // Back-propagates grad_output through the activations of the last forward(ws, input):
+  // grad_parameters (laid out like parameters()) accumulates, grad_input (if not null) is set.
+  void backward(VectorRef<S> grad_parameters, MatrixX<S>* grad_input, Workspace& ws,
+                const ConstMatrixRef<S>& input, const ConstMatrixRef<S>& grad_output) const;
+
+ private:
+  int input_size_ = 0;
+  int output_size_ = 0;
+  std::vector<int> hidden_sizes_;
+  // Offsets into the flat vector: weight and bias of every linear layer, LayerNorm gain and offset.
+  std::vector<Eigen::Index> weight_offset_, bias_offset_;
+  Eigen::Index gain_offset_ = 0, offset_offset_ = 0;
+  Eigen::Index num_parameters_ = 0;
+  VectorX<S> parameters_;
+
+  int rowsOf(int l) const { return l < numLinear() - 1 ? hidden_sizes_[l] : output_size_; }
+  int colsOf(int l) const { return l == 0 ? input_size_ : hidden_sizes_[l - 1]; }
+};
+
+extern template class Mlp<float>;
+extern template class Mlp<double>;
+
+// A uniform float in [0, 1) from the engine's raw 64-bit output (the same on every standard library).
+inline double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+}  // namespace quadruped_mpo

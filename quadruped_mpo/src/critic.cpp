@@ -1,0 +1,70 @@
+#include "quadruped_mpo/critic.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace quadruped_mpo {
+
+namespace {
+
+// Both inputs must describe the same states (std::invalid_argument otherwise).
+void requireShapes(const char* what, Eigen::Index obs_rows, Eigen::Index act_rows, int obs_size, int act_size,
+                   Eigen::Index obs_cols, Eigen::Index act_cols, int samples) {
+  if (obs_rows != obs_size || act_rows != act_size || act_cols != obs_cols * samples) {
+    throw std::invalid_argument(std::string(what) + ": observations " + std::to_string(obs_rows) + "x" +
+                                std::to_string(obs_cols) + " and actions " + std::to_string(act_rows) + "x" +
+                                std::to_string(act_cols) + " do not fit " + std::to_string(obs_size) + " / " +
+                                std::to_string(act_size) + " with " + std::to_string(samples) + " per state");
+  }
+}
+
+}  // namespace
+
+template <typename S>
+Critic<S>::Critic(int observation_size, int action_size, std::vector<int> hidden_sizes)
+    : network_(observation_size + action_size, std::move(hidden_sizes), 1),
+      observation_size_(observation_size),
+      action_size_(action_size) {}
+
+template <typename S>
+const MatrixX<S>& Critic<S>::forward(Workspace& ws, const ConstMatrixRef<S>& observations,
+                                     const ConstMatrixRef<S>& actions) const {
+  requireShapes("Critic::forward", observations.rows(), actions.rows(), observation_size_, action_size_,
+                observations.cols(), actions.cols(), 1);
+  ws.input.resize(observation_size_ + action_size_, observations.cols());
+  ws.input.topRows(observation_size_) = observations;
+  ws.input.bottomRows(action_size_) = actions.array().max(S(-1)).min(S(1));
+  return network_.forward(ws.net, ws.input);
+}
+
+template <typename S>
+const MatrixX<S>& Critic<S>::forwardSampled(Workspace& ws, const ConstMatrixRef<S>& observations,
+                                            const ConstMatrixRef<S>& actions, int samples_per_state) const {
+  requireShapes("Critic::forwardSampled", observations.rows(), actions.rows(), observation_size_, action_size_,
+                observations.cols(), actions.cols(), samples_per_state);
+  const auto w0 = network_.weight(network_.parameters(), 0);
+  // W0 [s; a] + b0 = (W0_obs s + b0) + W0_act clip(a): the first term once per state.
+  ws.observation_part.resize(w0.rows(), observations.cols());
+  ws.observation_part.noalias() = w0.leftCols(observation_size_) * observations;
+  ws.observation_part.colwise() += network_.bias(network_.parameters(), 0);
+  ws.input.resize(action_size_, actions.cols());
+  ws.input = actions.array().max(S(-1)).min(S(1));
+  ws.net.outputs.resize(network_.numLinear());
+  MatrixX<S>& pre = ws.net.outputs[0];
+  pre.resize(w0.rows(), actions.cols());
+  pre.noalias() = w0.rightCols(action_size_) * ws.input;
+  for (Eigen::Index j = 0; j < observations.cols(); ++j) {
+    pre.middleCols(j * samples_per_state, samples_per_state).colwise() += ws.observation_part.col(j);
+  }
+  return network_.forwardFromFirstPreactivation(ws.net);
+}
+
+template <typename S>
+void Critic<S>::backward(VectorRef<S> grad_parameters, Workspace& ws, const ConstMatrixRef<S>& grad_q) const {
+  network_.backward(grad_parameters, nullptr, ws.net, ws.input, grad_q);
+}
+
+template class Critic<float>;
+template class Critic<double>;
+
+}  // namespace quadruped_mpo

@@ -1,0 +1,48 @@
+#include "quadruped_mpo/gaussian_policy.h"
+
+#include <cmath>
+
+#include "quadruped_mpo/layers.h"
+
+namespace quadruped_mpo {
+
+template <typename S>
+GaussianPolicy<S>::GaussianPolicy(int observation_size, std::vector<int> hidden_sizes, int action_size,
+                                  S init_stddev, S min_stddev)
+    : network_(observation_size, std::move(hidden_sizes), 2 * action_size),
+      action_size_(action_size),
+      stddev_scale_(init_stddev / softplus<S>(S(0))),
+      min_stddev_(min_stddev) {}
+
+template <typename S>
+void GaussianPolicy<S>::forward(Workspace& ws, const ConstMatrixRef<S>& observations) const {
+  const MatrixX<S>& out = network_.forward(ws.net, observations);
+  ws.mean = out.topRows(action_size_);
+  ws.stddev.resize(action_size_, out.cols());
+  // The bottom half of the output is the stddev pre-activation.
+  for (Eigen::Index c = 0; c < out.cols(); ++c) {
+    for (int d = 0; d < action_size_; ++d) {
+      ws.stddev(d, c) = softplus<S>(out(action_size_ + d, c)) * stddev_scale_ + min_stddev_;
+    }
+  }
+}
+
+template <typename S>
+void GaussianPolicy<S>::backward(VectorRef<S> grad_parameters, Workspace& ws, const ConstMatrixRef<S>& observations,
+                                 const ConstMatrixRef<S>& grad_mean, const ConstMatrixRef<S>& grad_stddev) const {
+  const MatrixX<S>& out = ws.net.outputs.back();
+  ws.grad_output.resize(2 * action_size_, out.cols());
+  ws.grad_output.topRows(action_size_) = grad_mean;
+  // d stddev / d x = sigmoid(x) * scale.
+  for (Eigen::Index c = 0; c < out.cols(); ++c) {
+    for (int d = 0; d < action_size_; ++d) {
+      ws.grad_output(action_size_ + d, c) = grad_stddev(d, c) * sigmoid<S>(out(action_size_ + d, c)) * stddev_scale_;
+    }
+  }
+  network_.backward(grad_parameters, nullptr, ws.net, observations, ws.grad_output);
+}
+
+template class GaussianPolicy<float>;
+template class GaussianPolicy<double>;
+
+}  // namespace quadruped_mpo

@@ -1,0 +1,36 @@
+// Central finite differences for the gradient checks (double precision, so the tolerance can be tight).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+namespace quadruped_mpo {
+namespace testing {
+
+// d f / d x at x by central differences with step h, every entry of x in turn.
+inline Eigen::VectorXd numericalGradient(const std::function<double()>& f, double* x, Eigen::Index n,
+                                         double h = 1e-6) {
+  Eigen::VectorXd grad(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double saved = x[i];
+    x[i] = saved + h;
+    const double up = f();
+    x[i] = saved - h;
+    const double down = f();
+    x[i] = saved;
+    grad(i) = (up - down) / (2 * h);
+  }
+  return grad;
+}
+
+// Largest entrywise error relative to the larger of the gradient's scale and 1.
+inline double relativeError(const Eigen::VectorXd& analytic, const Eigen::VectorXd& numeric) {
+  const double scale = std::max({1.0, analytic.cwiseAbs().maxCoeff(), numeric.cwiseAbs().maxCoeff()});
+  return (analytic - numeric).cwiseAbs().maxCoeff() / scale;
+}
+
+}  // namespace testing
+}  // namespace quadruped_mpo
