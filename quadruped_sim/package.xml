@@ -15,14 +15,22 @@
   <!-- Environment library -->
   <depend>mujoco</depend>
 
-  <!-- ROS nodes: sim_node, lockstep_driver, bench_lockstep_ros -->
-  <depend>roscpp</depend>
-  <depend>quadruped_msgs</depend>
-  <depend>geometry_msgs</depend>
-  <depend>rosgraph_msgs</depend>
-  <depend>sensor_msgs</depend>
-  <depend>std_srvs</depend>
-  <depend>tf2_ros</depend>
+  <!-- ROS nodes: sim_node, lockstep_driver, bench_lockstep_ros. Build and exec only: no installed
+       header includes them, so they are not exported (CATKIN_DEPENDS) to users of the libraries. -->
+  <build_depend>roscpp</build_depend>
+  <build_depend>quadruped_msgs</build_depend>
+  <build_depend>geometry_msgs</build_depend>
+  <build_depend>rosgraph_msgs</build_depend>
+  <build_depend>sensor_msgs</build_depend>
+  <build_depend>std_srvs</build_depend>
+  <build_depend>tf2_ros</build_depend>
+  <exec_depend>roscpp</exec_depend>
+  <exec_depend>quadruped_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
 
   <!-- Tests: URDF forward kinematics against MuJoCo -->
   <test_depend>eigen</test_depend>
