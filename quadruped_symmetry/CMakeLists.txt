@@ -1,30 +1,79 @@
-cmake_minimum_required(VERSION 3.0.2)
+cmake_minimum_required(VERSION 3.10)
 project(quadruped_symmetry)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS quadruped_sim roscpp sensor_msgs geometry_msgs tf2 tf2_ros quadruped_msgs)
 find_package(Eigen3 REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(urdfdom_headers REQUIRED)
+find_package(console_bridge REQUIRED)
+find_package(tinyxml2 REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES quadruped_mirror
+  LIBRARIES quadruped_mirror quadruped_move_mirror
+  CATKIN_DEPENDS quadruped_sim
   DEPENDS EIGEN3
 )
 
-# ROS-free library: signed permutations and the sagittal mirror.
+# ROS-free library: signed permutations, side-token pairing, the URDF joint mirror and the
+# observation/action mirrors. urdfdom stays out of its headers.
 add_library(quadruped_mirror
   src/signed_permutation.cpp
+  src/side_names.cpp
+  src/urdf_joints.cpp
+  src/joint_mirror.cpp
+  src/vector_mirror.cpp
+  src/sagittal_mirror.cpp
 )
-target_include_directories(quadruped_mirror PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+target_include_directories(quadruped_mirror PUBLIC include)
+target_link_libraries(quadruped_mirror
+  PUBLIC Eigen3::Eigen
+  PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2 console_bridge::console_bridge)
 target_compile_features(quadruped_mirror PUBLIC cxx_std_17)
 
-install(TARGETS quadruped_mirror
+# The Move environment's mirror in one call, and the mirror of its physics state (ROS-free too).
+add_library(quadruped_move_mirror src/move_mirror.cpp)
+target_link_libraries(quadruped_move_mirror PUBLIC quadruped_mirror quadruped_move_env)
+
+# Prints the mirror of the project's robot as JSON.
+add_executable(print_mirror src/print_mirror.cpp)
+target_link_libraries(print_mirror quadruped_move_mirror)
+
+# ROS glue: publishes the map, the mirrored joint states and the mirrored torso frame. The guard
+# keeps this file valid while the node is written.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/symmetry_node.cpp)
+  add_executable(symmetry_node src/symmetry_node.cpp)
+  target_include_directories(symmetry_node PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(symmetry_node quadruped_move_mirror ${catkin_LIBRARIES})
+  add_dependencies(symmetry_node ${catkin_EXPORTED_TARGETS})
+  install(TARGETS symmetry_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
+install(TARGETS quadruped_mirror quadruped_move_mirror
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS print_mirror
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_signed_permutation test/test_signed_permutation.cpp)
   target_link_libraries(test_signed_permutation quadruped_mirror ${GTEST_MAIN_LIBRARIES})
+
+  # Side tokens, URDF geometry checks and the vector mirrors, on the fixtures in test/fixtures.
+  catkin_add_gtest(test_mirror_derivation
+    test/test_side_names.cpp
+    test/test_joint_mirror.cpp
+    test/test_vector_mirror.cpp)
+  target_link_libraries(test_mirror_derivation quadruped_mirror ${GTEST_MAIN_LIBRARIES})
+  target_compile_definitions(test_mirror_derivation PRIVATE
+    QUADRUPED_SYMMETRY_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/test/fixtures")
+
+  # The project's robot: the derived maps against the reference's rule, and against MuJoCo.
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_mirrored_physics.cpp)
+    catkin_add_gtest(test_move_mirror test/test_move_mirror.cpp test/test_mirrored_physics.cpp)
+    target_link_libraries(test_move_mirror quadruped_move_mirror ${GTEST_MAIN_LIBRARIES})
+  endif()
 endif()
