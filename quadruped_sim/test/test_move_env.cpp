@@ -273,6 +273,41 @@ TEST(MoveEnvStep, ObservationMatchesTheModelByName) {
   for (int i = 0; i <= kUpright; ++i) EXPECT_EQ(o.observation[i], t.observation[i]) << i;
 }
 
+TEST(MoveEnvStep, IsFourPlainMuJoCoStepsPerAction) {
+  // The env's step2 / steps / step1 order must advance the state exactly as ctrl + 4 x mj_step does.
+  MoveEnv env(MoveEnvConfig{});
+  env.reset(12);
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(env.config().model_path.c_str(), nullptr, error, sizeof(error));
+  ASSERT_NE(m, nullptr) << error;
+  mjData* d = mj_makeData(m);
+  mjData* normalised = mj_makeData(m);
+  const PhysicsState start = env.state();
+  std::copy(start.qpos.begin(), start.qpos.end(), d->qpos);
+  // (the reset's forward passes left a solver warm start; the raw loop starts from the same)
+  std::copy(start.qacc_warmstart.begin(), start.qacc_warmstart.end(), d->qacc_warmstart);
+  std::mt19937_64 rng(13);
+  bool same = true;
+  for (int i = 0; i < 50 && same; ++i) {
+    const std::vector<double> action = randomAction(&rng);
+    env.step(action);
+    for (int k = 0; k < m->nu; ++k) d->ctrl[k] = std::min(std::max(action[k], m->actuator_ctrlrange[2 * k]), m->actuator_ctrlrange[2 * k + 1]);
+    for (int k = 0; k < 4; ++k) mj_step(m, d);
+    // The env ends with the position stage, whose kinematics normalise the free joint's quaternion in
+    // place (the raw loop does so at the start of its next step): compare after the same pass.
+    mj_copyData(normalised, m, d);
+    mj_kinematics(m, normalised);
+    const PhysicsState s = env.state();
+    same = sameBits(s.qpos, std::vector<double>(normalised->qpos, normalised->qpos + m->nq)) &&
+           sameBits(s.qvel, std::vector<double>(d->qvel, d->qvel + m->nv)) &&
+           sameBits(s.act, std::vector<double>(d->act, d->act + m->na)) && s.time == d->time;
+    EXPECT_TRUE(same) << "step " << i;
+  }
+  mj_deleteData(normalised);
+  mj_deleteData(d);
+  mj_deleteModel(m);
+}
+
 TEST(MoveEnvStep, RunRewardUsesFiveMetresPerSecond) {
   MoveEnvConfig config;
   config.task = Task::kRun;
@@ -382,7 +417,9 @@ TEST(MoveEnvEpisode, EndsWithTruncationAtTheTimeLimit) {
     ASSERT_FALSE(t.first);
     ASSERT_GE(t.reward, 0.0);
     ASSERT_LE(t.reward, 1.0);
-    if (i < 1000) ASSERT_FALSE(t.last) << "ended early at step " << i << ": " << t.message;
+    if (i < 1000) {
+      ASSERT_FALSE(t.last) << "ended early at step " << i << ": " << t.message;
+    }
   }
   EXPECT_TRUE(t.last);
   EXPECT_TRUE(t.truncated);
