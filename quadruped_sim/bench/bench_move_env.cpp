@@ -1,8 +1,11 @@
 // Env steps per second of quadruped_move_env against a raw loop of 4 x mj_step on the same model,
 // the same start states and the same controls; the goal is >= 90 % of raw MuJoCo's speed.
 //   bench_move_env [--steps N] [--rounds R] [--task walk|run] [--seed S]
-// Prints the figures with the command line and the load average (the machine may be shared).
+// Prints the figures with the command line and the load average (the machine may be shared), as
+// rates over wall time and over this thread's CPU time (steadier when other processes compete), and
+// the median over rounds of the per-round ratio (both loops of a round see similar conditions).
 #include <mujoco/mujoco.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -26,8 +29,8 @@ using quadruped_sim::TimeStep;
 using Clock = std::chrono::steady_clock;
 
 struct Options {
-  int steps = 10000;
-  int rounds = 3;
+  int steps = 3000;
+  int rounds = 15;
   std::string task = "walk";
   uint64_t seed = 1;
 };
@@ -55,7 +58,35 @@ std::string loadAverage() {
   return a + " " + b + " " + c;
 }
 
-double seconds(Clock::time_point from) { return std::chrono::duration<double>(Clock::now() - from).count(); }
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+double threadCpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+// Steps per second of a timed loop, over wall and over CPU time.
+struct Rate {
+  double wall = 0.0;
+  double cpu = 0.0;
+};
+
+class Stopwatch {
+ public:
+  Stopwatch() : wall_(Clock::now()), cpu_(threadCpuSeconds()) {}
+  Rate rate(int steps) const {
+    return Rate{steps / std::chrono::duration<double>(Clock::now() - wall_).count(), steps / (threadCpuSeconds() - cpu_)};
+  }
+
+ private:
+  Clock::time_point wall_;
+  double cpu_;
+};
 
 // The controls of the whole run, uniform in the control ranges (drawn before timing).
 std::vector<double> drawActions(const MoveEnv& env, int steps, uint64_t seed) {
@@ -72,34 +103,34 @@ std::vector<double> drawActions(const MoveEnv& env, int steps, uint64_t seed) {
 }
 
 // The library: step into a reused TimeStep, reset at each episode's end.
-double runEnv(MoveEnv* env, const std::vector<double>& actions, int steps, uint64_t seed, double* reward_sum) {
+Rate runEnv(MoveEnv* env, const std::vector<double>& actions, int steps, uint64_t seed, double* reward_sum) {
   TimeStep t = env->reset(seed);
   double sum = 0.0;
-  const Clock::time_point start = Clock::now();
+  const Stopwatch watch;
   for (int s = 0; s < steps; ++s) {
     env->step(&t, actions.data() + static_cast<size_t>(s) * MoveEnv::kActionSize, MoveEnv::kActionSize);
     sum += t.reward;
     if (t.last) t = env->reset(++seed);
   }
-  const double elapsed = seconds(start);
+  const Rate rate = watch.rate(steps);
   *reward_sum = sum;
-  return steps / elapsed;
+  return rate;
 }
 
 // The same through the convenience API that returns a fresh TimeStep each step.
-double runEnvByValue(MoveEnv* env, const std::vector<double>& actions, int steps, uint64_t seed) {
+Rate runEnvByValue(MoveEnv* env, const std::vector<double>& actions, int steps, uint64_t seed) {
   env->reset(seed);
   std::vector<double> action(MoveEnv::kActionSize);
-  const Clock::time_point start = Clock::now();
+  const Stopwatch watch;
   for (int s = 0; s < steps; ++s) {
     std::copy_n(actions.data() + static_cast<size_t>(s) * MoveEnv::kActionSize, MoveEnv::kActionSize, action.begin());
     if (env->step(action).last) env->reset(++seed);
   }
-  return steps / seconds(start);
+  return watch.rate(steps);
 }
 
 // Raw MuJoCo: the env's start states (found untimed), then ctrl and 4 x mj_step per control step.
-double runRaw(const mjModel* m, mjData* d, const std::vector<PhysicsState>& starts, const std::vector<double>& actions,
+Rate runRaw(const mjModel* m, mjData* d, const std::vector<PhysicsState>& starts, const std::vector<double>& actions,
               int steps, int episode_steps, int substeps) {
   const auto start_episode = [&](size_t e) {
     mj_resetData(m, d);
@@ -107,14 +138,14 @@ double runRaw(const mjModel* m, mjData* d, const std::vector<PhysicsState>& star
   };
   size_t episode = 0;
   start_episode(episode);
-  const Clock::time_point start = Clock::now();
+  const Stopwatch watch;
   for (int s = 0; s < steps; ++s) {
     std::memcpy(d->ctrl, actions.data() + static_cast<size_t>(s) * MoveEnv::kActionSize,
                 sizeof(double) * MoveEnv::kActionSize);
     for (int k = 0; k < substeps; ++k) mj_step(m, d);
     if ((s + 1) % episode_steps == 0) start_episode(++episode);
   }
-  return steps / seconds(start);
+  return watch.rate(steps);
 }
 
 }  // namespace
@@ -149,23 +180,38 @@ int main(int argc, char** argv) {
     std::printf("load average before: %s\n", loadAverage().c_str());
 
     // Alternate the loops so that a busy moment of the machine hits both; keep each one's best round.
-    double best_env = 0.0, best_raw = 0.0, best_value = 0.0, reward_sum = 0.0;
+    Rate best_env, best_raw, best_value;
+    double reward_sum = 0.0;
+    std::vector<double> wall_ratios, cpu_ratios;
+    const auto keepBest = [](Rate* best, const Rate& r) {
+      best->wall = std::max(best->wall, r.wall);
+      best->cpu = std::max(best->cpu, r.cpu);
+    };
     for (int r = 0; r < o.rounds; ++r) {
-      const double raw = runRaw(m, d, starts, actions, o.steps, config.episode_steps, config.physics_steps_per_control);
-      const double lib = runEnv(&env, actions, o.steps, o.seed, &reward_sum);
-      const double by_value = runEnvByValue(&env, actions, o.steps, o.seed);
-      std::printf("round %d: raw %.0f steps/s, env %.0f steps/s (ratio %.3f), env by value %.0f steps/s\n", r + 1, raw,
-                  lib, lib / raw, by_value);
-      best_raw = std::max(best_raw, raw);
-      best_env = std::max(best_env, lib);
-      best_value = std::max(best_value, by_value);
+      const Rate raw = runRaw(m, d, starts, actions, o.steps, config.episode_steps, config.physics_steps_per_control);
+      const Rate lib = runEnv(&env, actions, o.steps, o.seed, &reward_sum);
+      const Rate by_value = runEnvByValue(&env, actions, o.steps, o.seed);
+      std::printf("round %d (wall | cpu steps/s): raw %.0f | %.0f, env %.0f | %.0f (ratio %.3f | %.3f), "
+                  "env by value %.0f | %.0f\n",
+                  r + 1, raw.wall, raw.cpu, lib.wall, lib.cpu, lib.wall / raw.wall, lib.cpu / raw.cpu, by_value.wall,
+                  by_value.cpu);
+      wall_ratios.push_back(lib.wall / raw.wall);
+      cpu_ratios.push_back(lib.cpu / raw.cpu);
+      keepBest(&best_raw, raw);
+      keepBest(&best_env, lib);
+      keepBest(&best_value, by_value);
     }
     std::printf("load average after: %s\n", loadAverage().c_str());
-    std::printf("best: raw 4 x mj_step %.0f steps/s (%.1f us/step), env.step(TimeStep*) %.0f steps/s (%.1f us/step), "
-                "env.step(vector) %.0f steps/s\n",
-                best_raw, 1e6 / best_raw, best_env, 1e6 / best_env, best_value);
-    std::printf("ratio env/raw: %.3f (goal >= 0.90); mean reward per step %.3f\n", best_env / best_raw,
-                reward_sum / o.steps);
+    std::printf("best over wall time: raw 4 x mj_step %.0f steps/s, env.step(TimeStep*) %.0f steps/s, "
+                "env.step(vector) %.0f steps/s; ratio env/raw %.3f\n",
+                best_raw.wall, best_env.wall, best_value.wall, best_env.wall / best_raw.wall);
+    std::printf("best over CPU time:  raw 4 x mj_step %.0f steps/s (%.1f us/step), env.step(TimeStep*) %.0f steps/s "
+                "(%.1f us/step), env.step(vector) %.0f steps/s; ratio env/raw %.3f (goal >= 0.90)\n",
+                best_raw.cpu, 1e6 / best_raw.cpu, best_env.cpu, 1e6 / best_env.cpu, best_value.cpu,
+                best_env.cpu / best_raw.cpu);
+    std::printf("median over %d rounds of the ratio env/raw: %.3f over wall time, %.3f over CPU time\n", o.rounds,
+                median(wall_ratios), median(cpu_ratios));
+    std::printf("mean reward per step (random actions): %.3f\n", reward_sum / o.steps);
     mj_deleteData(d);
     mj_deleteModel(m);
   } catch (const std::exception& e) {

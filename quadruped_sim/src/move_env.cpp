@@ -105,17 +105,21 @@ TimeStep MoveEnv::reset(uint64_t seed) {
   root[0] = 0.0;
   root[1] = 0.0;
 
-  // Lowest height on the 1 cm grid, from 0 up, at which nothing touches.
+  // Lowest height on the 1 cm grid, from 0 up, at which nothing touches. Contacts need only the
+  // kinematics and collision detection, a fraction of a forward pass (which follows once).
   int lift = 0;
   for (; lift <= kMaxLiftSteps; ++lift) {
     root[2] = lift * kLiftStep;
-    mj_forward(model_, data_);
+    mj_kinematics(model_, data_);
+    mj_collision(model_, data_);
     if (data_->ncon == 0) break;
   }
   if (lift > kMaxLiftSteps) {
     throw std::runtime_error(config_.model_path + ": still in contact at " + std::to_string(kMaxLiftSteps * kLiftStep) +
                              " m above the floor; the model collides with itself");
   }
+
+  mj_forward(model_, data_);
 
   step_index_ = 0;
   running_ = true;
