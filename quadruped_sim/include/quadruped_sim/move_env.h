@@ -24,7 +24,8 @@ double desiredSpeed(Task task);
 
 struct MoveEnvConfig {
   Task task = Task::kWalk;
-  std::string model_path;  // empty: the installed (or source-tree) MJCF, see defaultModelPath()
+  std::string model_path;  // empty: the installed (or source-tree) MJCF, see defaultModelPath();
+                           // MoveEnv::config() reports the path it loaded
   int episode_steps = 1000;
   int physics_steps_per_control = 4;
 
