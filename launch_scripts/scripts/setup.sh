@@ -28,4 +28,4 @@ mkdir -p build devel
 # The build and devel spaces live inside the source space: keep catkin from searching them.
 touch build/CATKIN_IGNORE devel/CATKIN_IGNORE
 jobs=${QUADRUPED_BUILD_JOBS:-$(nproc)}
-catkin_make --source . -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -j"$jobs" "$@"
+catkin_make --source . -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 -j"$jobs" "$@"
