@@ -7,3 +7,27 @@ catkin_package()
 install(DIRECTORY launch rviz
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # The README's scripts work on a source checkout (they build it); they are not installed.
+
+# ---------------------------------------------------------------------------------------------
+# rostests of the sim node (sim.launch, record.launch; test nodes drive quadruped_sim's sim_node)
+# ---------------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  find_package(catkin REQUIRED COMPONENTS
+    rostest roscpp rosbag quadruped_msgs quadruped_sim rosgraph_msgs sensor_msgs std_srvs tf2_msgs xmlrpcpp)
+  # hztest/publishtest on a paced sim
+  add_rostest(test/sim_paced_hz.test)
+  # gtest nodes: a full lockstep episode against the library, refused actions and services, two
+  # namespaced sims, a recorded bag read back
+  foreach(sim_test sim_lockstep_episode sim_bad_actions sim_two_namespaces sim_record)
+    add_rostest_gtest(test_${sim_test} test/${sim_test}.test test/test_${sim_test}.cpp)
+    target_include_directories(test_${sim_test} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(test_${sim_test} ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+    add_dependencies(test_${sim_test} ${catkin_EXPORTED_TARGETS})
+    # The nodes under test are built with the test (one workspace; absent in an isolated build).
+    foreach(node sim_node lockstep_driver)
+      if(TARGET ${node})
+        add_dependencies(test_${sim_test} ${node})
+      endif()
+    endforeach()
+  endforeach()
+endif()

@@ -11,4 +11,19 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <test_depend>rostest</test_depend>
+
+  <!-- sim.launch, record.launch -->
+  <exec_depend>quadruped_sim</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <exec_depend>rosbag</exec_depend>
+  <!-- rostests of the sim node -->
+  <test_depend>roscpp</test_depend>
+  <test_depend>quadruped_msgs</test_depend>
+  <test_depend>quadruped_sim</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
+  <test_depend>sensor_msgs</test_depend>
+  <test_depend>std_srvs</test_depend>
+  <test_depend>tf2_msgs</test_depend>
+  <test_depend>xmlrpcpp</test_depend>
 </package>

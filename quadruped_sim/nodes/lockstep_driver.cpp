@@ -22,6 +22,8 @@ struct LockstepDriverConfig {
   double action_low = -1.0;        // actions uniform in [action_low, action_high); the sim clips
   double action_high = 1.0;
   int wait_for_subscribers = 1;    // answer only once this many subscribers listen to action (a recorder too)
+  double max_rate = 0.0;           // answers per second at most (0: as fast as the sim); a recorder's
+                                   // queue holds 100 messages, so recording wants a few hundred at most
   bool shutdown_when_done = true;  // leave the graph after steps answers
 
   // Throws std::invalid_argument naming the first bad parameter and its value.
@@ -31,6 +33,9 @@ struct LockstepDriverConfig {
     if (!(std::isfinite(action_low) && std::isfinite(action_high) && action_low < action_high)) {
       throw std::invalid_argument("lockstep_driver: ~action_low = " + std::to_string(action_low) +
                                   ", ~action_high = " + std::to_string(action_high) + " is not a range");
+    }
+    if (!(std::isfinite(max_rate) && max_rate >= 0.0)) {
+      throw std::invalid_argument("lockstep_driver: ~max_rate = " + std::to_string(max_rate) + " is negative");
     }
     if (wait_for_subscribers < 1) {
       throw std::invalid_argument("lockstep_driver: ~wait_for_subscribers = " + std::to_string(wait_for_subscribers) +
@@ -48,6 +53,7 @@ class LockstepDriver {
     loggedParam(pnh, "lockstep_driver", "action_high", &config_.action_high);
     loggedParam(pnh, "lockstep_driver", "wait_for_subscribers", &config_.wait_for_subscribers);
     loggedParam(pnh, "lockstep_driver", "shutdown_when_done", &config_.shutdown_when_done);
+    loggedParam(pnh, "lockstep_driver", "max_rate", &config_.max_rate);
     config_.validate();
     actions_ = std::make_unique<SeededActions>(static_cast<uint64_t>(config_.seed), MoveEnv::kActionSize,
                                                config_.action_low, config_.action_high);
@@ -55,6 +61,8 @@ class LockstepDriver {
     step_sub_ = nh.subscribe("step", 10, &LockstepDriver::onStep, this, ros::TransportHints().tcpNoDelay());
     // Steps that arrive before the sim (and a recorder) listen to action wait here.
     wait_timer_ = nh.createWallTimer(ros::WallDuration(0.01), &LockstepDriver::onWaitTick, this);
+    rate_timer_ = nh.createWallTimer(ros::WallDuration(1.0), &LockstepDriver::onRateTick, this, /*oneshot=*/true,
+                                     /*autostart=*/false);
   }
 
  private:
@@ -71,10 +79,21 @@ class LockstepDriver {
     if (latest_) answerLatest();
   }
 
+  void onRateTick(const ros::WallTimerEvent&) { answerLatest(); }
+
   void answerLatest() {
     if (done_ || !latest_) return;
     // A repeated step (the latched one after a reconnect) is answered only once.
     if (answered_ && latest_->episode_id == answered_episode_ && latest_->step_index == answered_step_) return;
+    // At max_rate, an early step waits for its turn.
+    const ros::WallTime now = ros::WallTime::now();
+    if (config_.max_rate > 0.0 && answers_ > 0 && now < last_answer_ + ros::WallDuration(1.0 / config_.max_rate)) {
+      rate_timer_.stop();
+      rate_timer_.setPeriod(last_answer_ + ros::WallDuration(1.0 / config_.max_rate) - now);
+      rate_timer_.start();
+      return;
+    }
+    last_answer_ = now;
     if (answers_ == 0) start_ = ros::WallTime::now();
     quadruped_msgs::Action action;
     action.header.stamp = latest_->header.stamp;
@@ -102,6 +121,8 @@ class LockstepDriver {
   ros::Publisher action_pub_;
   ros::Subscriber step_sub_;
   ros::WallTimer wait_timer_;
+  ros::WallTimer rate_timer_;
+  ros::WallTime last_answer_;
   quadruped_msgs::EnvStep::ConstPtr latest_;
   bool answered_ = false;
   uint64_t answered_episode_ = 0;

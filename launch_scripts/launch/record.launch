@@ -1,0 +1,15 @@
+<launch>
+  <!-- Records a sim's bundled steps, actions, robot state and tf to a bag. Start it before the
+       steps to keep: sim.launch wait_for_subscribers:=2 driver:=true holds the first step until
+       the driver and this recorder listen. rosbag record queues 100 messages per topic, so a
+       lockstep run being recorded should not outrun it: driver_rate:=200 or so. -->
+  <arg name="bag" default="$(env HOME)/.ros/quadruped_sim.bag"/>  <!-- the bag's path -->
+  <arg name="ns" default=""/>                                     <!-- the sim's namespace -->
+  <!-- Absolute topic names, so that the bag says which sim they came from. -->
+  <arg name="prefix" value="$(eval '/' if arg('ns') == '' else '/' + arg('ns').strip('/') + '/')"/>
+
+  <node name="record" ns="/$(arg ns)" pkg="rosbag" type="record" output="screen"
+        args="--tcpnodelay -O $(arg bag)
+              $(arg prefix)step $(arg prefix)action $(arg prefix)joint_states $(arg prefix)refused_actions
+              /tf /tf_static"/>
+</launch>
