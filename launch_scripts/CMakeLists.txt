@@ -2,6 +2,11 @@ cmake_minimum_required(VERSION 3.10)
 project(quadruped_launch)
 
 find_package(catkin REQUIRED)
+# What the rostests of the sim node build against (catkin wants every find_package before catkin_package).
+if(CATKIN_ENABLE_TESTING)
+  find_package(catkin REQUIRED COMPONENTS
+    quadruped_msgs quadruped_sim rosbag roscpp rosgraph_msgs rostest sensor_msgs std_srvs tf2_msgs xmlrpcpp)
+endif()
 catkin_package()
 
 install(DIRECTORY launch rviz
@@ -12,8 +17,6 @@ install(DIRECTORY launch rviz
 # rostests of the sim node (sim.launch, record.launch; test nodes drive quadruped_sim's sim_node)
 # ---------------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
-  find_package(catkin REQUIRED COMPONENTS
-    rostest roscpp rosbag quadruped_msgs quadruped_sim rosgraph_msgs sensor_msgs std_srvs tf2_msgs xmlrpcpp)
   # hztest/publishtest on a paced sim
   add_rostest(test/sim_paced_hz.test)
   # gtest nodes: a full lockstep episode against the library, refused actions and services, two

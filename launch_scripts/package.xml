@@ -18,6 +18,7 @@
   <exec_depend>rviz</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <!-- rostests of the sim node -->
+  <test_depend>rosbag</test_depend>
   <test_depend>roscpp</test_depend>
   <test_depend>quadruped_msgs</test_depend>
   <test_depend>quadruped_sim</test_depend>

@@ -6,7 +6,7 @@ project(quadruped_sim)
 # ---------------------------------------------------------------------------------------------
 # The components are the ROS nodes' (section "ROS nodes" at the end); the library uses none.
 find_package(catkin REQUIRED COMPONENTS
-  geometry_msgs quadruped_msgs rosgraph_msgs roscpp sensor_msgs std_srvs tf2_ros)
+  geometry_msgs quadruped_msgs roscpp rosgraph_msgs sensor_msgs std_srvs tf2_ros)
 # MuJoCo 2.2 (Debian's libmujoco-dev) provides the imported target mujoco::mujoco; catkin_package
 # exports plain variables, so they are filled from the target.
 # (GLVND: the OpenGL that MuJoCo's config looks for, chosen here to keep CMake quiet about it.)
@@ -108,9 +108,9 @@ target_compile_features(quadruped_sim_node_logic PUBLIC cxx_std_17)
 
 # sim_node puts the environment on the ROS graph; lockstep_driver answers its steps (recording, demos).
 add_executable(sim_node
-  nodes/sim_node.cpp
-  nodes/robot_topics.cpp
   nodes/env_step_message.cpp
+  nodes/robot_topics.cpp
+  nodes/sim_node.cpp
 )
 add_executable(lockstep_driver nodes/lockstep_driver.cpp)
 # Lockstep over ROS against the library in-process (a program, run by bench/bench_lockstep_ros.sh).
@@ -121,7 +121,7 @@ foreach(node sim_node lockstep_driver bench_lockstep_ros)
   add_dependencies(${node} ${catkin_EXPORTED_TARGETS})
 endforeach()
 
-install(TARGETS quadruped_sim_node_logic sim_node lockstep_driver bench_lockstep_ros
+install(TARGETS bench_lockstep_ros lockstep_driver quadruped_sim_node_logic sim_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
