@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.10)
 project(quadruped_symmetry)
 
-find_package(catkin REQUIRED COMPONENTS quadruped_sim roscpp sensor_msgs geometry_msgs tf2 tf2_ros quadruped_msgs)
+find_package(catkin REQUIRED COMPONENTS quadruped_sim roscpp sensor_msgs geometry_msgs tf2 tf2_ros tf2_eigen quadruped_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(urdfdom_headers REQUIRED)
@@ -24,6 +24,7 @@ add_library(quadruped_mirror
   src/joint_mirror.cpp
   src/vector_mirror.cpp
   src/sagittal_mirror.cpp
+  src/pose_mirror.cpp
 )
 target_include_directories(quadruped_mirror PUBLIC include)
 target_link_libraries(quadruped_mirror
@@ -66,7 +67,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_mirror_derivation
     test/test_side_names.cpp
     test/test_joint_mirror.cpp
-    test/test_vector_mirror.cpp)
+    test/test_vector_mirror.cpp
+    test/test_pose_mirror.cpp)
   target_link_libraries(test_mirror_derivation quadruped_mirror ${GTEST_MAIN_LIBRARIES})
   target_compile_definitions(test_mirror_derivation PRIVATE
     QUADRUPED_SYMMETRY_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/test/fixtures")

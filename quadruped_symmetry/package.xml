@@ -27,12 +27,14 @@
   <build_depend>geometry_msgs</build_depend>
   <build_depend>tf2</build_depend>
   <build_depend>tf2_ros</build_depend>
+  <build_depend>tf2_eigen</build_depend>
   <build_depend>quadruped_msgs</build_depend>
   <exec_depend>roscpp</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>tf2</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>tf2_eigen</exec_depend>
   <exec_depend>quadruped_msgs</exec_depend>
   <test_depend>rosunit</test_depend>
 </package>

@@ -78,6 +78,11 @@ std::vector<SagittalMirror::JointPair> SagittalMirror::jointPairs() const {
   return pairs;
 }
 
+SignedPermutation SagittalMirror::jointMapFor(const std::vector<std::string>& order) const {
+  const JointMirror mirror{joint_names, joints.perm(), joints.sign()};
+  return mirror.permutationFor(order);
+}
+
 SagittalMirror deriveSagittalMirror(const RobotJoints& robot, const std::vector<MirrorEntry>& observation,
                                     const std::vector<ActuatorDrive>& actuators, const SagittalMirrorOptions& options) {
   options.validate();

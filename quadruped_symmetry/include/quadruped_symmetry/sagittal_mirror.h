@@ -34,6 +34,10 @@ struct SagittalMirror {
     int sign;
   };
   std::vector<JointPair> jointPairs() const;
+
+  // The joint map for values ordered as `order` (joint_states of any order): each name one of
+  // joint_names, once, with its counterpart. Throws std::invalid_argument naming the joint.
+  SignedPermutation jointMapFor(const std::vector<std::string>& order) const;
 };
 
 // Derives the three maps and validates them: involutions, sizes equal to the entries, every

@@ -1,0 +1,211 @@
+// symmetry_node: the sagittal mirror on the ROS graph (thin glue over quadruped_move_mirror).
+//  - publishes the mirror map (quadruped_msgs/MirrorMap, latched) on mirror_map, derived from the
+//    robot_description URDF and the Move environment's layout;
+//  - mirrors joint_states onto mirrored/joint_states (same name order, values of the counterparts
+//    with the joint signs);
+//  - broadcasts world -> mirrored/torso, the reflection of world -> torso about the world's x-z
+//    plane shifted by ~offset_y, so that a second robot_state_publisher (tf_prefix mirrored) draws
+//    the mirrored twin next to the robot.
+// Parameters (private, logged): ~robot_description_param, ~model_path, ~world_frame, ~base_frame,
+// ~source_prefix, ~mirrored_prefix, ~offset_y, ~tf_rate.
+#include <geometry_msgs/TransformStamped.h>
+#include <quadruped_msgs/MirrorMap.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "quadruped_symmetry/move_mirror.h"
+#include "quadruped_symmetry/pose_mirror.h"
+
+namespace {
+
+using quadruped_symmetry::SagittalMirror;
+using quadruped_symmetry::SignedPermutation;
+
+constexpr const char* kNode = "symmetry_node";
+
+struct Config {
+  std::string robot_description_param = "robot_description";  // resolved in the node's namespace
+  std::string model_path;                // MJCF for the layout; empty: quadruped_sim's default
+  std::string world_frame = "world";
+  std::string base_frame = "torso";      // the URDF's root link
+  std::string source_prefix;             // the sim's frame_prefix (frames of the original robot)
+  std::string mirrored_prefix = "mirrored/";
+  double offset_y = 1.5;                 // m: the mirrored twin stands this far to the left
+  double tf_rate = 50.0;                 // Hz: how often world -> torso is looked up and mirrored
+
+  void validate() const {
+    const auto bad = [](const std::string& name, const std::string& value, const char* why) {
+      throw std::invalid_argument(std::string(kNode) + ": ~" + name + " = " + value + " " + why);
+    };
+    if (robot_description_param.empty()) bad("robot_description_param", "''", "is empty");
+    if (world_frame.empty()) bad("world_frame", "''", "is empty");
+    if (base_frame.empty()) bad("base_frame", "''", "is empty");
+    if (mirrored_prefix.empty()) bad("mirrored_prefix", "''", "is empty (the twin's frames would be the robot's)");
+    if (!std::isfinite(offset_y)) bad("offset_y", std::to_string(offset_y), "is not finite");
+    if (!(tf_rate > 0.0) || !std::isfinite(tf_rate)) bad("tf_rate", std::to_string(tf_rate), "must be > 0");
+  }
+};
+
+// ~name into *value (holding the default); the value taken is logged.
+template <typename T>
+void param(ros::NodeHandle& pnh, const std::string& name, T* value) {
+  pnh.param(name, *value, *value);
+  std::ostringstream s;
+  s << *value;
+  ROS_INFO("%s: ~%s = '%s'", kNode, name.c_str(), s.str().c_str());
+}
+
+quadruped_msgs::MirrorMap toMessage(const SagittalMirror& m, const std::string& frame) {
+  quadruped_msgs::MirrorMap msg;
+  msg.header.stamp = ros::Time::now();
+  msg.header.frame_id = frame;
+  msg.observation_names = m.observation_names;
+  msg.observation_perm = m.observation.perm();
+  msg.observation_sign.assign(m.observation.sign().begin(), m.observation.sign().end());
+  msg.action_names = m.action_names;
+  msg.action_perm = m.action.perm();
+  msg.action_sign.assign(m.action.sign().begin(), m.action.sign().end());
+  msg.joint_names = m.joint_names;
+  msg.joint_perm = m.joints.perm();
+  msg.joint_sign.assign(m.joints.sign().begin(), m.joints.sign().end());
+  return msg;
+}
+
+class SymmetryNode {
+ public:
+  SymmetryNode(ros::NodeHandle& nh, const Config& config, SagittalMirror mirror)
+      : config_(config), mirror_(std::move(mirror)), listener_(buffer_) {
+    // The map, latched: late subscribers (the learner, rostest) get it too.
+    map_pub_ = nh.advertise<quadruped_msgs::MirrorMap>("mirror_map", 1, true);
+    map_pub_.publish(toMessage(mirror_, config_.source_prefix + config_.base_frame));
+    joint_pub_ = nh.advertise<sensor_msgs::JointState>("mirrored/joint_states", 10);
+    joint_sub_ = nh.subscribe("joint_states", 10, &SymmetryNode::onJointStates, this);
+    tf_timer_ = nh.createTimer(ros::Duration(1.0 / config_.tf_rate), &SymmetryNode::onTfTimer, this);
+  }
+
+ private:
+  // The mirrored joint state: same names, each value the counterpart's times the joint's sign.
+  void onJointStates(const sensor_msgs::JointState::ConstPtr& in) {
+    if (in->name != map_names_) {
+      try {
+        map_ = mirror_.jointMapFor(in->name);
+        map_names_ = in->name;
+      } catch (const std::invalid_argument& e) {
+        ROS_WARN_THROTTLE(5.0, "%s: cannot mirror joint_states: %s", kNode, e.what());
+        return;
+      }
+    }
+    sensor_msgs::JointState out;
+    out.header = in->header;
+    out.name = in->name;
+    const auto mirror = [&](const std::vector<double>& values, std::vector<double>* result, const char* field) {
+      if (values.empty()) return true;
+      if (values.size() != in->name.size()) {
+        ROS_WARN_THROTTLE(5.0, "%s: joint_states has %zu names but %zu %s; dropped", kNode, in->name.size(),
+                          values.size(), field);
+        return false;
+      }
+      result->resize(values.size());
+      map_.apply(result->data(), values.data());
+      return true;
+    };
+    // Efforts are generalized forces along the joint axes: they mirror like the angles.
+    if (mirror(in->position, &out.position, "positions") && mirror(in->velocity, &out.velocity, "velocities") &&
+        mirror(in->effort, &out.effort, "efforts")) {
+      joint_pub_.publish(out);
+    }
+  }
+
+  // world -> mirrored/torso from the latest world -> torso, once per new source transform.
+  void onTfTimer(const ros::TimerEvent&) {
+    geometry_msgs::TransformStamped source;
+    try {
+      source = buffer_.lookupTransform(config_.world_frame, config_.source_prefix + config_.base_frame, ros::Time(0));
+    } catch (const tf2::TransformException& e) {
+      ROS_INFO_THROTTLE(10.0, "%s: waiting for %s -> %s%s: %s", kNode, config_.world_frame.c_str(),
+                        config_.source_prefix.c_str(), config_.base_frame.c_str(), e.what());
+      return;
+    }
+    if (source.header.stamp == last_stamp_ && !last_stamp_.isZero()) return;
+    last_stamp_ = source.header.stamp;
+    geometry_msgs::TransformStamped out =
+        tf2::eigenToTransform(quadruped_symmetry::mirrorPose(tf2::transformToEigen(source), config_.offset_y));
+    out.header.stamp = source.header.stamp.isZero() ? ros::Time::now() : source.header.stamp;
+    out.header.frame_id = config_.world_frame;
+    out.child_frame_id = config_.mirrored_prefix + config_.base_frame;
+    broadcaster_.sendTransform(out);
+  }
+
+  Config config_;
+  SagittalMirror mirror_;
+  ros::Publisher map_pub_;
+  ros::Publisher joint_pub_;
+  ros::Subscriber joint_sub_;
+  ros::Timer tf_timer_;
+  tf2_ros::Buffer buffer_;
+  tf2_ros::TransformListener listener_;
+  tf2_ros::TransformBroadcaster broadcaster_;
+  std::vector<std::string> map_names_;
+  SignedPermutation map_;
+  ros::Time last_stamp_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, kNode);
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  Config config;
+  param(pnh, "robot_description_param", &config.robot_description_param);
+  param(pnh, "model_path", &config.model_path);
+  param(pnh, "world_frame", &config.world_frame);
+  param(pnh, "base_frame", &config.base_frame);
+  param(pnh, "source_prefix", &config.source_prefix);
+  param(pnh, "mirrored_prefix", &config.mirrored_prefix);
+  param(pnh, "offset_y", &config.offset_y);
+  param(pnh, "tf_rate", &config.tf_rate);
+  try {
+    config.validate();
+  } catch (const std::invalid_argument& e) {
+    ROS_FATAL("%s", e.what());
+    return 1;
+  }
+
+  // The URDF: wait for it, saying what is awaited.
+  const std::string urdf_param = nh.resolveName(config.robot_description_param);
+  std::string urdf;
+  while (ros::ok() && !nh.getParam(urdf_param, urdf)) {
+    ROS_WARN_THROTTLE(5.0, "%s: waiting for the URDF in parameter %s (set it, e.g. by launching sim.launch)", kNode,
+                      urdf_param.c_str());
+    ros::Duration(0.2).sleep();
+  }
+  if (!ros::ok()) return 0;
+
+  // The mirror, derived once; a robot that is not mirror-symmetric stops the node with the reason.
+  std::unique_ptr<SymmetryNode> node;
+  try {
+    quadruped_sim::MoveEnvConfig env_config;
+    env_config.model_path = config.model_path;
+    const quadruped_sim::MoveEnv env(env_config);
+    SagittalMirror mirror = quadruped_symmetry::deriveMoveMirrorFromUrdfString(env, urdf, "parameter " + urdf_param);
+    ROS_INFO("%s: mirror of %zu observation entries, %zu actions, %zu joints (%zu pairs) derived from %s", kNode,
+             mirror.observation_names.size(), mirror.action_names.size(), mirror.joint_names.size(),
+             mirror.jointPairs().size(), urdf_param.c_str());
+    node = std::make_unique<SymmetryNode>(nh, config, std::move(mirror));
+  } catch (const std::exception& e) {
+    ROS_FATAL("%s: %s", kNode, e.what());
+    return 1;
+  }
+  ros::spin();
+  return 0;
+}
