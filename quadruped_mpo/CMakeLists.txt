@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.10)
 project(quadruped_mpo)
 
-find_package(catkin REQUIRED COMPONENTS quadruped_common quadruped_symmetry)
+find_package(catkin REQUIRED COMPONENTS quadruped_common quadruped_symmetry quadruped_sim)
 find_package(Eigen3 REQUIRED)
 # Eigen spreads its matrix products over threads through OpenMP (Eigen::setNbThreads).
 find_package(OpenMP)
@@ -12,8 +12,8 @@ set(QUADRUPED_MPO_MARCH "" CACHE STRING "value for -march= on the learner librar
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES quadruped_mpo_core
-  CATKIN_DEPENDS quadruped_common quadruped_symmetry
+  LIBRARIES quadruped_mpo_core quadruped_mpo_agent quadruped_mpo_experiment
+  CATKIN_DEPENDS quadruped_common quadruped_symmetry quadruped_sim
   DEPENDS EIGEN3
 )
 
@@ -23,15 +23,15 @@ catkin_package(
 set(quadruped_mpo_core_sources)
 foreach(source
     src/mpo_config.cpp
-    src/layers.cpp
     src/mlp.cpp
     src/gaussian_policy.cpp
     src/critic.cpp
     src/adam.cpp
+    src/random_normal.cpp
     src/mpo_losses.cpp
     src/mirror_augmentation.cpp
     src/mpo_learner.cpp
-    src/checkpoint.cpp
+    src/learner_checkpoint.cpp
     src/replay_buffer.cpp
     src/n_step_adder.cpp
     )
@@ -43,7 +43,8 @@ endforeach()
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 add_library(quadruped_mpo_core ${quadruped_mpo_core_sources})
-target_link_libraries(quadruped_mpo_core PUBLIC ${catkin_LIBRARIES})
+# Only the mirror library of quadruped_symmetry: its move mirror would bring in the simulator.
+target_link_libraries(quadruped_mpo_core PUBLIC quadruped_common quadruped_mirror)
 target_compile_features(quadruped_mpo_core PUBLIC cxx_std_17)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(quadruped_mpo_core PUBLIC OpenMP::OpenMP_CXX)
@@ -91,4 +92,41 @@ if(CATKIN_ENABLE_TESTING)
       target_link_libraries(${test_name} quadruped_mpo_core ${GTEST_MAIN_LIBRARIES})
     endif()
   endforeach()
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# The actor/learner loop and the in-process runner (train_move, run_study.py, plot_study.py).
+# ---------------------------------------------------------------------------------------------
+# ROS-free and MuJoCo-free: learner + replay + n-step adder + schedule, fed environment steps; the
+# in-process runner and the ROS learner node both drive it.
+add_library(quadruped_mpo_agent
+  src/agent_config.cpp
+  src/training_statistics.cpp
+  src/agent.cpp
+  src/agent_checkpoint.cpp
+)
+target_link_libraries(quadruped_mpo_agent PUBLIC quadruped_mpo_core)
+
+# One training run on the Move environment in-process (links MuJoCo through quadruped_move_env);
+# episode seeds come from the sim node's sequence (quadruped_sim_node_logic, ROS-free) so that a
+# run over ROS sees the same episodes.
+add_library(quadruped_mpo_experiment src/experiment.cpp)
+target_link_libraries(quadruped_mpo_experiment PUBLIC
+  quadruped_mpo_agent quadruped_move_env quadruped_move_mirror quadruped_sim_node_logic)
+
+add_executable(train_move apps/train_move.cpp)
+target_link_libraries(train_move quadruped_mpo_experiment)
+
+install(TARGETS quadruped_mpo_agent quadruped_mpo_experiment
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS train_move RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # The agent's schedule, evaluation episodes, determinism and checkpoints (tiny networks).
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_agent.cpp)
+    catkin_add_gtest(test_agent test/test_agent.cpp)
+    target_link_libraries(test_agent quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
+  endif()
 endif()

@@ -1,0 +1,124 @@
+// The MPO learner: online and target policy and critic, their Adam states, the duals, and one
+// gradient step per update(batch), with the paper's mirror augmentation as an option
+// (MpoConfig::augmentation). ROS-free; not thread-safe (one thread calls act and update, or
+// the caller locks).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "quadruped_mpo/adam.h"
+#include "quadruped_mpo/critic.h"
+#include "quadruped_mpo/gaussian_policy.h"
+#include "quadruped_mpo/mirror_augmentation.h"
+#include "quadruped_mpo/mpo_config.h"
+#include "quadruped_mpo/transition_batch.h"
+
+namespace quadruped_mpo {
+
+// What one update measured (before its parameter change), and the learner's counters after it.
+struct MpoStatistics {
+  std::int64_t steps = 0;            // updates applied so far
+  std::int64_t skipped_updates = 0;  // updates refused so far for a non-finite loss or gradient
+  bool skipped = false;              // this update was refused: parameters, optimisers and duals kept
+  float critic_loss = 0;             // mean 0.5 (y - Q(s, a))^2 (over the augmented batch when on)
+  float policy_loss = 0;             // -mean_j sum_i w_ij [log pi_mu + log pi_sigma]
+  float kl_loss = 0;                 // sum_d alpha_d KL_d, mean and stddev parts together
+  float kl_mean = 0;                 // KL(pi_target || pi_mu), mean over action dimensions
+  float kl_stddev = 0;               // KL(pi_target || pi_sigma), mean over action dimensions
+  float e_step_kl = 0;               // mean_j sum_i w_ij log(N w_ij): E-step weights against uniform
+  float penalty_kl = 0;              // the same for the action-penalisation weights
+  float temperature = 0;             // eta
+  float penalty_temperature = 0;     // the action penalisation's eta
+  float alpha_mean = 0;              // mean over dimensions
+  float alpha_stddev = 0;            // mean over dimensions
+  float mean_q = 0;                  // mean online Q(s_t, a_t) over the critic batch
+  float mean_target = 0;             // mean TD target y
+  float mean_policy_stddev = 0;      // mean online stddev at s'
+  float critic_gradient_norm = 0;    // before clipping
+  float policy_gradient_norm = 0;    // before clipping
+  // E_j || mu(M_s s'_j) - M_a mu(s'_j) || before the update; NaN when the learner has no mirror.
+  float mirror_error = 0;
+};
+
+class MpoLearner {
+ public:
+  // Validates config (std::invalid_argument naming the field). A mirror is required when
+  // config.augmentation is on; given with augmentation off, it only feeds mirror_error.
+  explicit MpoLearner(const MpoConfig& config, std::optional<MpoMirror> mirror = std::nullopt);
+
+  // The action for one observation: a sample of the online policy (from the acting random
+  // stream, separate from the learner's) or its mean. Not clipped: the environment clips, the
+  // critic clips its input. Throws std::invalid_argument for a wrong size or a non-finite entry.
+  Eigen::VectorXf act(const Eigen::Ref<const Eigen::VectorXf>& observation, bool sample);
+
+  // One gradient step on batch (any size >= 1). Throws std::invalid_argument naming the field
+  // and entry for wrong sizes, non-finite values or a discount outside [0, 1]; nothing changes
+  // then. A non-finite loss or gradient skips the step (see MpoStatistics::skipped).
+  MpoStatistics update(const TransitionBatch& batch);
+
+  // Checkpoint: networks, targets, Adam states, duals, counters and both random streams, in a
+  // versioned binary file with a CRC-32, written atomically. load() throws std::runtime_error
+  // naming the file and the problem (missing, truncated, corrupt, another version, another
+  // config) and then leaves the learner as it was.
+  void save(const std::string& path) const;
+  void load(const std::string& path);
+
+  // E_j || mu(M_s s_j) - M_a mu(s_j) || of the online policy over the columns of observations.
+  float mirrorError(const Eigen::MatrixXf& observations, const MpoMirror& mirror) const;
+
+  const MpoConfig& config() const { return config_; }
+  const MirrorAugmentation& augmentation() const { return augmentation_; }
+  std::int64_t steps() const { return state_.steps; }
+  std::int64_t skippedUpdates() const { return state_.skipped_updates; }
+  const GaussianPolicy<float>& policy() const { return state_.policy; }
+  const GaussianPolicy<float>& targetPolicy() const { return state_.target_policy; }
+  const Critic<float>& critic() const { return state_.critic; }
+  const Critic<float>& targetCritic() const { return state_.target_critic; }
+  // Raw (pre-softplus) duals: temperature, penalty temperature, alpha_mean (A), alpha_stddev (A).
+  const Eigen::VectorXf& rawDuals() const { return state_.duals; }
+  // The online policy's flat parameters, e.g. for an actor process (GaussianPolicy layout).
+  const Eigen::VectorXf& policyParameters() const { return state_.policy.network().parameters(); }
+
+ private:
+  // Everything a checkpoint holds; replaced as a whole by load().
+  struct State {
+    GaussianPolicy<float> policy, target_policy;
+    Critic<float> critic, target_critic;
+    AdamState policy_adam, critic_adam, dual_adam;
+    Eigen::VectorXf duals;
+    std::int64_t steps = 0;
+    std::int64_t skipped_updates = 0;
+    std::mt19937_64 learner_rng;
+    std::mt19937_64 actor_rng;
+  };
+
+  // Preallocated buffers of one update (contents meaningless between calls).
+  struct Workspace {
+    Eigen::MatrixXf policy_states, noise, sampled_actions, q_samples, penalty_costs, penalty_weights;
+    Eigen::MatrixXf weights, policy_actions, policy_weights, critic_observations, critic_actions;
+    Eigen::MatrixXf grad_q, grad_mean, grad_stddev;
+    Eigen::VectorXf targets, critic_targets, policy_gradient, critic_gradient, dual_gradient;
+    GaussianPolicy<float>::Workspace policy, target_policy, act, mirror;
+    Critic<float>::Workspace critic;
+    std::vector<Critic<float>::Workspace> target_critic;  // one per thread
+  };
+
+  void validateBatch(const TransitionBatch& batch) const;
+  // Q_target(s'_j, a_ij) into ws_.q_samples (N x B), in chunks of states spread over threads.
+  void evaluateTargetCritic(const Eigen::MatrixXf& next_observation);
+  std::string serialize() const;
+  State deserialize(const std::string& bytes, const std::string& path) const;
+
+  MpoConfig config_;
+  MirrorAugmentation augmentation_;
+  State state_;
+  mutable Workspace ws_;
+};
+
+}  // namespace quadruped_mpo

@@ -1,0 +1,261 @@
+#include "quadruped_mpo/mpo_learner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "quadruped_mpo/mpo_losses.h"
+#include "quadruped_mpo/random_normal.h"
+
+namespace quadruped_mpo {
+
+namespace {
+
+// Sample columns per target-critic chunk: activations of a chunk stay in cache, and chunks
+// spread over threads. 640 columns keep Eigen's products near their peak (see bench_mpo_step).
+constexpr int kTargetChunkColumns = 640;
+
+// Layout of the dual vector.
+constexpr int kTemperature = 0;
+constexpr int kPenaltyTemperature = 1;
+constexpr int kAlphaMean = 2;  // then action_dim alpha_mean, then action_dim alpha_stddev
+
+// Names the first non-finite entry of m, or its wrong shape.
+void requireFinite(const char* where, const char* what, const Eigen::Ref<const Eigen::MatrixXf>& m,
+                   Eigen::Index rows, Eigen::Index cols) {
+  if (m.rows() != rows || m.cols() != cols) {
+    throw std::invalid_argument(std::string(where) + ": " + what + " is " + std::to_string(m.rows()) + "x" +
+                                std::to_string(m.cols()) + ", expected " + std::to_string(rows) + "x" +
+                                std::to_string(cols));
+  }
+  if (m.allFinite()) return;
+  for (Eigen::Index c = 0; c < m.cols(); ++c) {
+    for (Eigen::Index r = 0; r < m.rows(); ++r) {
+      if (!std::isfinite(m(r, c))) {
+        throw std::invalid_argument(std::string(where) + ": " + what + "(" + std::to_string(r) + ", " +
+                                    std::to_string(c) + ") is " + std::to_string(m(r, c)) + ", not finite");
+      }
+    }
+  }
+}
+
+// Two independent streams from one seed (std::seed_seq's mixing is fixed by the standard).
+std::mt19937_64 seededEngine(std::uint64_t seed, std::uint32_t stream) {
+  std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), stream};
+  return std::mt19937_64(sequence);
+}
+
+Eigen::VectorXf dualValues(const Eigen::VectorXf& raw) {
+  return raw.unaryExpr([](float x) { return dualValue<float>(x); });
+}
+
+}  // namespace
+
+MpoLearner::MpoLearner(const MpoConfig& config, std::optional<MpoMirror> mirror)
+    : config_((config.validate(), config)),
+      augmentation_(config.augmentation, std::move(mirror), config.observation_dim, config.action_dim) {
+  const int obs = config_.observation_dim, act = config_.action_dim;
+  State& s = state_;
+  s.policy = GaussianPolicy<float>(obs, config_.policy_layers, act, config_.init_stddev, config_.min_stddev);
+  s.critic = Critic<float>(obs, act, config_.critic_layers);
+  s.learner_rng = seededEngine(config_.seed, 1);
+  s.actor_rng = seededEngine(config_.seed, 2);
+  s.policy.network().initialize(s.learner_rng, config_.init_scale, config_.output_init_scale);
+  s.critic.network().initialize(s.learner_rng, config_.init_scale, config_.output_init_scale);
+  s.target_policy = s.policy;
+  s.target_critic = s.critic;
+  s.policy_adam = AdamState(s.policy.network().numParameters());
+  s.critic_adam = AdamState(s.critic.network().numParameters());
+  s.duals.resize(kAlphaMean + 2 * act);
+  s.duals(kTemperature) = config_.init_log_temperature;
+  s.duals(kPenaltyTemperature) = config_.init_log_temperature;
+  s.duals.segment(kAlphaMean, act).setConstant(config_.init_log_alpha_mean);
+  s.duals.segment(kAlphaMean + act, act).setConstant(config_.init_log_alpha_stddev);
+  s.dual_adam = AdamState(s.duals.size());
+}
+
+Eigen::VectorXf MpoLearner::act(const Eigen::Ref<const Eigen::VectorXf>& observation, bool sample) {
+  requireFinite("MpoLearner::act", "observation", observation, config_.observation_dim, 1);
+  state_.policy.forward(ws_.act, observation);
+  Eigen::VectorXf action = ws_.act.mean.col(0);
+  if (sample) {
+    Eigen::MatrixXf noise(config_.action_dim, 1);
+    fillStandardNormal(noise, state_.actor_rng);
+    action += ws_.act.stddev.col(0).cwiseProduct(noise.col(0));
+  }
+  return action;
+}
+
+void MpoLearner::validateBatch(const TransitionBatch& batch) const {
+  const char* where = "MpoLearner::update";
+  const Eigen::Index b = batch.observation.cols();
+  if (b < 1) throw std::invalid_argument(std::string(where) + ": the batch is empty");
+  requireFinite(where, "batch.observation", batch.observation, config_.observation_dim, b);
+  requireFinite(where, "batch.action", batch.action, config_.action_dim, b);
+  requireFinite(where, "batch.reward", batch.reward, b, 1);
+  requireFinite(where, "batch.discount", batch.discount, b, 1);
+  requireFinite(where, "batch.next_observation", batch.next_observation, config_.observation_dim, b);
+  for (Eigen::Index j = 0; j < b; ++j) {
+    if (batch.discount(j) < 0.0f || batch.discount(j) > 1.0f) {
+      throw std::invalid_argument(std::string(where) + ": batch.discount(" + std::to_string(j) + ") is " +
+                                  std::to_string(batch.discount(j)) + ", outside [0, 1]");
+    }
+  }
+}
+
+void MpoLearner::evaluateTargetCritic(const Eigen::MatrixXf& next_observation) {
+  const int batch = static_cast<int>(next_observation.cols()), n = config_.num_samples;
+  ws_.q_samples.resize(n, batch);
+  const int chunk = std::max(1, kTargetChunkColumns / n);
+  const int chunks = (batch + chunk - 1) / chunk;
+  const int threads = std::max(1, std::min(Eigen::nbThreads(), chunks));
+  if (static_cast<int>(ws_.target_critic.size()) < threads) ws_.target_critic.resize(threads);
+  // Each chunk is one product per layer on one thread: the result is the same for any thread count.
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int c = 0; c < chunks; ++c) {
+    int thread = 0;
+#ifdef _OPENMP
+    thread = omp_get_thread_num();
+#endif
+    const int first = c * chunk, count = std::min(chunk, batch - first);
+    const Eigen::MatrixXf& q = state_.target_critic.forwardSampled(
+        ws_.target_critic[thread], next_observation.middleCols(first, count),
+        ws_.sampled_actions.middleCols(static_cast<Eigen::Index>(first) * n, static_cast<Eigen::Index>(count) * n), n);
+    // q is 1 x count*N, state-major: exactly the N x count block of q_samples.
+    std::copy(q.data(), q.data() + q.size(), ws_.q_samples.data() + static_cast<Eigen::Index>(first) * n);
+  }
+}
+
+MpoStatistics MpoLearner::update(const TransitionBatch& batch) {
+  validateBatch(batch);
+  State& s = state_;
+  Workspace& ws = ws_;
+  const int b = batch.size(), n = config_.num_samples, act = config_.action_dim;
+
+  // Hard target copies every target_update_period applied steps, before the step (as Acme).
+  if (s.steps % config_.target_update_period == 0) {
+    s.target_policy.network().parameters() = s.policy.network().parameters();
+    s.target_critic.network().parameters() = s.critic.network().parameters();
+  }
+
+  // The target policy at the M-step's states (s', and M_s s' when augmented).
+  augmentation_.policyStates(ws.policy_states, batch.next_observation);
+  s.target_policy.forward(ws.target_policy, ws.policy_states);
+
+  // N actions per state from the target policy at s', state-major (column j * N + i).
+  ws.noise.resize(act, static_cast<Eigen::Index>(n) * b);
+  fillStandardNormal(ws.noise, s.learner_rng);
+  ws.sampled_actions.resize(act, ws.noise.cols());
+  for (int j = 0; j < b; ++j) {
+    ws.sampled_actions.middleCols(static_cast<Eigen::Index>(j) * n, n) =
+        (ws.noise.middleCols(static_cast<Eigen::Index>(j) * n, n).array().colwise() *
+         ws.target_policy.stddev.col(j).array())
+            .colwise() +
+        ws.target_policy.mean.col(j).array();
+  }
+
+  // One batch of target-critic values serves the TD targets and the E-step.
+  evaluateTargetCritic(batch.next_observation);
+  expectedSarsaTargets<float>(ws.targets, batch.reward, batch.discount, ws.q_samples);
+
+  MpoStatistics stats;
+  // Policy evaluation (on the mirrored transitions too when augmented, same targets).
+  augmentation_.criticBatch(ws.critic_observations, ws.critic_actions, ws.critic_targets, batch.observation,
+                            batch.action, ws.targets);
+  const Eigen::MatrixXf& q = s.critic.forward(ws.critic, ws.critic_observations, ws.critic_actions);
+  stats.mean_q = q.mean();
+  stats.mean_target = ws.targets.mean();
+  stats.critic_loss = criticLoss<float>(ws.grad_q, q, ws.critic_targets);
+  ws.critic_gradient.setZero(s.critic.network().numParameters());
+  s.critic.backward(ws.critic_gradient, ws.critic, ws.grad_q);
+
+  // E-step, plus the action penalisation's own weights added to the weights.
+  const Eigen::VectorXf duals = dualValues(s.duals);
+  const EStepResult<float> e = eStep<float>(ws.weights, ws.q_samples, duals(kTemperature), config_.epsilon);
+  EStepResult<float> penalty;
+  if (config_.action_penalization) {
+    actionPenaltyCosts<float>(ws.penalty_costs, ws.sampled_actions, n);
+    penalty = eStep<float>(ws.penalty_weights, ws.penalty_costs, duals(kPenaltyTemperature), config_.epsilon_penalty);
+    ws.weights += ws.penalty_weights;
+  }
+
+  // M-step on (mirrored) states with their samples and the shared weights.
+  augmentation_.policySamples(ws.policy_actions, ws.policy_weights, ws.sampled_actions, ws.weights);
+  s.policy.forward(ws.policy, ws.policy_states);
+  const Eigen::VectorXf alpha_mean = duals.segment(kAlphaMean, act), alpha_stddev = duals.segment(kAlphaMean + act, act);
+  const MStepResult<float> m =
+      mStep<float>(ws.grad_mean, ws.grad_stddev, ws.policy.mean, ws.policy.stddev, ws.target_policy.mean,
+                   ws.target_policy.stddev, ws.policy_actions, ws.policy_weights, alpha_mean, alpha_stddev,
+                   config_.epsilonMeanPerDimension(), config_.epsilon_stddev);
+  ws.policy_gradient.setZero(s.policy.network().numParameters());
+  s.policy.backward(ws.policy_gradient, ws.policy, ws.policy_states, ws.grad_mean, ws.grad_stddev);
+
+  // Dual gradients through softplus; the temperature duals' own losses have d/d eta = eps - KL.
+  ws.dual_gradient.setZero(s.duals.size());
+  ws.dual_gradient(kTemperature) = e.temperature_gradient * dualDerivative<float>(s.duals(kTemperature));
+  if (config_.action_penalization) {
+    ws.dual_gradient(kPenaltyTemperature) =
+        penalty.temperature_gradient * dualDerivative<float>(s.duals(kPenaltyTemperature));
+  }
+  for (int d = 0; d < act; ++d) {
+    ws.dual_gradient(kAlphaMean + d) = m.alpha_mean_gradient(d) * dualDerivative<float>(s.duals(kAlphaMean + d));
+    ws.dual_gradient(kAlphaMean + act + d) =
+        m.alpha_stddev_gradient(d) * dualDerivative<float>(s.duals(kAlphaMean + act + d));
+  }
+
+  stats.policy_loss = m.policy_loss;
+  stats.kl_loss = m.kl_loss;
+  stats.kl_mean = m.kl_mean.mean();
+  stats.kl_stddev = m.kl_stddev.mean();
+  stats.e_step_kl = e.kl;
+  stats.penalty_kl = penalty.kl;
+  stats.temperature = duals(kTemperature);
+  stats.penalty_temperature = duals(kPenaltyTemperature);
+  stats.alpha_mean = alpha_mean.mean();
+  stats.alpha_stddev = alpha_stddev.mean();
+  stats.mean_policy_stddev = ws.policy.stddev.mean();
+  stats.mirror_error = augmentation_.mirror()
+                           ? policyMirrorError(s.policy, ws.mirror, *augmentation_.mirror(), batch.next_observation)
+                           : std::numeric_limits<float>::quiet_NaN();
+  stats.critic_gradient_norm = clipByGlobalNorm(ws.critic_gradient, config_.max_gradient_norm);
+  stats.policy_gradient_norm = clipByGlobalNorm(ws.policy_gradient, config_.max_gradient_norm);
+
+  // A non-finite loss or gradient: refuse the step, keep every parameter and optimiser state.
+  const bool finite = std::isfinite(stats.critic_loss) && std::isfinite(stats.policy_loss) &&
+                      std::isfinite(stats.kl_loss) && std::isfinite(e.temperature_loss) &&
+                      std::isfinite(penalty.temperature_loss) && std::isfinite(stats.critic_gradient_norm) &&
+                      std::isfinite(stats.policy_gradient_norm) && ws.dual_gradient.allFinite();
+  if (!finite) {
+    ++s.skipped_updates;
+    stats.skipped = true;
+  } else {
+    const AdamSettings policy_adam{config_.policy_learning_rate, config_.adam_beta1, config_.adam_beta2,
+                                   config_.adam_epsilon};
+    const AdamSettings critic_adam{config_.critic_learning_rate, config_.adam_beta1, config_.adam_beta2,
+                                   config_.adam_epsilon};
+    const AdamSettings dual_adam{config_.dual_learning_rate, config_.adam_beta1, config_.adam_beta2,
+                                 config_.adam_epsilon};
+    adamStep(s.policy.network().parameters(), s.policy_adam, ws.policy_gradient, policy_adam);
+    adamStep(s.critic.network().parameters(), s.critic_adam, ws.critic_gradient, critic_adam);
+    adamStep(s.duals, s.dual_adam, ws.dual_gradient, dual_adam);
+    s.duals = s.duals.cwiseMax(config_.dual_floor);
+    ++s.steps;
+  }
+  stats.steps = s.steps;
+  stats.skipped_updates = s.skipped_updates;
+  return stats;
+}
+
+float MpoLearner::mirrorError(const Eigen::MatrixXf& observations, const MpoMirror& mirror) const {
+  requireFinite("MpoLearner::mirrorError", "observations", observations, config_.observation_dim,
+                observations.cols());
+  return policyMirrorError(state_.policy, ws_.mirror, mirror, observations);
+}
+
+}  // namespace quadruped_mpo
