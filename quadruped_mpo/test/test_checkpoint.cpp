@@ -1,0 +1,167 @@
+// Learner checkpoints: a round trip continues bit-identically; damaged or foreign files are
+// refused with a message naming the file and the problem, and the learner stays as it was.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "quadruped_common/atomic_file.h"
+#include "quadruped_common/crc32.h"
+#include "quadruped_mpo/mpo_learner.h"
+#include "toy_tasks.h"
+
+namespace quadruped_mpo {
+namespace {
+
+using testing::Bandit;
+using testing::uniform;
+
+Bandit task() {
+  Bandit t;
+  t.observation_dim = 4;
+  t.action_dim = 2;
+  t.optimum = [](const Eigen::VectorXf& s) {
+    Eigen::VectorXf a(2);
+    a << 0.5f * s(0), -0.4f * s(3);
+    return a;
+  };
+  t.state = [](std::mt19937_64& rng) {
+    Eigen::VectorXf s(4);
+    for (int i = 0; i < 4; ++i) s(i) = uniform(rng, -1.0f, 1.0f);
+    return s;
+  };
+  return t;
+}
+
+class CheckpointTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    testing::singleThread();
+    path_ = ::testing::TempDir() + "mpo_checkpoint_" + std::to_string(::getpid()) + ".bin";
+    config_ = testing::smallConfig(task());
+    config_.target_update_period = 7;  // a copy falls inside the continued run
+  }
+  void TearDown() override { std::remove(path_.c_str()); }
+
+  // The learner's whole observable state, for exact comparisons.
+  static Eigen::VectorXf fingerprint(const MpoLearner& l) {
+    const Eigen::VectorXf& p = l.policyParameters();
+    const Eigen::VectorXf& tp = l.targetPolicy().network().parameters();
+    const Eigen::VectorXf& c = l.critic().network().parameters();
+    const Eigen::VectorXf& tc = l.targetCritic().network().parameters();
+    Eigen::VectorXf all(p.size() + tp.size() + c.size() + tc.size() + l.rawDuals().size() + 2);
+    all << p, tp, c, tc, l.rawDuals(), static_cast<float>(l.steps()), static_cast<float>(l.skippedUpdates());
+    return all;
+  }
+
+  // Expects load to throw std::runtime_error mentioning the path and what, with nothing changed.
+  void expectRefused(MpoLearner& learner, const std::string& what) {
+    const Eigen::VectorXf before = fingerprint(learner);
+    try {
+      learner.load(path_);
+      FAIL() << "loaded a bad file (" << what << ")";
+    } catch (const std::runtime_error& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(path_), std::string::npos) << message;
+      EXPECT_NE(message.find(what), std::string::npos) << message;
+    }
+    EXPECT_TRUE(fingerprint(learner) == before);
+  }
+
+  std::string path_;
+  MpoConfig config_;
+};
+
+TEST_F(CheckpointTest, ResumedLearnerContinuesBitIdentically) {
+  const Bandit t = task();
+  MpoLearner original(config_);
+  std::mt19937_64 data(31);
+  for (int step = 0; step < 10; ++step) original.update(testing::banditBatch(t, 32, data));
+  const Eigen::VectorXf s = Eigen::VectorXf::Constant(4, 0.3f);
+  original.act(s, true);  // the acting stream moves too
+  original.save(path_);
+
+  // A learner of the same config that has moved elsewhere becomes the saved one.
+  MpoLearner resumed(config_);
+  resumed.update(testing::banditBatch(t, 32, data));
+  resumed.load(path_);
+  EXPECT_TRUE(fingerprint(resumed) == fingerprint(original));
+
+  // The same batches give the same updates, statistics and actions, to the bit.
+  for (int step = 0; step < 12; ++step) {
+    const TransitionBatch batch = testing::banditBatch(t, 32, data);
+    const MpoStatistics a = original.update(batch), b = resumed.update(batch);
+    EXPECT_EQ(a.critic_loss, b.critic_loss);
+    EXPECT_EQ(a.policy_loss, b.policy_loss);
+    EXPECT_EQ(a.temperature, b.temperature);
+    EXPECT_TRUE(original.act(batch.observation.col(0), true) == resumed.act(batch.observation.col(0), true));
+  }
+  EXPECT_TRUE(fingerprint(resumed) == fingerprint(original));
+  EXPECT_EQ(resumed.steps(), 22);
+}
+
+TEST_F(CheckpointTest, CorruptTruncatedForeignAndMissingFilesAreRefused) {
+  const Bandit t = task();
+  MpoLearner learner(config_);
+  std::mt19937_64 data(32);
+  learner.update(testing::banditBatch(t, 16, data));
+  learner.save(path_);
+  const std::string good = quadruped_common::readWholeFile(path_);
+  MpoLearner other(config_);
+  other.update(testing::banditBatch(t, 16, data));
+  other.update(testing::banditBatch(t, 16, data));
+
+  std::string bytes = good;
+  bytes[bytes.size() / 2] ^= 0x10;
+  quadruped_common::writeFileAtomically(path_, bytes);
+  expectRefused(other, "CRC-32 mismatch");
+
+  quadruped_common::writeFileAtomically(path_, good.substr(0, good.size() - 100));
+  expectRefused(other, "truncated");
+  quadruped_common::writeFileAtomically(path_, good.substr(0, 10));
+  expectRefused(other, "truncated");
+
+  bytes = good;
+  bytes[8] = 9;  // version field
+  quadruped_common::writeFileAtomically(path_, bytes);
+  expectRefused(other, "format version 9");
+
+  bytes = good;
+  bytes[0] = 'X';
+  quadruped_common::writeFileAtomically(path_, bytes);
+  expectRefused(other, "bad magic");
+
+  // Another network size: refused by the config listing, naming the field.
+  MpoConfig wider = config_;
+  wider.policy_layers = {48, 32};
+  MpoLearner foreign(wider);
+  foreign.save(path_);
+  expectRefused(other, "policy_layers=48,32");
+
+  // A consistent file (valid CRC) whose config matches but whose payload is short of a field.
+  bytes = good;
+  const std::string cut = bytes.substr(0, bytes.size() - 4 - 8);  // drop the last 8 payload bytes
+  std::string reframed = cut;
+  std::uint64_t payload = 0;
+  std::memcpy(&payload, reframed.data() + 16, 8);
+  payload -= 8;
+  std::memcpy(&reframed[16], &payload, 8);
+  const std::uint32_t crc = quadruped_common::crc32(reframed.data(), reframed.size());
+  reframed.append(reinterpret_cast<const char*>(&crc), 4);
+  quadruped_common::writeFileAtomically(path_, reframed);
+  expectRefused(other, "payload ends inside actor random state");
+
+  std::remove(path_.c_str());
+  expectRefused(other, path_);
+
+  // The good file still loads.
+  quadruped_common::writeFileAtomically(path_, good);
+  other.load(path_);
+  EXPECT_TRUE(fingerprint(other) == fingerprint(learner));
+}
+
+}  // namespace
+}  // namespace quadruped_mpo
