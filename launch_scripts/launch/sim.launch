@@ -36,7 +36,8 @@
     </node>
 
     <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
-      <param name="frame_prefix" value="$(arg frame_prefix)"/>
+      <!-- Debian's robot_state_publisher 1.15 prefixes with tf_prefix + "/" -->
+      <param name="tf_prefix" value="$(eval arg('frame_prefix').rstrip('/'))"/>
     </node>
 
     <node if="$(arg driver)" name="driver" pkg="quadruped_sim" type="lockstep_driver" output="screen">
