@@ -5,7 +5,8 @@ find_package(catkin REQUIRED)
 # What the rostests of the sim node build against (catkin wants every find_package before catkin_package).
 if(CATKIN_ENABLE_TESTING)
   find_package(catkin REQUIRED COMPONENTS
-    quadruped_msgs quadruped_sim rosbag roscpp rosgraph_msgs rostest sensor_msgs std_srvs tf2_msgs xmlrpcpp)
+    quadruped_msgs quadruped_sim quadruped_symmetry rosbag roscpp rosgraph_msgs rostest sensor_msgs std_srvs tf2_eigen
+    tf2_msgs tf2_ros xmlrpcpp)
 endif()
 catkin_package()
 
@@ -30,6 +31,25 @@ if(CATKIN_ENABLE_TESTING)
     foreach(node sim_node lockstep_driver)
       if(TARGET ${node})
         add_dependencies(test_${sim_test} ${node})
+      endif()
+    endforeach()
+  endforeach()
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# rostests of the symmetry node (symmetry.launch; test nodes compare with quadruped_move_mirror)
+# ---------------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  # symmetry_node alone, fed by the test; symmetry.launch on the paced sim
+  foreach(symmetry_test symmetry_node symmetry_sim)
+    add_rostest_gtest(test_${symmetry_test} test/${symmetry_test}.test test/test_${symmetry_test}.cpp)
+    target_include_directories(test_${symmetry_test} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(test_${symmetry_test} ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+    add_dependencies(test_${symmetry_test} ${catkin_EXPORTED_TARGETS})
+    # The nodes under test and the library compared with, built with the test.
+    foreach(dependency symmetry_node sim_node quadruped_move_mirror)
+      if(TARGET ${dependency})
+        add_dependencies(test_${symmetry_test} ${dependency})
       endif()
     endforeach()
   endforeach()

@@ -17,6 +17,8 @@
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>rosbag</exec_depend>
+  <!-- symmetry.launch -->
+  <exec_depend>quadruped_symmetry</exec_depend>
   <!-- rostests of the sim node -->
   <test_depend>rosbag</test_depend>
   <test_depend>roscpp</test_depend>
@@ -27,4 +29,8 @@
   <test_depend>std_srvs</test_depend>
   <test_depend>tf2_msgs</test_depend>
   <test_depend>xmlrpcpp</test_depend>
+  <!-- rostests of the symmetry node -->
+  <test_depend>quadruped_symmetry</test_depend>
+  <test_depend>tf2_eigen</test_depend>
+  <test_depend>tf2_ros</test_depend>
 </package>
