@@ -10,6 +10,7 @@
 #include <string>
 
 #include "logged_param.h"
+#include "node_main.h"
 #include "quadruped_sim/move_env.h"
 #include "quadruped_sim/seed_sequence.h"
 
@@ -28,17 +29,17 @@ struct LockstepDriverConfig {
 
   // Throws std::invalid_argument naming the first bad parameter and its value.
   void validate() const {
-    if (seed < 0) throw std::invalid_argument("lockstep_driver: ~seed = " + std::to_string(seed) + " is negative");
-    if (steps < 0) throw std::invalid_argument("lockstep_driver: ~steps = " + std::to_string(steps) + " is negative");
+    if (seed < 0) throw std::invalid_argument("~seed = " + std::to_string(seed) + " is negative");
+    if (steps < 0) throw std::invalid_argument("~steps = " + std::to_string(steps) + " is negative");
     if (!(std::isfinite(action_low) && std::isfinite(action_high) && action_low < action_high)) {
-      throw std::invalid_argument("lockstep_driver: ~action_low = " + std::to_string(action_low) +
+      throw std::invalid_argument("~action_low = " + std::to_string(action_low) +
                                   ", ~action_high = " + std::to_string(action_high) + " is not a range");
     }
     if (!(std::isfinite(max_rate) && max_rate >= 0.0)) {
-      throw std::invalid_argument("lockstep_driver: ~max_rate = " + std::to_string(max_rate) + " is negative");
+      throw std::invalid_argument("~max_rate = " + std::to_string(max_rate) + " is negative");
     }
     if (wait_for_subscribers < 1) {
-      throw std::invalid_argument("lockstep_driver: ~wait_for_subscribers = " + std::to_string(wait_for_subscribers) +
+      throw std::invalid_argument("~wait_for_subscribers = " + std::to_string(wait_for_subscribers) +
                                   " must be at least 1 (the sim)");
     }
   }
@@ -135,16 +136,5 @@ class LockstepDriver {
 }  // namespace quadruped_sim
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "lockstep_driver");
-  ros::NodeHandle nh;
-  ros::NodeHandle pnh("~");
-  std::unique_ptr<quadruped_sim::LockstepDriver> driver;
-  try {
-    driver = std::make_unique<quadruped_sim::LockstepDriver>(nh, pnh);
-  } catch (const std::exception& e) {
-    ROS_FATAL("%s", e.what());
-    return 1;
-  }
-  ros::spin();
-  return 0;
+  return quadruped_sim::runNode<quadruped_sim::LockstepDriver>(argc, argv, "lockstep_driver");
 }

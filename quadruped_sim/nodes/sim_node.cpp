@@ -22,6 +22,7 @@
 #include "env_step_message.h"
 #include "quadruped_sim/action_gate.h"
 #include "logged_param.h"
+#include "node_main.h"
 #include "quadruped_sim/move_env.h"
 #include "quadruped_sim/seed_sequence.h"
 #include "quadruped_sim/sim_clock.h"
@@ -47,7 +48,7 @@ struct SimNodeConfig {
   // Throws std::invalid_argument naming the first bad parameter and its value.
   void validate() const {
     const auto bad = [](const std::string& name, const std::string& value, const std::string& why) {
-      throw std::invalid_argument("sim_node: parameter ~" + name + " = " + value + " " + why);
+      throw std::invalid_argument("parameter ~" + name + " = " + value + " " + why);
     };
     parseTask(task);
     parseSimMode(mode);
@@ -345,16 +346,5 @@ class SimNode {
 }  // namespace quadruped_sim
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "sim_node");
-  ros::NodeHandle nh;
-  ros::NodeHandle pnh("~");
-  std::unique_ptr<quadruped_sim::SimNode> node;
-  try {
-    node = std::make_unique<quadruped_sim::SimNode>(nh, pnh);
-  } catch (const std::exception& e) {
-    ROS_FATAL("sim_node: %s", e.what());
-    return 1;
-  }
-  ros::spin();
-  return 0;
+  return quadruped_sim::runNode<quadruped_sim::SimNode>(argc, argv, "sim_node");
 }
