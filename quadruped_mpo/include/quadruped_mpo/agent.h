@@ -1,0 +1,148 @@
+// The actor/learner loop of every training path, ROS-free and MuJoCo-free: it owns the learner,
+// the replay, the n-step adder and the schedule, and is fed environment steps one at a time. The
+// in-process runner (experiment.h) and the ROS learner node both drive this class, so in lockstep
+// the same seed and config give the same learning curve on either path.
+//
+// Protocol: observe(first step) -> action, observe(step) -> action, ... observe(last step) (its
+// action is zeros: only the lockstep handshake needs an answer), then the next episode's first step.
+// An episode is a training episode (sampled actions, n-step transitions into the replay, gradient
+// steps in lockstep) or an evaluation episode (the mean action; nothing inserted, nothing learnt),
+// chosen by the agent at the first step (AgentConfig::evaluation_interval).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "quadruped_mpo/agent_config.h"
+#include "quadruped_mpo/mirror_augmentation.h"
+#include "quadruped_mpo/mpo_learner.h"
+#include "quadruped_mpo/n_step_adder.h"
+#include "quadruped_mpo/replay_buffer.h"
+#include "quadruped_mpo/training_statistics.h"
+
+namespace quadruped_mpo {
+
+// What comes with an observation (the fields of quadruped_sim::TimeStep / quadruped_msgs/EnvStep).
+struct StepInfo {
+  double reward = 0.0;    // for reaching this step (ignored on a first step)
+  double discount = 1.0;  // 0 only for a termination
+  bool first = false;     // returned by a reset
+  bool last = false;      // the episode is over
+  bool truncated = false; // last because of the time limit: bootstrap through it
+};
+
+class Agent {
+ public:
+  // Validates config (std::invalid_argument naming the field). The mirror is needed for the
+  // augmented condition; given in the normal one, it only feeds policy_mirror_error (NaN without).
+  explicit Agent(const AgentConfig& config, std::optional<MpoMirror> mirror = std::nullopt);
+
+  // One environment step; returns the action to take next (the agent's storage, valid until the
+  // next call; zeros after a last step). The observation is converted to float32 (as the ROS
+  // EnvStep carries it). Throws std::invalid_argument naming the field for a wrong size, a
+  // non-finite value or inconsistent flags, and std::logic_error for a non-first step outside an
+  // episode; nothing changes then. A first step while an episode runs ends that one as interrupted
+  // (its pending steps flushed to the replay, no statistics row).
+  const Eigen::VectorXf& observe(const float* observation, int size, const StepInfo& info);
+  const Eigen::VectorXf& observe(const double* observation, int size, const StepInfo& info);
+
+  // The free-running schedule's gradient step: samples a batch and updates (under the agent's
+  // mutex, so a learner thread may call it while another thread calls observe()). Returns false
+  // without stepping while the replay holds fewer than min_replay_size transitions. Callable in
+  // lockstep too (tests).
+  bool learnerStep();
+
+  // Pops the oldest statistics row not yet taken (one per finished episode); false when none.
+  bool popRow(StatisticsRow* row);
+  // Counters and means since the last row, without ending it (periodic ROS statistics).
+  StatisticsRow currentStatistics() const;
+
+  // Checkpoint: the learner's checkpoint, the agent's counters and statistics sums, the replay and
+  // its sampling stream, in one file with a CRC-32, written atomically. Only between episodes
+  // (std::logic_error otherwise): the environment, whose state is not here, restarts at an
+  // episode boundary too. load() throws std::runtime_error naming the file and the problem
+  // (missing, truncated, corrupt, another version, another config) and then leaves the agent as it
+  // was. A loaded agent continues exactly as the saved one would have.
+  void save(const std::string& path) const;
+  void load(const std::string& path);
+
+  // True when no episode is running (before the first step, and after a last step).
+  bool betweenEpisodes() const;
+  // Whether the running episode (or, between episodes, the next one) is an evaluation episode.
+  bool evaluating() const;
+
+  const AgentConfig& config() const { return config_; }
+  std::int64_t gradientSteps() const;
+  std::int64_t environmentSteps() const;     // training steps (evaluation steps excluded)
+  std::int64_t evaluationSteps() const;
+  std::int64_t episodes() const;             // finished episodes of both kinds
+  std::int64_t trainingEpisodes() const;
+  std::int64_t evaluationEpisodes() const;
+  std::int64_t interruptedEpisodes() const;  // cut by a first step before their last
+  std::int64_t replaySize() const;
+  // The learner itself (e.g. to publish policy parameters); not locked: the caller must not call it
+  // while a learner thread runs.
+  const MpoLearner& learner() const { return learner_; }
+  const std::optional<MpoMirror>& mirror() const { return mirror_; }
+
+ private:
+  // Counters a checkpoint restores (all of the agent's state besides learner, replay and rng).
+  struct Counters {
+    std::int64_t environment_steps = 0;
+    std::int64_t evaluation_steps = 0;
+    std::int64_t episodes = 0;
+    std::int64_t training_episodes = 0;
+    std::int64_t evaluation_episodes = 0;
+    std::int64_t interrupted_episodes = 0;
+    std::int64_t training_since_evaluation = 0;  // training episodes since the last evaluation one
+    std::int64_t ready_steps = 0;                // training steps taken with the replay ready
+    std::int64_t scheduled_updates = 0;          // lockstep updates run for those steps
+  };
+
+  const Eigen::VectorXf& observeLocked(const float* observation, int size, const StepInfo& info);
+  void validateStep(const float* observation, int size, const StepInfo& info) const;
+  void beginEpisode(const Eigen::VectorXf& observation);
+  bool nextEpisodeEvaluates() const;
+  void finishEpisode();
+  // Lockstep: the gradient steps due after this training step.
+  void runDueUpdates();
+  bool learnerStepLocked();
+  StatisticsRow countersRow() const;
+  std::string serializeAgentState() const;
+
+  AgentConfig config_;
+  std::optional<MpoMirror> mirror_;
+  MpoLearner learner_;
+  ReplayBuffer replay_;
+  NStepAdder adder_;
+  std::mt19937_64 replay_rng_;
+  TransitionBatch batch_;
+  Counters counters_;
+  StatisticsAccumulator accumulator_;
+  std::deque<StatisticsRow> rows_;
+
+  // The running episode.
+  bool in_episode_ = false;
+  bool episode_evaluation_ = false;
+  int episode_steps_ = 0;
+  double episode_return_ = 0.0;
+  std::vector<float> evaluation_states_;  // observations of an evaluation episode, column-major (mirror error)
+  Eigen::VectorXf observation_;        // the step's observation in float32
+  Eigen::VectorXf action_;             // the action returned by the last observe()
+
+  // Wall time and gradient step of the previous row (gradient steps per second; not checkpointed).
+  std::chrono::steady_clock::time_point row_time_;
+  std::int64_t row_gradient_step_ = 0;
+
+  mutable std::mutex mutex_;
+};
+
+}  // namespace quadruped_mpo

@@ -1,0 +1,55 @@
+// What the actor/learner loop (agent.h) adds to the learner's hyper-parameters: the schedule of
+// gradient steps against environment steps, and of evaluation episodes against training ones.
+#pragma once
+
+#include <string>
+
+#include "quadruped_mpo/mpo_config.h"
+
+namespace quadruped_mpo {
+
+// Who runs the gradient steps.
+enum class LearnerSchedule {
+  // Agent::observe() runs them, a fixed number per environment step: the in-process runner, and
+  // the ROS learner in lockstep with the sim. Same seed, same config: the same learning curve.
+  kLockstep,
+  // The owner calls Agent::learnerStep() (a learner thread beside a paced sim): observe() only acts
+  // and inserts. Not reproducible step for step (thread timing decides the interleaving).
+  kFreeRunning,
+};
+
+// Parses "lockstep" or "free"; throws std::invalid_argument naming the bad value.
+LearnerSchedule parseLearnerSchedule(const std::string& name);
+const char* toString(LearnerSchedule schedule);
+
+struct AgentConfig {
+  MpoConfig mpo;
+
+  // Gradient steps per environment step once the replay holds mpo.min_replay_size transitions;
+  // 0 takes mpo.learnerStepsPerEnvironmentStep() = samples_per_insert / batch_size (1/8 at batch
+  // 256, 1/16 at 512: every transition is sampled about samples_per_insert times). The paper's
+  // learner was data-limited (an actor slowed to a few thousand steps per 30 s, the learner
+  // free-running); a fixed ratio reproduces that regime deterministically: the learner never sees
+  // more data per gradient step than the ratio allows, whatever the machine's speed.
+  double learner_steps_per_env_step = 0.0;
+
+  // One evaluation episode (mean action, no inserts, no learning) after every evaluation_interval
+  // training episodes; 0: never. Episodes are told apart by the agent, not by the environment, so
+  // one environment (the in-process one or the ROS sim) serves both and the two paths see the
+  // same stream of episodes and seeds.
+  int evaluation_interval = 10;
+
+  LearnerSchedule schedule = LearnerSchedule::kLockstep;
+
+  // Throws std::invalid_argument naming the first bad field (mpo's included) and its value.
+  void validate() const;
+
+  // The ratio actually used (learner_steps_per_env_step, or the mpo config's when 0).
+  double learnerStepsPerEnvironmentStep() const;
+};
+
+// A text listing of every field, "name=value" per line (mpo's prefixed "mpo."): logs, and the
+// fingerprint an agent checkpoint is checked against.
+std::string describe(const AgentConfig& config);
+
+}  // namespace quadruped_mpo

@@ -1,0 +1,67 @@
+// One row of a learning curve (what the agent reports at the end of each episode) and the running
+// means of the learner's statistics between two rows.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "quadruped_mpo/mpo_learner.h"
+
+namespace quadruped_mpo {
+
+struct StatisticsRow {
+  std::int64_t gradient_step = 0;      // learner updates so far
+  std::int64_t environment_steps = 0;  // training environment steps so far (evaluation steps excluded)
+  std::int64_t episode = 0;            // episodes finished so far, this one included (both kinds)
+  bool evaluation = false;             // the episode that ended was an evaluation episode
+  int episode_steps = 0;               // its length
+  // The return of the episode that ended: episode_return for a training episode, evaluation_return
+  // for an evaluation one; the other is NaN.
+  double episode_return = 0;
+  double evaluation_return = 0;
+  // Means over the updates since the previous row (NaN when there were none, e.g. before the replay
+  // is ready and on evaluation rows).
+  double critic_loss = 0;
+  double policy_loss = 0;
+  double kl_mean = 0;
+  double kl_stddev = 0;
+  double kl_e_step = 0;
+  double temperature = 0;
+  double alpha_mean = 0;
+  double alpha_stddev = 0;
+  double q_mean = 0;
+  // E||mu(M_s s) - M_a mu(s)|| of the online policy: on a training row the mean over the updates'
+  // batches (replay states) since the previous row; on an evaluation row over the states of the
+  // evaluation episode (the gait the mean policy actually walks).
+  double policy_mirror_error = 0;
+  double gradient_steps_per_second = 0;  // over wall time since the previous row; NaN with no updates
+  std::int64_t replay_size = 0;
+  std::int64_t skipped_updates = 0;      // updates the learner refused (non-finite loss) so far
+};
+
+// The learning-curve CSV's columns, in order (the README's and the plotting script's contract).
+const std::vector<std::string>& statisticsColumns();
+// row's values in statisticsColumns() order.
+std::vector<double> statisticsValues(const StatisticsRow& row);
+
+// Sums of the learner's statistics since the last take(); a checkpoint keeps them.
+class StatisticsAccumulator {
+ public:
+  void add(const MpoStatistics& stats);
+  // Fills the mean fields of row (NaN when nothing was added) and starts over.
+  void take(StatisticsRow* row);
+  std::int64_t count() const { return count_; }
+
+  // The sums as doubles, for checkpoints: count, then one sum per mean field.
+  std::vector<double> state() const;
+  // Throws std::invalid_argument when the size differs from state()'s.
+  void setState(const std::vector<double>& state);
+
+ private:
+  static constexpr int kFields = 10;
+  std::int64_t count_ = 0;
+  double sums_[kFields] = {};
+};
+
+}  // namespace quadruped_mpo

@@ -1,0 +1,271 @@
+#include "quadruped_mpo/agent.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace quadruped_mpo {
+
+namespace {
+
+ReplayBufferConfig replayConfig(const MpoConfig& mpo) {
+  ReplayBufferConfig config;
+  config.capacity = mpo.replay_size;
+  config.min_size = mpo.min_replay_size;
+  // Small replays (tests, short runs) need no 16k-column chunks.
+  config.chunk_size = std::min<int64_t>(config.chunk_size, mpo.replay_size);
+  return config;
+}
+
+NStepConfig nStepConfig(const MpoConfig& mpo) {
+  NStepConfig config;
+  config.n_step = mpo.n_step;
+  config.discount = mpo.discount;
+  return config;
+}
+
+// The replay's sampling stream: a third stream of the run's seed (the learner uses streams 1 and
+// 2 for its own and the actor's draws), mixed as the learner mixes its own.
+std::mt19937_64 replayEngine(std::uint64_t seed) {
+  std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), 3u};
+  return std::mt19937_64(sequence);
+}
+
+[[noreturn]] void rejectStep(const std::string& what) { throw std::invalid_argument("Agent::observe: " + what); }
+
+}  // namespace
+
+Agent::Agent(const AgentConfig& config, std::optional<MpoMirror> mirror)
+    : config_((config.validate(), config)),
+      mirror_(std::move(mirror)),
+      learner_(config_.mpo, mirror_),
+      replay_(config_.mpo.observation_dim, config_.mpo.action_dim, replayConfig(config_.mpo)),
+      adder_(&replay_, nStepConfig(config_.mpo)),
+      replay_rng_(replayEngine(config_.mpo.seed)),
+      action_(Eigen::VectorXf::Zero(config_.mpo.action_dim)),
+      row_time_(std::chrono::steady_clock::now()) {}
+
+const Eigen::VectorXf& Agent::observe(const float* observation, int size, const StepInfo& info) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return observeLocked(observation, size, info);
+}
+
+const Eigen::VectorXf& Agent::observe(const double* observation, int size, const StepInfo& info) {
+  // float32 as the ROS EnvStep carries it, so both paths feed the learner the same numbers.
+  std::vector<float> converted(observation, observation + std::max(size, 0));
+  std::lock_guard<std::mutex> lock(mutex_);
+  return observeLocked(converted.data(), size, info);
+}
+
+void Agent::validateStep(const float* observation, int size, const StepInfo& info) const {
+  // Sizes and values first: a refused step must change nothing.
+  if (size != config_.mpo.observation_dim) {
+    rejectStep("observation has " + std::to_string(size) + " entries, expected " +
+               std::to_string(config_.mpo.observation_dim));
+  }
+  for (int i = 0; i < size; ++i) {
+    if (!std::isfinite(observation[i])) {
+      rejectStep("observation[" + std::to_string(i) + "] is " + std::to_string(observation[i]) + ", not finite");
+    }
+  }
+  // The flags: a first step opens an episode; the others need one open and consistent flags.
+  if (info.first) {
+    if (info.last) rejectStep("a step cannot be both first and last");
+    return;
+  }
+  if (!in_episode_) throw std::logic_error("Agent::observe: a non-first step arrived outside an episode");
+  if (!std::isfinite(info.reward)) rejectStep("reward is " + std::to_string(info.reward) + ", not finite");
+  if (!(info.discount >= 0.0 && info.discount <= 1.0)) {
+    rejectStep("discount is " + std::to_string(info.discount) + ", outside [0, 1]");
+  }
+  if (info.truncated && !info.last) rejectStep("truncated is set on a step that is not last");
+  if (info.truncated && info.discount == 0.0) rejectStep("a truncation with discount 0 (a truncation bootstraps)");
+  if (info.discount == 0.0 && !info.last) rejectStep("discount 0 on a step that is not last (a termination ends the episode)");
+}
+
+const Eigen::VectorXf& Agent::observeLocked(const float* observation, int size, const StepInfo& info) {
+  validateStep(observation, size, info);
+  observation_ = Eigen::Map<const Eigen::VectorXf>(observation, size);
+
+  if (info.first) {
+    beginEpisode(observation_);
+  } else {
+    // The step completes a transition: into the replay (training) or only into the return (evaluation).
+    ++episode_steps_;
+    episode_return_ += info.reward;
+    if (episode_evaluation_) {
+      ++counters_.evaluation_steps;
+    } else {
+      adder_.add(action_, info.reward, info.discount, observation_, info.last, info.truncated);
+      ++counters_.environment_steps;
+      if (replay_.ready()) ++counters_.ready_steps;
+      if (config_.schedule == LearnerSchedule::kLockstep) runDueUpdates();
+    }
+  }
+
+  // After a last step there is nothing to act on: zeros answer the lockstep handshake.
+  if (info.last) {
+    finishEpisode();
+    action_.setZero();
+    return action_;
+  }
+  if (episode_evaluation_) evaluation_states_.insert(evaluation_states_.end(), observation, observation + size);
+  action_ = learner_.act(observation_, /*sample=*/!episode_evaluation_);
+  return action_;
+}
+
+void Agent::beginEpisode(const Eigen::VectorXf& observation) {
+  // A first step inside an episode: the sim restarted; the adder flushes what it holds.
+  if (in_episode_) ++counters_.interrupted_episodes;
+  // (An interruption never changes the kind: only finished episodes move the schedule.)
+  episode_evaluation_ = nextEpisodeEvaluates();
+  if (!episode_evaluation_) adder_.observeFirst(observation);
+  in_episode_ = true;
+  episode_steps_ = 0;
+  episode_return_ = 0.0;
+  evaluation_states_.clear();
+}
+
+void Agent::runDueUpdates() {
+  // Integer count of updates due after ready_steps steps: no drift of a running fraction.
+  const double ratio = config_.learnerStepsPerEnvironmentStep();
+  const auto due = static_cast<std::int64_t>(std::floor(ratio * static_cast<double>(counters_.ready_steps) + 1e-9));
+  while (counters_.scheduled_updates < due) {
+    learnerStepLocked();
+    ++counters_.scheduled_updates;
+  }
+}
+
+bool Agent::learnerStep() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return learnerStepLocked();
+}
+
+bool Agent::learnerStepLocked() {
+  if (!replay_.ready()) return false;
+  replay_.sample(&batch_, config_.mpo.batch_size, replay_rng_);
+  accumulator_.add(learner_.update(batch_));
+  return true;
+}
+
+void Agent::finishEpisode() {
+  in_episode_ = false;
+  ++counters_.episodes;
+  if (episode_evaluation_) {
+    ++counters_.evaluation_episodes;
+    counters_.training_since_evaluation = 0;
+  } else {
+    ++counters_.training_episodes;
+    ++counters_.training_since_evaluation;
+  }
+
+  StatisticsRow row = countersRow();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  row.evaluation = episode_evaluation_;
+  row.episode_steps = episode_steps_;
+  row.episode_return = episode_evaluation_ ? nan : episode_return_;
+  row.evaluation_return = episode_evaluation_ ? episode_return_ : nan;
+  accumulator_.take(&row);
+  // An evaluation row measures the mirror error on the states its episode visited.
+  if (episode_evaluation_) {
+    const int states = static_cast<int>(evaluation_states_.size()) / config_.mpo.observation_dim;
+    row.policy_mirror_error =
+        (mirror_ && states > 0)
+            ? learner_.mirrorError(Eigen::Map<const Eigen::MatrixXf>(evaluation_states_.data(),
+                                                                     config_.mpo.observation_dim, states),
+                                   *mirror_)
+            : nan;
+  }
+  // Gradient steps per second of wall time since the previous row.
+  const auto now = std::chrono::steady_clock::now();
+  const double seconds = std::chrono::duration<double>(now - row_time_).count();
+  const std::int64_t updates = row.gradient_step - row_gradient_step_;
+  row.gradient_steps_per_second = (updates > 0 && seconds > 0) ? static_cast<double>(updates) / seconds : nan;
+  row_time_ = now;
+  row_gradient_step_ = row.gradient_step;
+  rows_.push_back(row);
+}
+
+StatisticsRow Agent::countersRow() const {
+  StatisticsRow row;
+  row.gradient_step = learner_.steps();
+  row.environment_steps = counters_.environment_steps;
+  row.episode = counters_.episodes;
+  row.replay_size = replay_.size();
+  row.skipped_updates = learner_.skippedUpdates();
+  return row;
+}
+
+bool Agent::popRow(StatisticsRow* row) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (rows_.empty()) return false;
+  *row = rows_.front();
+  rows_.pop_front();
+  return true;
+}
+
+StatisticsRow Agent::currentStatistics() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  StatisticsRow row = countersRow();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  row.evaluation = in_episode_ && episode_evaluation_;
+  row.episode_steps = episode_steps_;
+  row.episode_return = nan;
+  row.evaluation_return = nan;
+  StatisticsAccumulator copy = accumulator_;
+  copy.take(&row);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - row_time_).count();
+  const std::int64_t updates = row.gradient_step - row_gradient_step_;
+  row.gradient_steps_per_second = (updates > 0 && seconds > 0) ? static_cast<double>(updates) / seconds : nan;
+  return row;
+}
+
+bool Agent::betweenEpisodes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return !in_episode_;
+}
+
+bool Agent::evaluating() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return in_episode_ ? episode_evaluation_ : nextEpisodeEvaluates();
+}
+
+bool Agent::nextEpisodeEvaluates() const {
+  return config_.evaluation_interval > 0 && counters_.training_since_evaluation >= config_.evaluation_interval;
+}
+
+std::int64_t Agent::gradientSteps() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return learner_.steps();
+}
+std::int64_t Agent::environmentSteps() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return counters_.environment_steps;
+}
+std::int64_t Agent::evaluationSteps() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return counters_.evaluation_steps;
+}
+std::int64_t Agent::episodes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return counters_.episodes;
+}
+std::int64_t Agent::trainingEpisodes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return counters_.training_episodes;
+}
+std::int64_t Agent::evaluationEpisodes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return counters_.evaluation_episodes;
+}
+std::int64_t Agent::interruptedEpisodes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return counters_.interrupted_episodes;
+}
+std::int64_t Agent::replaySize() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return replay_.size();
+}
+
+}  // namespace quadruped_mpo

@@ -1,0 +1,215 @@
+// Agent::save and Agent::load: one file holding the learner's checkpoint, the replay, the replay's
+// sampling stream and the agent's counters, so that a resumed run continues step for step.
+//
+// Layout (host byte order, checked): magic "QMPOAGNT", u32 version, u32 byte-order mark, then
+// length-prefixed sections: config fingerprint, counters (i64 each), statistics sums (f64),
+// replay stream state (text), replay blob, learner checkpoint bytes; then the CRC-32 of all before.
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+
+#include "quadruped_common/atomic_file.h"
+#include "quadruped_common/crc32.h"
+#include "quadruped_mpo/agent.h"
+
+namespace quadruped_mpo {
+
+namespace {
+
+constexpr char kMagic[8] = {'Q', 'M', 'P', 'O', 'A', 'G', 'N', 'T'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kByteOrderMark = 0x01020304u;
+
+// Appends plain values and length-prefixed byte strings.
+class Writer {
+ public:
+  template <typename T>
+  void put(const T& value) {
+    bytes_.append(reinterpret_cast<const char*>(&value), sizeof(T));
+  }
+  void putString(const std::string& s) {
+    put<std::uint64_t>(s.size());
+    bytes_ += s;
+  }
+  std::string& bytes() { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+// Reads them back, throwing std::runtime_error naming the file and the section on a short read.
+class Reader {
+ public:
+  Reader(const std::string& bytes, std::size_t end, const std::string& path) : bytes_(bytes), end_(end), path_(path) {}
+  template <typename T>
+  T get(const char* what) {
+    need(sizeof(T), what);
+    T value;
+    std::memcpy(&value, bytes_.data() + offset_, sizeof(T));
+    offset_ += sizeof(T);
+    return value;
+  }
+  std::string getString(const char* what) {
+    const auto size = get<std::uint64_t>(what);
+    need(size, what);
+    std::string s = bytes_.substr(offset_, size);
+    offset_ += size;
+    return s;
+  }
+  bool atEnd() const { return offset_ == end_; }
+
+ private:
+  void need(std::uint64_t size, const char* what) const {
+    if (size > end_ - offset_) {
+      throw std::runtime_error("agent checkpoint '" + path_ + "' is truncated in its " + what);
+    }
+  }
+  const std::string& bytes_;
+  std::size_t end_;
+  std::size_t offset_ = 0;
+  const std::string& path_;
+};
+
+// What a checkpoint must agree on: every hyper-parameter except who runs the gradient steps (a
+// lockstep run may resume free-running and back).
+std::string fingerprint(const AgentConfig& config) {
+  std::ostringstream out;
+  out.precision(17);
+  out << describe(config.mpo) << "learner_steps_per_env_step=" << config.learnerStepsPerEnvironmentStep() << '\n'
+      << "evaluation_interval=" << config.evaluation_interval << '\n';
+  return out.str();
+}
+
+// The first line where two fingerprints differ, for the error message.
+std::string firstDifference(const std::string& saved, const std::string& current) {
+  std::istringstream a(saved), b(current);
+  std::string line_a, line_b;
+  while (true) {
+    const bool more_a = static_cast<bool>(std::getline(a, line_a));
+    const bool more_b = static_cast<bool>(std::getline(b, line_b));
+    if (!more_a && !more_b) return "";
+    if (!more_a) line_a = "(nothing)";
+    if (!more_b) line_b = "(nothing)";
+    if (line_a != line_b) return "saved " + line_a + ", this agent " + line_b;
+  }
+}
+
+// The learner writes its checkpoint to a file: a scratch file beside the agent's carries it.
+std::string learnerScratchPath(const std::string& path) { return path + ".learner.tmp"; }
+
+}  // namespace
+
+void Agent::save(const std::string& path) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (in_episode_) {
+    throw std::logic_error("Agent::save('" + path + "'): an episode is running; save between episodes");
+  }
+  // The learner's own checkpoint, read back as bytes.
+  const std::string scratch = learnerScratchPath(path);
+  learner_.save(scratch);
+  const std::string learner_bytes = quadruped_common::readWholeFile(scratch);
+  std::remove(scratch.c_str());
+
+  Writer w;
+  w.bytes().append(kMagic, sizeof(kMagic));
+  w.put(kVersion);
+  w.put(kByteOrderMark);
+  w.putString(fingerprint(config_));
+  const Counters& c = counters_;
+  for (std::int64_t value : {c.environment_steps, c.evaluation_steps, c.episodes, c.training_episodes,
+                             c.evaluation_episodes, c.interrupted_episodes, c.training_since_evaluation,
+                             c.ready_steps, c.scheduled_updates}) {
+    w.put(value);
+  }
+  const std::vector<double> sums = accumulator_.state();
+  w.put<std::uint64_t>(sums.size());
+  for (double value : sums) w.put(value);
+  std::ostringstream rng;
+  rng << replay_rng_;
+  w.putString(rng.str());
+  w.putString(replay_.serialize());
+  w.putString(learner_bytes);
+  const std::uint32_t crc = quadruped_common::crc32(w.bytes().data(), w.bytes().size());
+  w.put(crc);
+  quadruped_common::writeFileAtomically(path, w.bytes());
+}
+
+void Agent::load(const std::string& path) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::string bytes = quadruped_common::readWholeFile(path);
+  auto fail = [&path](const std::string& what) { throw std::runtime_error("agent checkpoint '" + path + "' " + what); };
+
+  // Envelope: size, checksum, magic, version, byte order.
+  const std::size_t header = sizeof(kMagic) + 2 * sizeof(std::uint32_t);
+  if (bytes.size() < header + sizeof(std::uint32_t)) fail("is truncated (" + std::to_string(bytes.size()) + " bytes)");
+  if (std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) fail("is not an agent checkpoint (bad magic)");
+  const std::size_t body = bytes.size() - sizeof(std::uint32_t);
+  std::uint32_t stored_crc;
+  std::memcpy(&stored_crc, bytes.data() + body, sizeof(stored_crc));
+  Reader r(bytes, body, path);
+  r.get<std::uint64_t>("magic");
+  const auto version = r.get<std::uint32_t>("version");
+  if (version != kVersion) fail("has version " + std::to_string(version) + ", expected " + std::to_string(kVersion));
+  if (r.get<std::uint32_t>("byte-order mark") != kByteOrderMark) fail("was written with another byte order");
+  if (quadruped_common::crc32(bytes.data(), body) != stored_crc) fail("is corrupt (CRC-32 mismatch)");
+
+  // Config, counters, statistics sums, replay stream: parsed into temporaries first.
+  const std::string saved_fingerprint = r.getString("config fingerprint");
+  if (saved_fingerprint != fingerprint(config_)) {
+    fail("was saved with another config: " + firstDifference(saved_fingerprint, fingerprint(config_)));
+  }
+  Counters c;
+  for (std::int64_t* value : {&c.environment_steps, &c.evaluation_steps, &c.episodes, &c.training_episodes,
+                              &c.evaluation_episodes, &c.interrupted_episodes, &c.training_since_evaluation,
+                              &c.ready_steps, &c.scheduled_updates}) {
+    *value = r.get<std::int64_t>("counters");
+  }
+  std::vector<double> sums(r.get<std::uint64_t>("statistics sums"));
+  if (sums.size() != accumulator_.state().size()) fail("has " + std::to_string(sums.size()) + " statistics sums");
+  for (double& value : sums) value = r.get<double>("statistics sums");
+  StatisticsAccumulator accumulator;
+  accumulator.setState(sums);
+  std::mt19937_64 rng;
+  std::istringstream rng_text(r.getString("replay stream"));
+  rng_text >> rng;
+  if (!rng_text) fail("has an unreadable replay stream state");
+
+  // The replay into a fresh buffer, so that a failure below leaves this one as it was.
+  ReplayBuffer replay(config_.mpo.observation_dim, config_.mpo.action_dim, replay_.config());
+  try {
+    replay.deserialize(r.getString("replay"));
+  } catch (const std::invalid_argument& e) {
+    fail(std::string("has a bad replay: ") + e.what());
+  }
+  const std::string learner_bytes = r.getString("learner checkpoint");
+  if (!r.atEnd()) fail("has trailing bytes after its sections");
+
+  // The learner last: it keeps its state when it refuses, and nothing can fail after it.
+  const std::string scratch = learnerScratchPath(path);
+  quadruped_common::writeFileAtomically(scratch, learner_bytes);
+  try {
+    learner_.load(scratch);
+  } catch (const std::exception& e) {
+    std::remove(scratch.c_str());
+    fail(std::string("has a learner checkpoint that does not load: ") + e.what());
+  }
+  std::remove(scratch.c_str());
+
+  replay_ = std::move(replay);
+  adder_ = NStepAdder(&replay_, adder_.config());
+  replay_rng_ = rng;
+  counters_ = c;
+  accumulator_ = accumulator;
+  rows_.clear();
+  in_episode_ = false;
+  episode_evaluation_ = false;
+  episode_steps_ = 0;
+  episode_return_ = 0.0;
+  evaluation_states_.clear();
+  action_.setZero();
+  row_time_ = std::chrono::steady_clock::now();
+  row_gradient_step_ = learner_.steps();
+}
+
+}  // namespace quadruped_mpo

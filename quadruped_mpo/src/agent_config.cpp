@@ -1,0 +1,51 @@
+#include "quadruped_mpo/agent_config.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace quadruped_mpo {
+
+LearnerSchedule parseLearnerSchedule(const std::string& name) {
+  if (name == "lockstep") return LearnerSchedule::kLockstep;
+  if (name == "free") return LearnerSchedule::kFreeRunning;
+  throw std::invalid_argument("learner schedule '" + name + "' is unknown: expected lockstep or free");
+}
+
+const char* toString(LearnerSchedule schedule) {
+  return schedule == LearnerSchedule::kLockstep ? "lockstep" : "free";
+}
+
+void AgentConfig::validate() const {
+  mpo.validate();
+  // The ratio: 0 (the mpo default) or a finite positive number of gradient steps per env step.
+  if (!(std::isfinite(learner_steps_per_env_step) && learner_steps_per_env_step >= 0)) {
+    std::ostringstream message;
+    message << "AgentConfig.learner_steps_per_env_step = " << learner_steps_per_env_step
+            << " is invalid: must be finite and >= 0 (0: samples_per_insert / batch_size)";
+    throw std::invalid_argument(message.str());
+  }
+  if (evaluation_interval < 0) {
+    throw std::invalid_argument("AgentConfig.evaluation_interval = " + std::to_string(evaluation_interval) +
+                                " is invalid: must be >= 0 (0: no evaluation episodes)");
+  }
+}
+
+double AgentConfig::learnerStepsPerEnvironmentStep() const {
+  return learner_steps_per_env_step > 0 ? learner_steps_per_env_step : mpo.learnerStepsPerEnvironmentStep();
+}
+
+std::string describe(const AgentConfig& config) {
+  std::ostringstream out;
+  out.precision(17);
+  // The mpo fields first, prefixed, so that one listing names every hyper-parameter of a run.
+  std::istringstream mpo_lines(describe(config.mpo));
+  for (std::string line; std::getline(mpo_lines, line);) out << "mpo." << line << '\n';
+  out << "learner_steps_per_env_step=" << config.learner_steps_per_env_step << '\n'
+      << "learner_steps_per_env_step_used=" << config.learnerStepsPerEnvironmentStep() << '\n'
+      << "evaluation_interval=" << config.evaluation_interval << '\n'
+      << "schedule=" << toString(config.schedule) << '\n';
+  return out.str();
+}
+
+}  // namespace quadruped_mpo

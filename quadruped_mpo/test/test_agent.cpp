@@ -1,0 +1,407 @@
+// The actor/learner loop on a toy environment with tiny networks: the replay receives the n-step
+// adder's output (one transition per step), gradient steps follow the configured ratio once the
+// replay is ready, evaluation episodes act with the mean and change nothing, a seed fixes the
+// statistics rows, and a checkpoint continues exactly.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "quadruped_common/atomic_file.h"
+#include "quadruped_mpo/agent.h"
+
+namespace quadruped_mpo {
+namespace {
+
+constexpr int kObs = 4;
+constexpr int kAct = 2;
+
+AgentConfig tinyConfig() {
+  AgentConfig c;
+  c.mpo.observation_dim = kObs;
+  c.mpo.action_dim = kAct;
+  c.mpo.policy_layers = {8};
+  c.mpo.critic_layers = {8};
+  c.mpo.num_samples = 4;
+  c.mpo.batch_size = 16;
+  c.mpo.min_replay_size = 20;
+  c.mpo.replay_size = 1000;
+  c.mpo.target_update_period = 10;
+  c.mpo.seed = 7;
+  c.learner_steps_per_env_step = 0.25;
+  c.evaluation_interval = 2;
+  return c;
+}
+
+// A mirror of the toy observation (swap the first two entries, flip the third) and action (flip
+// the first), an involution as the sagittal mirror is.
+MpoMirror toyMirror() {
+  return MpoMirror{quadruped_symmetry::SignedPermutation({1, 0, 2, 3}, {1, 1, -1, 1}),
+                   quadruped_symmetry::SignedPermutation({0, 1}, {-1, 1})};
+}
+
+// A deterministic toy environment: the state follows the clipped action, the reward prefers
+// actions near a target that moves with time. Episodes of `length` steps, truncated at the end.
+class ToyEnv {
+ public:
+  explicit ToyEnv(int length) : length_(length) {}
+
+  std::vector<double> reset(int episode) {
+    t_ = 0;
+    state_ = {0.1 * episode, -0.2, 0.3, 0.05 * episode};
+    return state_;
+  }
+  // Steps with action; fills reward and the flags.
+  std::vector<double> step(const Eigen::VectorXf& action, StepInfo* info) {
+    ++t_;
+    const double a0 = std::max(-1.0, std::min(1.0, static_cast<double>(action(0))));
+    const double a1 = std::max(-1.0, std::min(1.0, static_cast<double>(action(1))));
+    state_ = {0.9 * state_[0] + 0.1 * a0, 0.9 * state_[1] + 0.1 * a1, std::sin(0.3 * t_), state_[3]};
+    info->reward = -(a0 - 0.5 * state_[2]) * (a0 - 0.5 * state_[2]) - a1 * a1;
+    info->discount = 1.0;
+    info->first = false;
+    info->last = t_ == length_;
+    info->truncated = info->last;
+    return state_;
+  }
+
+ private:
+  int length_;
+  int t_ = 0;
+  std::vector<double> state_;
+};
+
+StepInfo firstStep() {
+  StepInfo info;
+  info.first = true;
+  return info;
+}
+
+// Runs whole episodes; calls `after_step` after every observe() with the returned action.
+template <typename F>
+void runEpisodes(Agent& agent, ToyEnv& env, int episodes, F after_step) {
+  for (int e = 0; e < episodes; ++e) {
+    const int id = static_cast<int>(agent.episodes());
+    std::vector<double> obs = env.reset(id);
+    StepInfo info = firstStep();
+    Eigen::VectorXf action = agent.observe(obs.data(), kObs, info);
+    after_step(info, action);
+    while (!info.last) {
+      obs = env.step(action, &info);
+      action = agent.observe(obs.data(), kObs, info);
+      after_step(info, action);
+    }
+  }
+}
+
+void runEpisodes(Agent& agent, ToyEnv& env, int episodes) {
+  runEpisodes(agent, env, episodes, [](const StepInfo&, const Eigen::VectorXf&) {});
+}
+
+std::vector<StatisticsRow> popAll(Agent& agent) {
+  std::vector<StatisticsRow> rows;
+  StatisticsRow row;
+  while (agent.popRow(&row)) rows.push_back(row);
+  return rows;
+}
+
+// Rows compared value by value, NaN equal to NaN, wall-clock rates left out.
+void expectSameRows(const std::vector<StatisticsRow>& a, const std::vector<StatisticsRow>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    std::vector<double> va = statisticsValues(a[i]), vb = statisticsValues(b[i]);
+    va.pop_back();  // gradient_steps_per_second
+    vb.pop_back();
+    for (size_t k = 0; k < va.size(); ++k) {
+      if (std::isnan(va[k])) {
+        EXPECT_TRUE(std::isnan(vb[k])) << "row " << i << " column " << statisticsColumns()[k];
+      } else {
+        EXPECT_EQ(va[k], vb[k]) << "row " << i << " column " << statisticsColumns()[k];
+      }
+    }
+    EXPECT_EQ(a[i].replay_size, b[i].replay_size);
+    EXPECT_EQ(a[i].evaluation, b[i].evaluation);
+  }
+}
+
+std::string scratchPath(const std::string& name) {
+  return "/tmp/test_agent_" + std::to_string(::getpid()) + "_" + name;
+}
+
+TEST(Agent, ReplayGrowsByTheAddersOutputOneTransitionPerStep) {
+  AgentConfig config = tinyConfig();
+  config.mpo.min_replay_size = 1000;  // no learning: only the replay is watched
+  config.evaluation_interval = 0;
+  Agent agent(config);
+  ToyEnv env(12);
+  int step = 0;
+  runEpisodes(agent, env, 2, [&](const StepInfo& info, const Eigen::VectorXf&) {
+    // Within an episode the adder holds n-1 steps back; the last step flushes them.
+    const int in_episode = step % 13;
+    const int previous = (step / 13) * 12;
+    const int expected = info.last ? previous + 12 : previous + std::max(0, in_episode - (config.mpo.n_step - 1));
+    EXPECT_EQ(agent.replaySize(), expected) << "step " << step;
+    ++step;
+  });
+  EXPECT_EQ(agent.environmentSteps(), 24);
+  EXPECT_EQ(agent.replaySize(), 24);
+  EXPECT_EQ(agent.trainingEpisodes(), 2);
+  EXPECT_EQ(agent.gradientSteps(), 0);
+}
+
+TEST(Agent, GradientStepsFollowTheRatioOnceTheReplayIsReady) {
+  const AgentConfig config = tinyConfig();
+  Agent agent(config);
+  ToyEnv env(15);
+  // Count the training steps taken with a ready replay, as the schedule defines them.
+  std::int64_t ready_steps = 0;
+  runEpisodes(agent, env, 2, [&](const StepInfo& info, const Eigen::VectorXf&) {
+    if (!info.first && agent.replaySize() >= config.mpo.min_replay_size) ++ready_steps;
+    EXPECT_EQ(agent.gradientSteps(), static_cast<std::int64_t>(std::floor(0.25 * ready_steps + 1e-9)));
+  });
+  ASSERT_GT(ready_steps, 5);
+  EXPECT_EQ(agent.gradientSteps(), ready_steps / 4);
+  // Before the replay was ready there was no update at all.
+  const std::vector<StatisticsRow> rows = popAll(agent);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_TRUE(std::isnan(rows[0].critic_loss));
+  EXPECT_TRUE(std::isfinite(rows[1].critic_loss));
+  EXPECT_EQ(rows[1].gradient_step, agent.gradientSteps());
+}
+
+TEST(Agent, TheDefaultRatioIsSamplesPerInsertOverBatch) {
+  AgentConfig config = tinyConfig();
+  config.learner_steps_per_env_step = 0;
+  config.mpo.samples_per_insert = 4;  // 4 / 16: one update per 4 steps
+  EXPECT_DOUBLE_EQ(config.learnerStepsPerEnvironmentStep(), 0.25);
+  config.mpo.batch_size = 256;
+  config.mpo.samples_per_insert = 32;
+  EXPECT_DOUBLE_EQ(config.learnerStepsPerEnvironmentStep(), 1.0 / 8);
+  config.learner_steps_per_env_step = -1;
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+}
+
+TEST(Agent, EvaluationEpisodesUseTheMeanAndChangeNothing) {
+  const AgentConfig config = tinyConfig();  // evaluation after every 2 training episodes
+  Agent agent(config, toyMirror());
+  ToyEnv env(25);
+  runEpisodes(agent, env, 2);
+  EXPECT_TRUE(agent.evaluating());
+  const std::int64_t replay = agent.replaySize(), updates = agent.gradientSteps(), steps = agent.environmentSteps();
+  ASSERT_GT(updates, 0);
+  double eval_return = 0;
+  runEpisodes(agent, env, 1, [&](const StepInfo& info, const Eigen::VectorXf& action) {
+    if (!info.first) eval_return += info.reward;
+    EXPECT_EQ(agent.replaySize(), replay);
+    EXPECT_EQ(agent.gradientSteps(), updates);
+    EXPECT_EQ(agent.environmentSteps(), steps);
+    EXPECT_TRUE(action.allFinite());
+  });
+  EXPECT_EQ(agent.evaluationEpisodes(), 1);
+  EXPECT_EQ(agent.evaluationSteps(), 25);
+  EXPECT_FALSE(agent.evaluating());
+  const std::vector<StatisticsRow> rows = popAll(agent);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_FALSE(rows[1].evaluation);
+  EXPECT_TRUE(rows[2].evaluation);
+  EXPECT_TRUE(std::isnan(rows[2].episode_return));
+  EXPECT_NEAR(rows[2].evaluation_return, eval_return, 1e-9);
+  EXPECT_TRUE(std::isnan(rows[2].critic_loss));  // no learning in it
+  EXPECT_TRUE(std::isfinite(rows[2].policy_mirror_error));
+  EXPECT_GT(rows[2].policy_mirror_error, 0.0);
+  EXPECT_EQ(rows[2].episode, 3);
+  EXPECT_EQ(rows[2].environment_steps, steps);
+}
+
+TEST(Agent, EvaluationActionsAreThePolicyMeanAndTrainingActionsAreSamples) {
+  AgentConfig config = tinyConfig();
+  config.evaluation_interval = 1;
+  Agent agent(config);
+  ToyEnv env(5);
+  std::vector<double> obs = env.reset(0);
+  // Training episode: two first steps at the same observation give different samples.
+  const Eigen::VectorXf a1 = agent.observe(obs.data(), kObs, firstStep());
+  const Eigen::VectorXf a2 = agent.observe(obs.data(), kObs, firstStep());
+  EXPECT_GT((a1 - a2).norm(), 1e-4f);
+  EXPECT_EQ(agent.interruptedEpisodes(), 1);
+  StepInfo info;
+  Eigen::VectorXf action = a2;
+  while (!info.last) {
+    const std::vector<double> next = env.step(action, &info);
+    action = agent.observe(next.data(), kObs, info);
+  }
+  EXPECT_TRUE(agent.evaluating());
+  // Evaluation episode: the mean, the same twice; the learner's own mean agrees.
+  const Eigen::VectorXf e1 = agent.observe(obs.data(), kObs, firstStep());
+  EXPECT_TRUE(agent.evaluating());
+  const Eigen::VectorXf e2 = agent.observe(obs.data(), kObs, firstStep());
+  EXPECT_EQ(e1, e2);
+  GaussianPolicy<float>::Workspace ws;
+  const Eigen::VectorXf obs_f = Eigen::Map<const Eigen::VectorXd>(obs.data(), kObs).cast<float>();
+  agent.learner().policy().forward(ws, obs_f);
+  EXPECT_TRUE(e1.isApprox(ws.mean.col(0)));
+}
+
+TEST(Agent, AnInterruptedEpisodeIsFlushedAndGivesNoRow) {
+  AgentConfig config = tinyConfig();
+  config.mpo.min_replay_size = 1000;
+  Agent agent(config);
+  ToyEnv env(50);
+  std::vector<double> obs = env.reset(0);
+  Eigen::VectorXf action = agent.observe(obs.data(), kObs, firstStep());
+  StepInfo info;
+  for (int i = 0; i < 7; ++i) {
+    obs = env.step(action, &info);
+    action = agent.observe(obs.data(), kObs, info);
+  }
+  EXPECT_EQ(agent.replaySize(), 7 - (config.mpo.n_step - 1));
+  obs = env.reset(1);
+  agent.observe(obs.data(), kObs, firstStep());
+  EXPECT_EQ(agent.replaySize(), 7);  // the pending steps became shorter transitions
+  EXPECT_EQ(agent.interruptedEpisodes(), 1);
+  EXPECT_EQ(agent.episodes(), 0);
+  StatisticsRow row;
+  EXPECT_FALSE(agent.popRow(&row));
+}
+
+TEST(Agent, TheSameSeedGivesTheSameRowsAndAnotherSeedOthers) {
+  auto run = [](std::uint64_t seed, bool augmented) {
+    AgentConfig config = tinyConfig();
+    config.mpo.seed = seed;
+    config.mpo.augmentation = augmented;
+    Agent agent(config, toyMirror());
+    ToyEnv env(20);
+    runEpisodes(agent, env, 5);
+    return popAll(agent);
+  };
+  const std::vector<StatisticsRow> a = run(3, true), b = run(3, true), c = run(4, true);
+  expectSameRows(a, b);
+  ASSERT_EQ(a.size(), c.size());
+  EXPECT_NE(a.back().critic_loss, c.back().critic_loss);
+  // The augmented learner differs from the normal one on the same data stream's seed.
+  const std::vector<StatisticsRow> n = run(3, false);
+  EXPECT_NE(a.back().critic_loss, n.back().critic_loss);
+}
+
+TEST(Agent, ACheckpointContinuesExactly) {
+  const AgentConfig config = tinyConfig();
+  const std::string path = scratchPath("continue.bin");
+  ToyEnv env(20);
+  // The original runs 4 episodes, saves, runs 4 more.
+  Agent original(config, toyMirror());
+  runEpisodes(original, env, 4);
+  popAll(original);
+  original.save(path);
+  std::vector<Eigen::VectorXf> actions_original;
+  runEpisodes(original, env, 4,
+              [&](const StepInfo&, const Eigen::VectorXf& a) { actions_original.push_back(a); });
+  const std::vector<StatisticsRow> rows_original = popAll(original);
+
+  // A fresh agent loads the checkpoint and runs the same 4 episodes.
+  Agent resumed(config, toyMirror());
+  resumed.load(path);
+  EXPECT_EQ(resumed.episodes(), 4);
+  std::vector<Eigen::VectorXf> actions_resumed;
+  runEpisodes(resumed, env, 4, [&](const StepInfo&, const Eigen::VectorXf& a) { actions_resumed.push_back(a); });
+  expectSameRows(rows_original, popAll(resumed));
+  ASSERT_EQ(actions_original.size(), actions_resumed.size());
+  for (size_t i = 0; i < actions_original.size(); ++i) EXPECT_EQ(actions_original[i], actions_resumed[i]) << i;
+  EXPECT_EQ(resumed.replaySize(), original.replaySize());
+  EXPECT_EQ(resumed.gradientSteps(), original.gradientSteps());
+  std::remove(path.c_str());
+}
+
+TEST(Agent, CheckpointsAreRefusedMidEpisodeAndWhenBadAndLeaveTheAgentAsItWas) {
+  const AgentConfig config = tinyConfig();
+  const std::string path = scratchPath("bad.bin");
+  ToyEnv env(20);
+  Agent agent(config);
+  runEpisodes(agent, env, 2);
+  agent.save(path);
+
+  // Mid-episode: refused.
+  std::vector<double> obs = env.reset(9);
+  agent.observe(obs.data(), kObs, firstStep());
+  EXPECT_THROW(agent.save(path), std::logic_error);
+
+  // A corrupt copy: one byte flipped in the middle.
+  std::string bytes = quadruped_common::readWholeFile(path);
+  bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x5a);
+  const std::string corrupt = scratchPath("corrupt.bin");
+  quadruped_common::writeFileAtomically(corrupt, bytes);
+  Agent other(config);
+  runEpisodes(other, env, 1);
+  const std::int64_t steps = other.environmentSteps(), replay = other.replaySize();
+  EXPECT_THROW(other.load(corrupt), std::runtime_error);
+  EXPECT_THROW(other.load(scratchPath("missing.bin")), std::runtime_error);
+  quadruped_common::writeFileAtomically(corrupt, bytes.substr(0, 30));
+  EXPECT_THROW(other.load(corrupt), std::runtime_error);
+  EXPECT_EQ(other.environmentSteps(), steps);
+  EXPECT_EQ(other.replaySize(), replay);
+
+  // Another config: refused, naming the field.
+  AgentConfig changed = config;
+  changed.mpo.batch_size = 32;
+  Agent third(changed);
+  try {
+    third.load(path);
+    ADD_FAILURE() << "a checkpoint of another config loaded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("batch_size"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(third.environmentSteps(), 0);
+  std::remove(path.c_str());
+  std::remove(corrupt.c_str());
+}
+
+TEST(Agent, BadStepsAreRefusedWithoutChange) {
+  Agent agent(tinyConfig());
+  std::vector<double> obs(kObs, 0.1);
+  StepInfo step;
+  EXPECT_THROW(agent.observe(obs.data(), kObs, step), std::logic_error);  // no episode yet
+  EXPECT_THROW(agent.observe(obs.data(), kObs - 1, firstStep()), std::invalid_argument);
+  obs[2] = std::nan("");
+  EXPECT_THROW(agent.observe(obs.data(), kObs, firstStep()), std::invalid_argument);
+  obs[2] = 0.1;
+  agent.observe(obs.data(), kObs, firstStep());
+  step.truncated = true;  // truncated without last
+  EXPECT_THROW(agent.observe(obs.data(), kObs, step), std::invalid_argument);
+  step = StepInfo();
+  step.discount = 0;  // a termination that does not end the episode
+  EXPECT_THROW(agent.observe(obs.data(), kObs, step), std::invalid_argument);
+  step = StepInfo();
+  step.reward = std::nan("");
+  EXPECT_THROW(agent.observe(obs.data(), kObs, step), std::invalid_argument);
+  EXPECT_EQ(agent.environmentSteps(), 0);
+  EXPECT_EQ(agent.replaySize(), 0);
+  // float observations work as double ones do.
+  const std::vector<float> obs_f(kObs, 0.1f);
+  agent.observe(obs_f.data(), kObs, StepInfo());
+  EXPECT_EQ(agent.environmentSteps(), 1);
+}
+
+TEST(Agent, FreeRunningLearnerStepsOnlyOnDemand) {
+  AgentConfig config = tinyConfig();
+  config.schedule = LearnerSchedule::kFreeRunning;
+  Agent agent(config);
+  EXPECT_FALSE(agent.learnerStep());  // empty replay
+  ToyEnv env(30);
+  runEpisodes(agent, env, 2);
+  EXPECT_EQ(agent.gradientSteps(), 0);  // observe() never updates in this schedule
+  EXPECT_GE(agent.replaySize(), config.mpo.min_replay_size);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(agent.learnerStep());
+  EXPECT_EQ(agent.gradientSteps(), 3);
+  const StatisticsRow current = agent.currentStatistics();
+  EXPECT_EQ(current.gradient_step, 3);
+  EXPECT_TRUE(std::isfinite(current.critic_loss));
+  EXPECT_EQ(parseLearnerSchedule("free"), LearnerSchedule::kFreeRunning);
+  EXPECT_THROW(parseLearnerSchedule("fast"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace quadruped_mpo
