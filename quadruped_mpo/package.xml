@@ -14,5 +14,7 @@
   <depend>eigen</depend>
   <depend>quadruped_common</depend>
   <depend>quadruped_symmetry</depend>
+  <!-- the in-process runner (quadruped_mpo_experiment, train_move) drives the Move environment -->
+  <depend>quadruped_sim</depend>
   <test_depend>rosunit</test_depend>
 </package>
