@@ -5,7 +5,8 @@
   <description>
     The control-suite quadruped (MJCF for MuJoCo, URDF for rviz and the mirror) and its Move task
     (walk 0.5 m/s, run 5 m/s) as a ROS-free C++ library on MuJoCo 2.2: reset, step, observation layout,
-    reward and divergence handling, with tests and a speed benchmark.
+    reward and divergence handling, with tests and a speed benchmark. sim_node puts it on the ROS graph
+    (bundled steps, joint states, IMU, feet, tf, /clock; lockstep or paced), lockstep_driver answers its steps.
   </description>
   <maintainer email="quadruped-mirror@example.com">Quadruped symmetry team</maintainer>
   <license>BSD</license>
