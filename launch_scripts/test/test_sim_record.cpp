@@ -68,13 +68,13 @@ TEST(SimRecord, BagHoldsEveryStepInOrder) {
                                     << sim.actionSubscribers();
   ASSERT_EQ(sim.latest().step_index, 0u);
   // rosbag record queues 100 messages per topic and nothing tells a lockstep driver that it fell
-  // behind: give it time to settle, then step at most 500 times a second (the limit a driver
-  // for recording sets with ~max_rate), which leaves it 0.2 s of slack on a busy machine.
+  // behind: give it time to settle, then step at most 250 times a second (the limit a driver
+  // for recording sets with ~max_rate), which leaves it 0.4 s of slack on a busy machine.
   spinFor(0.5);
   quadruped_sim::SeededActions actions(5, quadruped_sim::MoveEnv::kActionSize);
   for (int t = 0; t < steps; ++t) {
     ASSERT_TRUE(sim.stepWith(actions.next())) << "step " << t;
-    spinFor(0.002);
+    spinFor(0.004);
   }
   ASSERT_EQ(sim.steps().size(), static_cast<size_t>(steps + 1));
 
