@@ -6,9 +6,13 @@ find_package(Eigen3 REQUIRED)
 # Eigen spreads its matrix products over threads through OpenMP (Eigen::setNbThreads).
 find_package(OpenMP)
 
-# Portable by default; -DQUADRUPED_MPO_MARCH=native lets the compiler use this CPU's vector units
-# (AVX2/AVX-512) in the learner's matrix products, at the cost of running only on such CPUs.
-set(QUADRUPED_MPO_MARCH "" CACHE STRING "value for -march= on the learner library (empty: compiler default)")
+# Portable by default (x86-64 baseline: SSE2 products). The learner's matrix products run about 3x
+# faster with this CPU's AVX2/AVX-512: configure the whole workspace with
+# -DCMAKE_CXX_FLAGS=-march=native. Whole workspace, not this package alone: Eigen's memory alignment
+# (16 bytes with SSE2, 64 with AVX-512) must agree in every library that passes Eigen objects along.
+if(NOT CMAKE_CXX_FLAGS MATCHES "-march=")
+  message(STATUS "quadruped_mpo: portable build; -DCMAKE_CXX_FLAGS=-march=native makes the learner ~3x faster")
+endif()
 
 catkin_package(
   INCLUDE_DIRS include
@@ -18,10 +22,8 @@ catkin_package(
 )
 
 # ROS-free library: networks, losses, learner, checkpoints, replay buffer. Sources are listed
-# explicitly (ROS nodes of this package must not land in it); the guard keeps this file valid
-# while the sources are being written.
-set(quadruped_mpo_core_sources)
-foreach(source
+# explicitly (ROS nodes of this package must not land in it).
+set(quadruped_mpo_core_sources
     src/mpo_config.cpp
     src/mlp.cpp
     src/gaussian_policy.cpp
@@ -35,10 +37,6 @@ foreach(source
     src/replay_buffer.cpp
     src/n_step_adder.cpp
     )
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
-    list(APPEND quadruped_mpo_core_sources ${source})
-  endif()
-endforeach()
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
@@ -49,19 +47,11 @@ target_compile_features(quadruped_mpo_core PUBLIC cxx_std_17)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(quadruped_mpo_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
-if(QUADRUPED_MPO_MARCH)
-  target_compile_options(quadruped_mpo_core PRIVATE -march=${QUADRUPED_MPO_MARCH})
-endif()
 
 # Gradient steps per second of the learner at the reference sizes (a program, not a test).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_mpo_step.cpp)
-  add_executable(bench_mpo_step bench/bench_mpo_step.cpp)
-  target_link_libraries(bench_mpo_step quadruped_mpo_core)
-  if(QUADRUPED_MPO_MARCH)
-    target_compile_options(bench_mpo_step PRIVATE -march=${QUADRUPED_MPO_MARCH})
-  endif()
-  install(TARGETS bench_mpo_step RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
+add_executable(bench_mpo_step bench/bench_mpo_step.cpp)
+target_link_libraries(bench_mpo_step quadruped_mpo_core)
+install(TARGETS bench_mpo_step RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Replay throughput at the reference sizes: adds, sampled batches, checkpoint blobs (a program, not a test).
 add_executable(bench_replay_buffer bench/bench_replay_buffer.cpp)

@@ -43,19 +43,20 @@ const MatrixX<S>& Critic<S>::forwardSampled(Workspace& ws, const ConstMatrixRef<
   requireShapes("Critic::forwardSampled", observations.rows(), actions.rows(), observation_size_, action_size_,
                 observations.cols(), actions.cols(), samples_per_state);
   const auto w0 = network_.weight(network_.parameters(), 0);
-  // W0 [s; a] + b0 = (W0_obs s + b0) + W0_act clip(a): the first term once per state.
+  // W0 [s; a] + b0 = (W0_obs s + b0) + W0_act clip(a): the first term once per state, written
+  // into each of its samples' columns, the second accumulated onto it.
   ws.observation_part.resize(w0.rows(), observations.cols());
-  ws.observation_part.noalias() = w0.leftCols(observation_size_) * observations;
-  ws.observation_part.colwise() += network_.bias(network_.parameters(), 0);
+  ws.observation_part.colwise() = network_.bias(network_.parameters(), 0);
+  ws.observation_part.noalias() += w0.leftCols(observation_size_) * observations;
   ws.input.resize(action_size_, actions.cols());
   ws.input = actions.array().max(S(-1)).min(S(1));
   ws.net.outputs.resize(network_.numLinear());
   MatrixX<S>& pre = ws.net.outputs[0];
   pre.resize(w0.rows(), actions.cols());
-  pre.noalias() = w0.rightCols(action_size_) * ws.input;
   for (Eigen::Index j = 0; j < observations.cols(); ++j) {
-    pre.middleCols(j * samples_per_state, samples_per_state).colwise() += ws.observation_part.col(j);
+    pre.middleCols(j * samples_per_state, samples_per_state).colwise() = ws.observation_part.col(j);
   }
+  pre.noalias() += w0.rightCols(action_size_) * ws.input;
   return network_.forwardFromFirstPreactivation(ws.net);
 }
 

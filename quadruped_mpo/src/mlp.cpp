@@ -104,8 +104,7 @@ const MatrixX<S>& Mlp<S>::forwardFromFirstPreactivation(Workspace& ws) const {
   ws.outputs.resize(numLinear());
   // First layer: LayerNorm then tanh, in place over the pre-activation.
   MatrixX<S>& first = ws.outputs[0];
-  layerNormForward<S>(first, ws.normalized, ws.inv_stddev, gain(parameters_), offset(parameters_), first);
-  tanhForward<S>(first, first);
+  layerNormTanhForward<S>(first, ws.normalized, ws.inv_stddev, gain(parameters_), offset(parameters_), first);
   // Further hidden layers: Linear then ELU, in place; the output layer is linear.
   for (int l = 1; l < numLinear(); ++l) {
     linearForward<S>(ws.outputs[l], weight(parameters_, l), bias(parameters_, l), ws.outputs[l - 1]);
@@ -127,19 +126,22 @@ void Mlp<S>::backward(VectorRef<S> grad_parameters, MatrixX<S>* grad_input, Work
   };
   auto grad_bias = [&](int l) { return Eigen::Map<VectorX<S>>(grad_parameters.data() + bias_offset_[l], rowsOf(l)); };
   const int last = numLinear() - 1;
-  // Output layer, then the ELU layers from the top down; ws.grad holds d loss / d layer output.
-  ws.grad = grad_output;
+  // One gradient buffer per layer output, so that repeated calls never reallocate.
+  ws.grads.resize(numLinear());
+  // Output layer, then the ELU layers from the top down; grads[l] is d loss / d outputs[l].
+  ws.grads[last] = grad_output;
   for (int l = last; l >= 1; --l) {
-    if (l < last) eluBackward<S>(ws.grad, ws.grad, ws.outputs[l]);
-    linearBackward<S>(grad_weight(l), grad_bias(l), &ws.grad_next, weight(parameters_, l), ws.outputs[l - 1], ws.grad);
-    ws.grad.swap(ws.grad_next);
+    if (l < last) eluBackward<S>(ws.grads[l], ws.grads[l], ws.outputs[l]);
+    linearBackward<S>(grad_weight(l), grad_bias(l), &ws.grads[l - 1], weight(parameters_, l), ws.outputs[l - 1],
+                      ws.grads[l]);
   }
   // First layer: tanh, LayerNorm, Linear.
-  tanhBackward<S>(ws.grad, ws.grad, ws.outputs[0]);
+  tanhBackward<S>(ws.grads[0], ws.grads[0], ws.outputs[0]);
   Eigen::Map<VectorX<S>> grad_gain(grad_parameters.data() + gain_offset_, hidden_sizes_[0]);
   Eigen::Map<VectorX<S>> grad_offset(grad_parameters.data() + offset_offset_, hidden_sizes_[0]);
-  layerNormBackward<S>(ws.grad_next, grad_gain, grad_offset, ws.grad, ws.normalized, ws.inv_stddev, gain(parameters_));
-  linearBackward<S>(grad_weight(0), grad_bias(0), grad_input, weight(parameters_, 0), input, ws.grad_next);
+  layerNormBackward<S>(ws.grad_pre, grad_gain, grad_offset, ws.grads[0], ws.normalized, ws.inv_stddev,
+                       gain(parameters_));
+  linearBackward<S>(grad_weight(0), grad_bias(0), grad_input, weight(parameters_, 0), input, ws.grad_pre);
 }
 
 template class Mlp<float>;

@@ -87,6 +87,22 @@ TEST(Layers, LayerNormNormalizesEachColumn) {
   }
 }
 
+TEST(Layers, FusedLayerNormTanhIsTheComposition) {
+  Md x = randomMatrix(7, 5, 30, 3.0);
+  Vd gain = randomMatrix(7, 1, 31) + Vd::Ones(7), offset = randomMatrix(7, 1, 32);
+  Md ln, normalized, separate, fused, fused_normalized;
+  Vd inv, fused_inv;
+  layerNormForward<double>(ln, normalized, inv, gain, offset, x);
+  tanhForward<double>(separate, ln);
+  layerNormTanhForward<double>(fused, fused_normalized, fused_inv, gain, offset, x);
+  EXPECT_LT((fused - separate).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((fused_normalized - normalized).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((fused_inv - inv).cwiseAbs().maxCoeff(), 1e-15);
+  // In place, as the networks use it.
+  layerNormTanhForward<double>(x, fused_normalized, fused_inv, gain, offset, x);
+  EXPECT_LT((x - separate).cwiseAbs().maxCoeff(), 1e-15);
+}
+
 TEST(Layers, TanhAndEluGradientsMatchFiniteDifferences) {
   Md x = randomMatrix(5, 4, 13, 3.0), r = randomMatrix(5, 4, 14);
   for (bool elu : {false, true}) {

@@ -12,13 +12,14 @@ namespace quadruped_mpo {
 // LayerNorm's variance floor (PyTorch's and Sonnet's default).
 constexpr double kLayerNormEpsilon = 1e-5;
 
-// out = weight * in + bias (bias added to every column).
+// out = weight * in + bias (bias added to every column). The bias is written first and the
+// product accumulated onto it: one pass less than adding it after, and no zeroing of out.
 template <typename S>
 void linearForward(MatrixX<S>& out, const ConstMatrixRef<S>& weight, const ConstVectorRef<S>& bias,
                    const ConstMatrixRef<S>& in) {
   out.resize(weight.rows(), in.cols());
-  out.noalias() = weight * in;
-  out.colwise() += bias;
+  out.colwise() = bias;
+  out.noalias() += weight * in;
 }
 
 // grad_weight += grad_out * in^T, grad_bias += row sums of grad_out; grad_in = weight^T grad_out
@@ -71,6 +72,27 @@ void layerNormBackward(MatrixX<S>& grad_in, VectorRef<S> grad_gain, VectorRef<S>
     const S mean_g = grad_in.col(c).sum() * inv_rows;
     const S mean_gx = grad_in.col(c).dot(normalized.col(c)) * inv_rows;
     grad_in.col(c) = inv_stddev(c) * (grad_in.col(c).array() - mean_g - normalized.col(c).array() * mean_gx);
+  }
+}
+
+// layerNormForward followed by tanhForward, fused column by column so that each column is read
+// once from memory (the first layer of every network). normalized and inv_stddev as above;
+// out may be the same matrix as in.
+template <typename S>
+void layerNormTanhForward(MatrixX<S>& out, MatrixX<S>& normalized, VectorX<S>& inv_stddev,
+                          const ConstVectorRef<S>& gain, const ConstVectorRef<S>& offset,
+                          const ConstMatrixRef<S>& in) {
+  const Eigen::Index rows = in.rows(), cols = in.cols();
+  normalized.resize(rows, cols);
+  inv_stddev.resize(cols);
+  out.resize(rows, cols);
+  for (Eigen::Index c = 0; c < cols; ++c) {
+    const S mean = in.col(c).mean();
+    normalized.col(c) = in.col(c).array() - mean;
+    const S variance = normalized.col(c).squaredNorm() / static_cast<S>(rows);
+    inv_stddev(c) = S(1) / std::sqrt(variance + static_cast<S>(kLayerNormEpsilon));
+    normalized.col(c) *= inv_stddev(c);
+    out.col(c) = (normalized.col(c).array() * gain.array() + offset.array()).tanh();
   }
 }
 

@@ -19,7 +19,8 @@ class Mlp {
     std::vector<MatrixX<S>> outputs;  // per layer: hidden activations, the last one the network output
     MatrixX<S> normalized;            // LayerNorm's normalized input of the first layer
     VectorX<S> inv_stddev;            // LayerNorm's 1/stddev per column
-    MatrixX<S> grad, grad_next;       // backward scratch
+    std::vector<MatrixX<S>> grads;    // backward: d loss / d outputs[l]
+    MatrixX<S> grad_pre;              // backward: d loss / d first pre-activation
   };
 
   Mlp() = default;

@@ -1,0 +1,118 @@
+// Gradient steps per second of MpoLearner::update at the reference sizes (policy 256-256-256,
+// critic 512-512-256, N = 20, observation 78, action 12), normal and augmented, on 1 and 2
+// threads: the figure to compare with shared/bench/torch_mpo_step.py on the same machine.
+//   bench_mpo_step [--batch 256,512] [--threads 1,2] [--steps 30] [--mode normal,augmented]
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "quadruped_mpo/mpo_learner.h"
+
+namespace {
+
+using quadruped_mpo::MpoConfig;
+using quadruped_mpo::MpoLearner;
+using quadruped_mpo::MpoMirror;
+using quadruped_mpo::TransitionBatch;
+using quadruped_symmetry::SignedPermutation;
+
+std::vector<std::string> split(const std::string& list) {
+  std::vector<std::string> items;
+  std::stringstream in(list);
+  for (std::string item; std::getline(in, item, ',');) items.push_back(item);
+  return items;
+}
+
+// A stand-in mirror like the PyTorch script's: a random signed permutation, here an involution
+// (pairs swapped) as a real mirror is.
+SignedPermutation randomMirror(int n, std::mt19937_64& rng) {
+  std::vector<int> order(n), perm(n), sign(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), rng);
+  for (int i = 0; i < n; ++i) perm[i] = i;
+  for (int k = 0; k + 1 < n; k += 2) std::swap(perm[order[k]], perm[order[k + 1]]);
+  for (int i = 0; i < n; ++i) sign[i] = (rng() & 1) ? 1 : -1;
+  // Signs must agree on a swapped pair for an involution: copy the first one's.
+  for (int i = 0; i < n; ++i) sign[perm[i]] = sign[i < perm[i] ? i : perm[i]];
+  return SignedPermutation(perm, sign);
+}
+
+// The PyTorch script's batch: normal observations, uniform actions in [-1, 1], rewards in [0, 1).
+TransitionBatch randomBatch(int obs, int act, int batch, std::mt19937_64& rng) {
+  std::normal_distribution<float> normal;
+  std::uniform_real_distribution<float> uniform;
+  TransitionBatch b;
+  b.observation = Eigen::MatrixXf::NullaryExpr(obs, batch, [&]() { return normal(rng); });
+  b.next_observation = Eigen::MatrixXf::NullaryExpr(obs, batch, [&]() { return normal(rng); });
+  b.action = Eigen::MatrixXf::NullaryExpr(act, batch, [&]() { return 2 * uniform(rng) - 1; });
+  b.reward = Eigen::VectorXf::NullaryExpr(batch, [&]() { return uniform(rng); });
+  b.discount = Eigen::VectorXf::Constant(batch, 0.99f);
+  return b;
+}
+
+// CPU time of the whole process, all threads.
+double cpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string batches = "256,512", threads = "1,2", modes = "normal,augmented";
+  int steps = 30;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--batch") {
+      batches = argv[i + 1];
+    } else if (flag == "--threads") {
+      threads = argv[i + 1];
+    } else if (flag == "--mode") {
+      modes = argv[i + 1];
+    } else if (flag == "--steps") {
+      steps = std::atoi(argv[i + 1]);
+    } else {
+      std::fprintf(stderr, "unknown flag %s\n", flag.c_str());
+      return 2;
+    }
+  }
+  std::printf("Eigen %d.%d.%d, SIMD: %s\n", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION,
+              Eigen::SimdInstructionSetsInUse());
+  for (const std::string& t : split(threads)) {
+    Eigen::setNbThreads(std::atoi(t.c_str()));
+    for (const std::string& b : split(batches)) {
+      for (const std::string& mode : split(modes)) {
+        MpoConfig config;  // the reference sizes
+        config.batch_size = std::atoi(b.c_str());
+        config.augmentation = mode == "augmented";
+        std::mt19937_64 rng(0);
+        // Both modes get the mirror, so both report the mirror-error statistic.
+        const MpoMirror mirror{randomMirror(config.observation_dim, rng), randomMirror(config.action_dim, rng)};
+        MpoLearner learner(config, mirror);
+        const TransitionBatch batch = randomBatch(config.observation_dim, config.action_dim, config.batch_size, rng);
+        for (int k = 0; k < 3; ++k) learner.update(batch);
+        const auto start = std::chrono::steady_clock::now();
+        const double cpu_start = cpuSeconds();
+        for (int k = 0; k < steps; ++k) learner.update(batch);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double cpu = cpuSeconds() - cpu_start;
+        // The CPU-time figure (all threads together) tells how much a busy machine distorted the wall figure.
+        std::printf("threads=%d batch=%d N=%d policy=256,256,256 critic=512,512,256 %-9s: %.1f gradient steps/s "
+                    "(%.1f per CPU-second)\n",
+                    Eigen::nbThreads(), config.batch_size, config.num_samples, mode.c_str(), steps / seconds,
+                    steps / cpu);
+        std::fflush(stdout);
+      }
+    }
+  }
+  return 0;
+}
