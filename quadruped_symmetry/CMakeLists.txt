@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.10)
 project(quadruped_symmetry)
 
-find_package(catkin REQUIRED COMPONENTS quadruped_sim roscpp sensor_msgs geometry_msgs tf2 tf2_ros tf2_eigen quadruped_msgs)
+find_package(catkin REQUIRED COMPONENTS geometry_msgs quadruped_msgs quadruped_sim roscpp sensor_msgs tf2 tf2_eigen tf2_ros)
 find_package(Eigen3 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(urdfdom_headers REQUIRED)
@@ -18,13 +18,13 @@ catkin_package(
 # ROS-free library: signed permutations, side-token pairing, the URDF joint mirror and the
 # observation/action mirrors. urdfdom stays out of its headers.
 add_library(quadruped_mirror
-  src/signed_permutation.cpp
-  src/side_names.cpp
-  src/urdf_joints.cpp
   src/joint_mirror.cpp
-  src/vector_mirror.cpp
-  src/sagittal_mirror.cpp
   src/pose_mirror.cpp
+  src/sagittal_mirror.cpp
+  src/side_names.cpp
+  src/signed_permutation.cpp
+  src/urdf_joints.cpp
+  src/vector_mirror.cpp
 )
 target_include_directories(quadruped_mirror PUBLIC include)
 target_link_libraries(quadruped_mirror
@@ -40,21 +40,17 @@ target_link_libraries(quadruped_move_mirror PUBLIC quadruped_mirror quadruped_mo
 add_executable(print_mirror src/print_mirror.cpp)
 target_link_libraries(print_mirror quadruped_move_mirror)
 
-# ROS glue: publishes the map, the mirrored joint states and the mirrored torso frame. The guard
-# keeps this file valid while the node is written.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/symmetry_node.cpp)
-  add_executable(symmetry_node src/symmetry_node.cpp)
-  target_include_directories(symmetry_node PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(symmetry_node quadruped_move_mirror ${catkin_LIBRARIES})
-  add_dependencies(symmetry_node ${catkin_EXPORTED_TARGETS})
-  install(TARGETS symmetry_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
+# ROS glue: publishes the map, the mirrored joint states and the mirrored torso frame.
+add_executable(symmetry_node src/symmetry_node.cpp)
+target_include_directories(symmetry_node PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(symmetry_node quadruped_move_mirror ${catkin_LIBRARIES})
+add_dependencies(symmetry_node ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS quadruped_mirror quadruped_move_mirror
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS print_mirror
+install(TARGETS print_mirror symmetry_node
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -65,17 +61,15 @@ if(CATKIN_ENABLE_TESTING)
 
   # Side tokens, URDF geometry checks and the vector mirrors, on the fixtures in test/fixtures.
   catkin_add_gtest(test_mirror_derivation
-    test/test_side_names.cpp
     test/test_joint_mirror.cpp
-    test/test_vector_mirror.cpp
-    test/test_pose_mirror.cpp)
+    test/test_pose_mirror.cpp
+    test/test_side_names.cpp
+    test/test_vector_mirror.cpp)
   target_link_libraries(test_mirror_derivation quadruped_mirror ${GTEST_MAIN_LIBRARIES})
   target_compile_definitions(test_mirror_derivation PRIVATE
     QUADRUPED_SYMMETRY_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/test/fixtures")
 
   # The project's robot: the derived maps against the reference's rule, and against MuJoCo.
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_mirrored_physics.cpp)
-    catkin_add_gtest(test_move_mirror test/test_move_mirror.cpp test/test_mirrored_physics.cpp)
-    target_link_libraries(test_move_mirror quadruped_move_mirror ${GTEST_MAIN_LIBRARIES})
-  endif()
+  catkin_add_gtest(test_move_mirror test/test_move_mirror.cpp test/test_mirrored_physics.cpp)
+  target_link_libraries(test_move_mirror quadruped_move_mirror ${GTEST_MAIN_LIBRARIES})
 endif()

@@ -12,9 +12,11 @@ namespace {
 // The reflection of the base frame about its x-z plane.
 const Eigen::Vector3d kReflect(1.0, -1.0, 1.0);
 
-std::string pairName(const JointGeometry& a, const JointGeometry& b) {
-  return a.name == b.name ? "joint '" + a.name + "' (its own counterpart)"
-                          : "joints '" + a.name + "' and '" + b.name + "'";
+// The subject of an error about a pair, with its verb: "joints 'a' and 'b' have" or, for a
+// joint without side token, "joint 'a' (no side token: its own mirror) has".
+std::string pairName(const JointGeometry& a, const JointGeometry& b, const char* plural_verb, const char* singular_verb) {
+  return a.name == b.name ? "joint '" + a.name + "' (no side token: its own mirror) " + singular_verb
+                          : "joints '" + a.name + "' and '" + b.name + "' " + plural_verb;
 }
 
 bool near(double a, double b, double tolerance) { return std::abs(a - b) <= tolerance; }
@@ -26,7 +28,7 @@ int axisSign(const JointGeometry& a, const JointGeometry& b, double tolerance) {
   const Eigen::Vector3d reflected = (axial ? -1.0 : 1.0) * kReflect.cwiseProduct(a.axis);
   if ((reflected - b.axis).lpNorm<Eigen::Infinity>() <= tolerance) return 1;
   if ((reflected + b.axis).lpNorm<Eigen::Infinity>() <= tolerance) return -1;
-  throw std::invalid_argument(pairName(a, b) + ": the reflected axis of '" + a.name + "' " + formatVector(reflected) +
+  throw std::invalid_argument(pairName(a, b, "have", "has") + " axes that do not mirror: the reflected axis of '" + a.name + "' " + formatVector(reflected) +
                               (axial ? " (axial: -R a)" : " (polar: R a)") + " is neither equal nor opposite to the axis of '" +
                               b.name + "' " + formatVector(b.axis) + " in the base frame (tolerance " +
                               formatNumber(tolerance) + "): the robot is not mirror-symmetric");
@@ -38,13 +40,13 @@ void checkLimits(const JointGeometry& a, const JointGeometry& b, int sign, doubl
     const double lo = sign > 0 ? a.lower : -a.upper;
     const double hi = sign > 0 ? a.upper : -a.lower;
     if (!near(lo, b.lower, tolerance) || !near(hi, b.upper, tolerance)) {
-      throw std::invalid_argument(pairName(a, b) + " have asymmetric limits: '" + a.name + "' " +
+      throw std::invalid_argument(pairName(a, b, "have", "has") + " asymmetric limits: '" + a.name + "' " +
                                   formatRange(a.lower, a.upper) + " mirrors (sign " + std::to_string(sign) + ") to " +
                                   formatRange(lo, hi) + " but '" + b.name + "' has " + formatRange(b.lower, b.upper));
     }
   }
   if (!near(a.effort, b.effort, tolerance) || !near(a.velocity, b.velocity, tolerance)) {
-    throw std::invalid_argument(pairName(a, b) + " have different effort/velocity limits: " +
+    throw std::invalid_argument(pairName(a, b, "have", "has") + " asymmetric effort/velocity limits: " +
                                 formatRange(a.effort, a.velocity) + " and " + formatRange(b.effort, b.velocity));
   }
 }
@@ -107,12 +109,12 @@ JointMirror deriveJointMirror(const RobotJoints& robot, const JointMirrorOptions
     const JointGeometry& a = joints[i];
     const JointGeometry& b = joints[counterpart[i]];
     if (a.type != b.type) {
-      throw std::invalid_argument(robot.source + ": " + pairName(a, b) + " have different types (" + toString(a.type) +
+      throw std::invalid_argument(robot.source + ": " + pairName(a, b, "have", "has") + " different types (" + toString(a.type) +
                                   " and " + toString(b.type) + ")");
     }
     const Eigen::Vector3d mirrored_origin = kReflect.cwiseProduct(a.origin);
     if ((mirrored_origin - b.origin).lpNorm<Eigen::Infinity>() > options.position_tolerance) {
-      throw std::invalid_argument(robot.source + ": " + pairName(a, b) + " have asymmetric origins in the base frame '" +
+      throw std::invalid_argument(robot.source + ": " + pairName(a, b, "have", "has") + " asymmetric origins in the base frame '" +
                                   robot.base_link + "': '" + a.name + "' at " + formatVector(a.origin) + " mirrors to " +
                                   formatVector(mirrored_origin) + " but '" + b.name + "' is at " + formatVector(b.origin) +
                                   " (tolerance " + formatNumber(options.position_tolerance) + " m)");
@@ -120,7 +122,7 @@ JointMirror deriveJointMirror(const RobotJoints& robot, const JointMirrorOptions
     const int parent_a = a.parent_joint < 0 ? -1 : counterpart[a.parent_joint];
     if (parent_a != b.parent_joint) {
       const auto label = [&](int j) { return j < 0 ? std::string("the base") : "joint '" + joints[j].name + "'"; };
-      throw std::invalid_argument(robot.source + ": " + pairName(a, b) + " hang from non-mirrored parents: '" + a.name +
+      throw std::invalid_argument(robot.source + ": " + pairName(a, b, "hang", "hangs") + " from non-mirrored parents: '" + a.name +
                                   "' below " + label(a.parent_joint) + " (whose counterpart is " + label(parent_a) +
                                   ") but '" + b.name + "' below " + label(b.parent_joint));
     }

@@ -150,7 +150,7 @@ TEST(JointMirror, RefusesAsymmetricRobots) {
   expectError<std::invalid_argument>("asymmetric_limits.urdf",
                                      {"pitch_left", "pitch_right", "asymmetric limits", "[-0.5, 1]", "[-1, 0.5]"});
   expectError<std::invalid_argument>("skew_axis.urdf", {"pitch_left", "pitch_right", "(0, 1, 0)", "(0.6, 0.8, 0)"});
-  expectError<std::invalid_argument>("central_off_plane.urdf", {"tail_pitch", "own counterpart", "0.1"});
+  expectError<std::invalid_argument>("central_off_plane.urdf", {"tail_pitch", "no side token", "0.1"});
   expectError<std::invalid_argument>("central_bad_axis.urdf", {"tail_twist", "(-0.6, 0.8, 0)", "neither"});
   expectError<std::invalid_argument>("asymmetric_tree.urdf", {"knee_left", "knee_right", "parents", "hip_left"});
   expectError<std::invalid_argument>("type_mismatch.urdf", {"hip_left", "hip_right", "continuous", "prismatic"});
