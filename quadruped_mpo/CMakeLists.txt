@@ -112,11 +112,24 @@ install(TARGETS quadruped_mpo_agent quadruped_mpo_experiment
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS train_move RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# The grid of runs (train_move in parallel processes) and the figures (Debian's matplotlib).
+catkin_install_python(PROGRAMS scripts/run_study.py scripts/plot_study.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # The agent's schedule, evaluation episodes, determinism and checkpoints (tiny networks).
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_agent.cpp)
     catkin_add_gtest(test_agent test/test_agent.cpp)
     target_link_libraries(test_agent quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
+  endif()
+  # The small study end to end through the programs (grid, CSVs, figures, resume); about 30 s.
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_study_end_to_end.cpp)
+    catkin_add_gtest(test_study_end_to_end test/test_study_end_to_end.cpp TIMEOUT 300)
+    target_link_libraries(test_study_end_to_end quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
+    add_dependencies(test_study_end_to_end train_move)
+    target_compile_definitions(test_study_end_to_end PRIVATE
+      QUADRUPED_MPO_TRAIN_MOVE="$<TARGET_FILE:train_move>"
+      QUADRUPED_MPO_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
+      QUADRUPED_MPO_PYTHON="${PYTHON_EXECUTABLE}")
   endif()
 endif()

@@ -1,0 +1,220 @@
+// The in-process study end to end, through its executables: run_study.py's small preset runs the
+// whole grid (train_move per run, MuJoCo, tiny networks), writes CSVs of the expected shape, the
+// figures and the summary; an interrupted run resumes from its checkpoint to the same curve while
+// the finished runs are left untouched; plot_study.py draws a single run's curve.
+// Paths of the programs come from the build (compile definitions).
+#include <gtest/gtest.h>
+
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "quadruped_common/atomic_file.h"
+#include "quadruped_mpo/training_statistics.h"
+
+namespace {
+
+const std::string kTrainMove = QUADRUPED_MPO_TRAIN_MOVE;
+const std::string kRunStudy = QUADRUPED_MPO_SCRIPTS "/run_study.py";
+const std::string kPlotStudy = QUADRUPED_MPO_SCRIPTS "/plot_study.py";
+const std::string kPython = QUADRUPED_MPO_PYTHON;
+
+std::string shellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// Runs a command, its output into log; returns the exit status.
+int run(const std::string& command, const std::string& log) {
+  const int status = std::system(("MPLBACKEND=Agg " + command + " > " + shellQuote(log) + " 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+bool exists(const std::string& path) {
+  struct stat info;
+  return ::stat(path.c_str(), &info) == 0;
+}
+
+std::int64_t sizeOf(const std::string& path) {
+  struct stat info;
+  return ::stat(path.c_str(), &info) == 0 ? static_cast<std::int64_t>(info.st_size) : -1;
+}
+
+// Modification time in nanoseconds.
+std::int64_t mtimeOf(const std::string& path) {
+  struct stat info;
+  if (::stat(path.c_str(), &info) != 0) return -1;
+  return static_cast<std::int64_t>(info.st_mtim.tv_sec) * 1000000000 + info.st_mtim.tv_nsec;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+// A CSV line without its last field (gradient_steps_per_second: wall-clock, not reproducible).
+std::string withoutLastField(const std::string& line) { return line.substr(0, line.rfind(',')); }
+
+std::string header() {
+  std::string h;
+  for (const std::string& c : quadruped_mpo::statisticsColumns()) h += (h.empty() ? "" : ",") + c;
+  return h;
+}
+
+class StudyEndToEnd : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char pattern[] = "/tmp/quadruped_study_XXXXXX";
+    ASSERT_NE(::mkdtemp(pattern), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override {
+    if (!HasFailure()) std::system(("rm -rf " + shellQuote(dir_)).c_str());
+    else std::printf("kept %s for inspection\n", dir_.c_str());
+  }
+  std::string studyCommand(const std::string& output) const {
+    return kPython + " " + shellQuote(kRunStudy) + " --preset small --jobs 2 --output-dir " + shellQuote(output) +
+           " --train-move " + shellQuote(kTrainMove) + " --plot-study " + shellQuote(kPlotStudy);
+  }
+  std::string dir_;
+};
+
+const char* kTasks[] = {"walk", "run"};
+const char* kConditions[] = {"normal", "augmented"};
+const int kBatches[] = {256, 512};
+const int kSeeds[] = {0, 1};
+
+std::vector<std::string> runNames() {
+  std::vector<std::string> names;
+  for (const char* t : kTasks)
+    for (int b : kBatches)
+      for (const char* c : kConditions)
+        for (int s : kSeeds) names.push_back(std::string(t) + "_" + c + "_b" + std::to_string(b) + "_s" + std::to_string(s));
+  return names;
+}
+
+TEST_F(StudyEndToEnd, TheSmallGridRunsPlotsAndResumesWithoutRedoingFinishedRuns) {
+  const std::string study = dir_ + "/study";
+  ASSERT_EQ(run(studyCommand(study), dir_ + "/first.log"), 0) << quadruped_common::readWholeFile(dir_ + "/first.log");
+
+  // Every run: its files, the CSV's header and one row per episode. The small preset: 600 env
+  // steps of 50-step episodes = 12 training episodes, an evaluation after every 3 = 4 more rows.
+  const std::vector<std::string> names = runNames();
+  ASSERT_EQ(names.size(), 16u);
+  for (const std::string& name : names) {
+    const std::string run_dir = study + "/" + name;
+    for (const char* file : {"learning_curve.csv", "checkpoint.bin", "config.txt", "done", "train.log"}) {
+      EXPECT_TRUE(exists(run_dir + "/" + file)) << run_dir << "/" << file;
+    }
+    const std::vector<std::string> rows = lines(quadruped_common::readWholeFile(run_dir + "/learning_curve.csv"));
+    ASSERT_EQ(rows.size(), 17u) << name;
+    EXPECT_EQ(rows[0], header());
+    int evaluations = 0;
+    for (size_t i = 1; i < rows.size(); ++i) {
+      EXPECT_EQ(std::count(rows[i].begin(), rows[i].end(), ','), 12) << name << " row " << i;
+      // episode column = row number; evaluation rows have no episode return.
+      std::istringstream fields(rows[i]);
+      std::vector<std::string> f;
+      for (std::string v; std::getline(fields, v, ',');) f.push_back(v);
+      ASSERT_EQ(f.size(), 13u);
+      EXPECT_EQ(std::stoi(f[2]), static_cast<int>(i)) << name;
+      if (f[3] == "nan") {
+        ++evaluations;
+        EXPECT_NE(f[4], "nan") << name << " row " << i;
+      }
+    }
+    EXPECT_EQ(evaluations, 4) << name;
+    // The last row: every training step counted, learning happened.
+    EXPECT_NE(rows.back().find(",600,16,"), std::string::npos) << rows.back();
+  }
+  for (const char* file : {"returns.png", "mirror_error.png", "summary.md"}) {
+    EXPECT_GT(sizeOf(study + "/" + file), 1000) << file;
+  }
+  EXPECT_NE(quadruped_common::readWholeFile(study + "/study.json").find("walk_normal_b256_s0"), std::string::npos);
+  const std::string summary = quadruped_common::readWholeFile(study + "/summary.md");
+  EXPECT_NE(summary.find("## walk, batch 256"), std::string::npos);
+  EXPECT_NE(summary.find("## run, batch 512"), std::string::npos);
+  EXPECT_NE(summary.find("augmented / normal"), std::string::npos);
+
+  // Interrupt one run: its state as a kill after episode 10 of 16 leaves it. The checkpoint is
+  // the one of episode 8 (a train_move run of the same arguments with half the budget), the CSV
+  // holds two rows more than the checkpoint, and there is no done marker.
+  const std::string victim = study + "/walk_augmented_b256_s1";
+  const std::string reference = quadruped_common::readWholeFile(victim + "/learning_curve.csv");
+  const std::vector<std::string> log = lines(quadruped_common::readWholeFile(victim + "/train.log"));
+  ASSERT_FALSE(log.empty());
+  ASSERT_EQ(log[0].rfind("$ ", 0), 0u);
+  std::string command = log[0].substr(2);
+  const std::string budget = "--env-steps 600";
+  ASSERT_NE(command.find(budget), std::string::npos) << command;
+  command.replace(command.find(budget), budget.size(), "--env-steps 300");
+  const std::string partial = dir_ + "/partial";
+  command.replace(command.find("--output-dir " + victim), std::string("--output-dir " + victim).size(),
+                  "--output-dir " + partial);
+  ASSERT_EQ(run(command + " --quiet", dir_ + "/partial.log"), 0) << quadruped_common::readWholeFile(dir_ + "/partial.log");
+  const std::vector<std::string> ref_rows = lines(reference);
+  std::string interrupted;
+  for (size_t i = 0; i <= 10; ++i) interrupted += ref_rows[i] + "\n";
+  quadruped_common::writeFileAtomically(victim + "/learning_curve.csv", interrupted + "0,55");  // and a torn row
+  ASSERT_EQ(std::rename((partial + "/checkpoint.bin").c_str(), (victim + "/checkpoint.bin").c_str()), 0);
+  ASSERT_EQ(std::remove((victim + "/done").c_str()), 0);
+
+  // The other runs' files, to be left as they are.
+  std::map<std::string, std::pair<std::int64_t, std::string>> before;
+  for (const std::string& name : names) {
+    if (study + "/" + name == victim) continue;
+    for (const char* file : {"learning_curve.csv", "checkpoint.bin", "config.txt", "done"}) {
+      const std::string path = study + "/" + name + "/" + file;
+      before[path] = {mtimeOf(path), quadruped_common::readWholeFile(path)};
+    }
+  }
+
+  // Again: 15 runs skipped, the victim resumed to the same curve.
+  ASSERT_EQ(run(studyCommand(study), dir_ + "/second.log"), 0) << quadruped_common::readWholeFile(dir_ + "/second.log");
+  const std::string second = quadruped_common::readWholeFile(dir_ + "/second.log");
+  size_t skipped = 0;
+  for (size_t at = second.find("skipped (done)"); at != std::string::npos; at = second.find("skipped (done)", at + 1)) {
+    ++skipped;
+  }
+  EXPECT_EQ(skipped, 15u) << second;
+  for (const auto& [path, state] : before) {
+    EXPECT_EQ(mtimeOf(path), state.first) << path << " was rewritten";
+    EXPECT_EQ(quadruped_common::readWholeFile(path), state.second) << path << " changed";
+  }
+  EXPECT_TRUE(exists(victim + "/done"));
+  const std::vector<std::string> resumed = lines(quadruped_common::readWholeFile(victim + "/learning_curve.csv"));
+  ASSERT_EQ(resumed.size(), ref_rows.size());
+  for (size_t i = 0; i < resumed.size(); ++i) {
+    EXPECT_EQ(withoutLastField(resumed[i]), withoutLastField(ref_rows[i])) << "row " << i;
+  }
+  EXPECT_NE(quadruped_common::readWholeFile(victim + "/train.log").find("resumed at episode 8"), std::string::npos);
+
+  // A single run's curve.
+  ASSERT_EQ(run(kPython + " " + shellQuote(kPlotStudy) + " " + shellQuote(victim), dir_ + "/single.log"), 0)
+      << quadruped_common::readWholeFile(dir_ + "/single.log");
+  EXPECT_GT(sizeOf(victim + "/learning_curve.png"), 1000);
+}
+
+TEST_F(StudyEndToEnd, TrainMoveRefusesBadArgumentsNamingThem) {
+  const std::string log = dir_ + "/bad.log";
+  EXPECT_EQ(run(shellQuote(kTrainMove) + " --output-dir " + shellQuote(dir_ + "/x") + " --env-steps 10 --task swim", log), 2);
+  EXPECT_NE(quadruped_common::readWholeFile(log).find("swim"), std::string::npos);
+  EXPECT_EQ(run(shellQuote(kTrainMove) + " --output-dir " + shellQuote(dir_ + "/x"), log), 2);  // no budget
+  EXPECT_NE(quadruped_common::readWholeFile(log).find("budget"), std::string::npos);
+  EXPECT_EQ(run(shellQuote(kTrainMove) + " --output-dir " + shellQuote(dir_ + "/x") + " --env-steps 10 --batch-size 0", log), 2);
+  EXPECT_NE(quadruped_common::readWholeFile(log).find("batch_size"), std::string::npos);
+  EXPECT_FALSE(exists(dir_ + "/x"));
+}
+
+}  // namespace
