@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <random>
 
 namespace quadruped_mpo {
 namespace testing {
@@ -24,6 +25,15 @@ inline Eigen::VectorXd numericalGradient(const std::function<double()>& f, doubl
     grad(i) = (up - down) / (2 * h);
   }
   return grad;
+}
+
+// A matrix of uniform entries in [lo, hi) with a fixed seed.
+inline Eigen::MatrixXd randomMatrix(int rows, int cols, unsigned seed, double lo = -1.0, double hi = 1.0) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(lo, hi);
+  Eigen::MatrixXd m(rows, cols);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u(rng);
+  return m;
 }
 
 // Largest entrywise error relative to the larger of the gradient's scale and 1.

@@ -17,31 +17,14 @@ namespace quadruped_mpo {
 namespace {
 
 using testing::Bandit;
-using testing::uniform;
-
-Bandit task() {
-  Bandit t;
-  t.observation_dim = 4;
-  t.action_dim = 2;
-  t.optimum = [](const Eigen::VectorXf& s) {
-    Eigen::VectorXf a(2);
-    a << 0.5f * s(0), -0.4f * s(3);
-    return a;
-  };
-  t.state = [](std::mt19937_64& rng) {
-    Eigen::VectorXf s(4);
-    for (int i = 0; i < 4; ++i) s(i) = uniform(rng, -1.0f, 1.0f);
-    return s;
-  };
-  return t;
-}
+using testing::linearBandit;
 
 class CheckpointTest : public ::testing::Test {
  protected:
   void SetUp() override {
     testing::singleThread();
     path_ = ::testing::TempDir() + "mpo_checkpoint_" + std::to_string(::getpid()) + ".bin";
-    config_ = testing::smallConfig(task());
+    config_ = testing::smallConfig(linearBandit());
     config_.target_update_period = 7;  // a copy falls inside the continued run
   }
   void TearDown() override { std::remove(path_.c_str()); }
@@ -76,11 +59,11 @@ class CheckpointTest : public ::testing::Test {
 };
 
 TEST_F(CheckpointTest, ResumedLearnerContinuesBitIdentically) {
-  const Bandit t = task();
+  const Bandit t = linearBandit();
   MpoLearner original(config_);
   std::mt19937_64 data(31);
   for (int step = 0; step < 10; ++step) original.update(testing::banditBatch(t, 32, data));
-  const Eigen::VectorXf s = Eigen::VectorXf::Constant(4, 0.3f);
+  const Eigen::VectorXf s = Eigen::VectorXf::Constant(3, 0.3f);
   original.act(s, true);  // the acting stream moves too
   original.save(path_);
 
@@ -104,7 +87,7 @@ TEST_F(CheckpointTest, ResumedLearnerContinuesBitIdentically) {
 }
 
 TEST_F(CheckpointTest, CorruptTruncatedForeignAndMissingFilesAreRefused) {
-  const Bandit t = task();
+  const Bandit t = linearBandit();
   MpoLearner learner(config_);
   std::mt19937_64 data(32);
   learner.update(testing::banditBatch(t, 16, data));

@@ -20,14 +20,7 @@ using Vd = Eigen::VectorXd;
 
 constexpr double kTolerance = 1e-6;
 
-// A random matrix with a fixed seed.
-Md randomMatrix(int rows, int cols, unsigned seed, double scale = 1.0) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-scale, scale);
-  Md m(rows, cols);
-  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u(rng);
-  return m;
-}
+using testing::randomMatrix;
 
 // The probe loss sum(probe .* out): its gradient w.r.t. out is probe.
 double probe(const Md& out, const Md& weights) { return (out.array() * weights.array()).sum(); }
@@ -58,7 +51,7 @@ TEST(Layers, LinearBackwardAccumulatesParameterGradients) {
 }
 
 TEST(Layers, LayerNormGradientsMatchFiniteDifferences) {
-  Md x = randomMatrix(6, 4, 8, 2.0), r = randomMatrix(6, 4, 9);
+  Md x = randomMatrix(6, 4, 8, -2.0, 2.0), r = randomMatrix(6, 4, 9);
   Vd gain = randomMatrix(6, 1, 10) + Vd::Ones(6), offset = randomMatrix(6, 1, 11);
   auto loss = [&]() {
     Md out, normalized;
@@ -76,7 +69,7 @@ TEST(Layers, LayerNormGradientsMatchFiniteDifferences) {
 }
 
 TEST(Layers, LayerNormNormalizesEachColumn) {
-  Md x = randomMatrix(8, 3, 12, 5.0), out, normalized;
+  Md x = randomMatrix(8, 3, 12, -5.0, 5.0), out, normalized;
   Vd inv;
   layerNormForward<double>(out, normalized, inv, Vd::Ones(8), Vd::Zero(8), x);
   for (int c = 0; c < 3; ++c) {
@@ -88,7 +81,7 @@ TEST(Layers, LayerNormNormalizesEachColumn) {
 }
 
 TEST(Layers, FusedLayerNormTanhIsTheComposition) {
-  Md x = randomMatrix(7, 5, 30, 3.0);
+  Md x = randomMatrix(7, 5, 30, -3.0, 3.0);
   Vd gain = randomMatrix(7, 1, 31) + Vd::Ones(7), offset = randomMatrix(7, 1, 32);
   Md ln, normalized, separate, fused, fused_normalized;
   Vd inv, fused_inv;
@@ -104,7 +97,7 @@ TEST(Layers, FusedLayerNormTanhIsTheComposition) {
 }
 
 TEST(Layers, TanhAndEluGradientsMatchFiniteDifferences) {
-  Md x = randomMatrix(5, 4, 13, 3.0), r = randomMatrix(5, 4, 14);
+  Md x = randomMatrix(5, 4, 13, -3.0, 3.0), r = randomMatrix(5, 4, 14);
   for (bool elu : {false, true}) {
     auto forward = [&](Md& out) {
       if (elu) {
@@ -158,7 +151,7 @@ TEST(Mlp, ParameterAndInputGradientsMatchFiniteDifferences) {
   mlp.initialize(rng, 0.333, 0.5);
   // Non-trivial LayerNorm parameters and biases so every gradient is exercised.
   mlp.parameters() += 0.1 * randomMatrix(static_cast<int>(mlp.numParameters()), 1, 15);
-  Md x = randomMatrix(5, 6, 16, 2.0), r = randomMatrix(3, 6, 17);
+  Md x = randomMatrix(5, 6, 16, -2.0, 2.0), r = randomMatrix(3, 6, 17);
   Mlp<double>::Workspace ws;
   auto loss = [&]() { return probe(mlp.forward(ws, x), r); };
   loss();
@@ -242,7 +235,7 @@ TEST(Critic, GradientsMatchFiniteDifferencesAndActionsAreClipped) {
   Critic<double> critic(4, 2, {6, 5});
   std::mt19937_64 rng(7);
   critic.network().initialize(rng, 0.333, 0.5);
-  Md s = randomMatrix(4, 5, 22), a = randomMatrix(2, 5, 23, 0.9), r = randomMatrix(1, 5, 24);
+  Md s = randomMatrix(4, 5, 22), a = randomMatrix(2, 5, 23, -0.9, 0.9), r = randomMatrix(1, 5, 24);
   Critic<double>::Workspace ws;
   auto loss = [&]() { return probe(critic.forward(ws, s, a), r); };
   loss();
@@ -263,7 +256,7 @@ TEST(Critic, SampledForwardEqualsForwardOnRepeatedStates) {
   critic.network().initialize(rng, 0.333f, 1.0f);
   const int states = 4, samples = 3;
   Eigen::MatrixXf s = randomMatrix(5, states, 25).cast<float>();
-  Eigen::MatrixXf a = randomMatrix(3, states * samples, 26, 1.5).cast<float>();
+  Eigen::MatrixXf a = randomMatrix(3, states * samples, 26, -1.5, 1.5).cast<float>();
   Eigen::MatrixXf repeated(5, states * samples);
   for (int j = 0; j < states; ++j) {
     for (int i = 0; i < samples; ++i) repeated.col(j * samples + i) = s.col(j);

@@ -15,26 +15,9 @@ namespace {
 
 using testing::Bandit;
 using testing::banditBatch;
+using testing::linearBandit;
 using testing::optimumError;
 using testing::smallConfig;
-using testing::uniform;
-
-Bandit linearBandit() {
-  Bandit task;
-  task.observation_dim = 3;
-  task.action_dim = 2;
-  task.optimum = [](const Eigen::VectorXf& s) {
-    Eigen::VectorXf a(2);
-    a << 0.6f * s(0) - 0.3f * s(1), 0.5f * s(2) + 0.2f;
-    return a;
-  };
-  task.state = [](std::mt19937_64& rng) {
-    Eigen::VectorXf s(3);
-    for (int i = 0; i < 3; ++i) s(i) = uniform(rng, -1.0f, 1.0f);
-    return s;
-  };
-  return task;
-}
 
 TEST(Adam, TwoStepsFollowTheBiasCorrectedFormula) {
   Eigen::VectorXf p(2), g(2);

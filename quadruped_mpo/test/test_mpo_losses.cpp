@@ -18,13 +18,7 @@ using testing::relativeError;
 using Md = Eigen::MatrixXd;
 using Vd = Eigen::VectorXd;
 
-Md randomMatrix(int rows, int cols, unsigned seed, double lo = -1.0, double hi = 1.0) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(lo, hi);
-  Md m(rows, cols);
-  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u(rng);
-  return m;
-}
+using testing::randomMatrix;
 
 Vd flat(const Md& m) { return Eigen::Map<const Vd>(m.data(), m.size()); }
 

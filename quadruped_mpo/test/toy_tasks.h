@@ -49,6 +49,24 @@ inline TransitionBatch banditBatch(const Bandit& task, int batch, std::mt19937_6
   return b;
 }
 
+// Observation 3, action 2, a linear optimum with an offset, states uniform in [-1, 1]^3.
+inline Bandit linearBandit() {
+  Bandit task;
+  task.observation_dim = 3;
+  task.action_dim = 2;
+  task.optimum = [](const Eigen::VectorXf& s) {
+    Eigen::VectorXf a(2);
+    a << 0.6f * s(0) - 0.3f * s(1), 0.5f * s(2) + 0.2f;
+    return a;
+  };
+  task.state = [](std::mt19937_64& rng) {
+    Eigen::VectorXf s(3);
+    for (int i = 0; i < 3; ++i) s(i) = uniform(rng, -1.0f, 1.0f);
+    return s;
+  };
+  return task;
+}
+
 // Small networks and fast rates so a bandit is learnt in a few thousand steps (seconds).
 inline MpoConfig smallConfig(const Bandit& task) {
   MpoConfig c;

@@ -36,23 +36,27 @@ void linearBackward(MatrixRef<S> grad_weight, VectorRef<S> grad_bias, MatrixX<S>
   }
 }
 
+// Column c of in normalized: normalized.col(c) = (x - mean) / sqrt(var + eps), inv_stddev(c) =
+// 1 / sqrt(var + eps) (biased variance). The shared core of the two LayerNorm forwards below.
+template <typename S>
+void normalizeColumn(MatrixX<S>& normalized, VectorX<S>& inv_stddev, const ConstMatrixRef<S>& in, Eigen::Index c) {
+  const S mean = in.col(c).mean();
+  normalized.col(c) = in.col(c).array() - mean;
+  const S variance = normalized.col(c).squaredNorm() / static_cast<S>(in.rows());
+  inv_stddev(c) = S(1) / std::sqrt(variance + static_cast<S>(kLayerNormEpsilon));
+  normalized.col(c) *= inv_stddev(c);
+}
+
 // Per column: normalized = (x - mean) / sqrt(var + eps), out = gain * normalized + offset.
 // normalized and inv_stddev are kept for the backward pass; out may be the same matrix as in.
 template <typename S>
 void layerNormForward(MatrixX<S>& out, MatrixX<S>& normalized, VectorX<S>& inv_stddev,
                       const ConstVectorRef<S>& gain, const ConstVectorRef<S>& offset,
                       const ConstMatrixRef<S>& in) {
-  const Eigen::Index rows = in.rows(), cols = in.cols();
-  normalized.resize(rows, cols);
-  inv_stddev.resize(cols);
-  for (Eigen::Index c = 0; c < cols; ++c) {
-    const S mean = in.col(c).mean();
-    normalized.col(c) = in.col(c).array() - mean;
-    const S variance = normalized.col(c).squaredNorm() / static_cast<S>(rows);
-    inv_stddev(c) = S(1) / std::sqrt(variance + static_cast<S>(kLayerNormEpsilon));
-    normalized.col(c) *= inv_stddev(c);
-  }
-  out.resize(rows, cols);
+  normalized.resize(in.rows(), in.cols());
+  inv_stddev.resize(in.cols());
+  for (Eigen::Index c = 0; c < in.cols(); ++c) normalizeColumn<S>(normalized, inv_stddev, in, c);
+  out.resize(in.rows(), in.cols());
   out = (normalized.array().colwise() * gain.array()).colwise() + offset.array();
 }
 
@@ -82,16 +86,11 @@ template <typename S>
 void layerNormTanhForward(MatrixX<S>& out, MatrixX<S>& normalized, VectorX<S>& inv_stddev,
                           const ConstVectorRef<S>& gain, const ConstVectorRef<S>& offset,
                           const ConstMatrixRef<S>& in) {
-  const Eigen::Index rows = in.rows(), cols = in.cols();
-  normalized.resize(rows, cols);
-  inv_stddev.resize(cols);
-  out.resize(rows, cols);
-  for (Eigen::Index c = 0; c < cols; ++c) {
-    const S mean = in.col(c).mean();
-    normalized.col(c) = in.col(c).array() - mean;
-    const S variance = normalized.col(c).squaredNorm() / static_cast<S>(rows);
-    inv_stddev(c) = S(1) / std::sqrt(variance + static_cast<S>(kLayerNormEpsilon));
-    normalized.col(c) *= inv_stddev(c);
+  normalized.resize(in.rows(), in.cols());
+  inv_stddev.resize(in.cols());
+  out.resize(in.rows(), in.cols());
+  for (Eigen::Index c = 0; c < in.cols(); ++c) {
+    normalizeColumn<S>(normalized, inv_stddev, in, c);
     out.col(c) = (normalized.col(c).array() * gain.array() + offset.array()).tanh();
   }
 }
