@@ -100,18 +100,27 @@ target_link_libraries(quadruped_mpo_agent PUBLIC quadruped_mpo_core)
 # One training run on the Move environment in-process (links MuJoCo through quadruped_move_env);
 # episode seeds come from the sim node's sequence (quadruped_sim_node_logic, ROS-free) so that a
 # run over ROS sees the same episodes.
-add_library(quadruped_mpo_experiment src/experiment.cpp)
+add_library(quadruped_mpo_experiment src/experiment.cpp src/experiment_arguments.cpp)
 target_link_libraries(quadruped_mpo_experiment PUBLIC
   quadruped_mpo_agent quadruped_move_env quadruped_move_mirror quadruped_sim_node_logic)
 
 add_executable(train_move apps/train_move.cpp)
 target_link_libraries(train_move quadruped_mpo_experiment)
+# Mirror error and torque symmetry indices of a trained policy's gait (a run directory's checkpoint).
+add_executable(gait_symmetry apps/gait_symmetry.cpp)
+target_link_libraries(gait_symmetry quadruped_mpo_experiment)
 
 install(TARGETS quadruped_mpo_agent quadruped_mpo_experiment
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS train_move RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS train_move gait_symmetry RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# Gradient steps/s and env steps/s of the training loop per batch and condition (a program, not a test).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_agent_loop.cpp)
+  add_executable(bench_agent_loop bench/bench_agent_loop.cpp)
+  target_link_libraries(bench_agent_loop quadruped_mpo_experiment)
+  install(TARGETS bench_agent_loop RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
 # The grid of runs (train_move in parallel processes) and the figures (Debian's matplotlib).
 catkin_install_python(PROGRAMS scripts/run_study.py scripts/plot_study.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -126,9 +135,10 @@ if(CATKIN_ENABLE_TESTING)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_study_end_to_end.cpp)
     catkin_add_gtest(test_study_end_to_end test/test_study_end_to_end.cpp TIMEOUT 300)
     target_link_libraries(test_study_end_to_end quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
-    add_dependencies(test_study_end_to_end train_move)
+    add_dependencies(test_study_end_to_end train_move gait_symmetry)
     target_compile_definitions(test_study_end_to_end PRIVATE
       QUADRUPED_MPO_TRAIN_MOVE="$<TARGET_FILE:train_move>"
+      QUADRUPED_MPO_GAIT_SYMMETRY="$<TARGET_FILE:gait_symmetry>"
       QUADRUPED_MPO_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
       QUADRUPED_MPO_PYTHON="${PYTHON_EXECUTABLE}")
   endif()

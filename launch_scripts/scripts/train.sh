@@ -1,7 +1,34 @@
 #!/usr/bin/env bash
-# The README's main job: set up, build, then a short training run (filled in by the learner work).
+# The README's main job: set up and build, then a short visible training run of MPO with mirrored
+# data on the quadruped's walk task (in-process, full speed, one core), and its learning curve.
+# Leaves learning_curve.csv, learning_curve.png and checkpoint.bin in the results directory it
+# names at the end (default results/main_job/ in the repository; QUADRUPED_RESULTS_DIR overrides).
+# QUADRUPED_TRAIN_ENV_STEPS sets the budget (default 40000 environment steps: a few minutes on 2
+# cores). The study itself: rosrun quadruped_mpo run_study.py --preset study --output-dir DIR.
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 bash "$repo/launch_scripts/scripts/setup.sh"
-echo "train: the learner is not built yet" >&2
-exit 1
+# Debian's python3 (catkin, matplotlib), not a pyenv one found earlier on PATH.
+export PATH=/usr/bin:/bin:$PATH
+cd "$repo"
+set +u; source devel/setup.bash; set -u
+
+results=${QUADRUPED_RESULTS_DIR:-$repo/results/main_job}
+env_steps=${QUADRUPED_TRAIN_ENV_STEPS:-40000}
+echo "train: walk, augmented, batch 256, seed 0, ${env_steps} environment steps -> ${results}"
+
+# A fresh run each time (train_move --resume would continue an earlier one instead). The study
+# preset's settings: networks of 64-64 (policy) and 128-128 (critic), whose steps are ~15x cheaper
+# than the reference sizes', and Adam 3e-4 (the reference 1e-4 shows no progress in a short run).
+rm -rf "$results"
+rosrun quadruped_mpo train_move --task walk --condition augmented --batch-size 256 --seed 0 \
+  --env-steps "$env_steps" --eval-interval 4 --eval-episodes 4 --checkpoint-interval 10 \
+  --policy-layers 64,64 --critic-layers 128,128 --learning-rate 3e-4 --threads 1 --output-dir "$results"
+
+# The learning curve as a picture, headless.
+MPLBACKEND=Agg rosrun quadruped_mpo plot_study.py "$results" --output "$results/learning_curve.png"
+
+echo "train: results in $results:"
+echo "  learning_curve.csv  (one row per episode; evaluation rows carry evaluation_return)"
+echo "  learning_curve.png  (returns against gradient steps)"
+echo "  checkpoint.bin      (agent checkpoint: learner, replay, counters)"

@@ -58,10 +58,15 @@ def read_config(path):
 
 
 def points(curve, metric):
-    """(gradient steps, returns) of the chosen rows: evaluation rows, or training episodes."""
+    """(gradient steps, returns) of the chosen rows: evaluation rows (the episodes of one evaluation,
+    at one gradient step, averaged), or training episodes."""
     y = curve["evaluation_return"] if metric == "evaluation" else curve["episode_return"]
     keep = ~np.isnan(y)
-    return curve["gradient_step"][keep], y[keep]
+    x, y = curve["gradient_step"][keep], y[keep]
+    if metric != "evaluation" or len(x) == 0:
+        return x, y
+    steps = np.unique(x)
+    return steps, np.array([y[x == s].mean() for s in steps])
 
 
 def mean_curve(runs, grid):

@@ -22,20 +22,24 @@ import sys
 import time
 
 # Budgets and sizes of the presets. small: the end-to-end test (seconds on 2 cores, tiny networks,
-# 50-step episodes). study: the report's figure, sized to about two hours on two dedicated cores
-# (see the README for the measured rates behind it).
+# 50-step episodes). study: the report's figure, sized to about two hours on two dedicated cores:
+# bench_agent_loop measured ~530-640 env steps/s of the training loop per core (either batch, at
+# its default ratio 1/8 or 1/16) with these networks, so a 100k-step run takes ~3 CPU minutes
+# plus its evaluation episodes, and 40 runs on 2 cores ~65-70 minutes (more on a shared machine).
+# Both use Adam 3e-4 instead of the reference 1e-4: at 1e-4 a 100k-step run did not improve on
+# standing (~500), at 3e-4 it walked (~800 from upright starts) by 50k steps.
 PRESETS = {
     "small": {
         "tasks": "walk,run", "batches": "256,512", "conditions": "normal,augmented", "seeds": "0,1",
-        "env_steps": 600, "gradient_steps": 0, "eval_interval": 3, "episode_steps": 50,
+        "env_steps": 600, "gradient_steps": 0, "eval_interval": 3, "eval_episodes": 1, "episode_steps": 50,
         "min_replay": 100, "policy_layers": "16,16", "critic_layers": "16,16", "num_samples": 8,
-        "checkpoint_interval": 4,
+        "learning_rate": 3e-4, "checkpoint_interval": 4,
     },
     "study": {
         "tasks": "walk,run", "batches": "256,512", "conditions": "normal,augmented", "seeds": "0,1,2,3,4",
-        "env_steps": 100000, "gradient_steps": 0, "eval_interval": 5, "episode_steps": 1000,
+        "env_steps": 100000, "gradient_steps": 0, "eval_interval": 5, "eval_episodes": 5, "episode_steps": 1000,
         "min_replay": 1000, "policy_layers": "64,64", "critic_layers": "128,128", "num_samples": 20,
-        "checkpoint_interval": 10,
+        "learning_rate": 3e-4, "checkpoint_interval": 10,
     },
 }
 
@@ -77,11 +81,13 @@ def parse_args(argv):
     parser.add_argument("--env-steps", type=int, help="training environment steps per run")
     parser.add_argument("--gradient-steps", type=int, help="gradient steps per run (0: none)")
     parser.add_argument("--eval-interval", type=int, help="training episodes per evaluation episode")
+    parser.add_argument("--eval-episodes", type=int, help="evaluation episodes each time (averaged in the plots)")
     parser.add_argument("--episode-steps", type=int)
     parser.add_argument("--min-replay", type=int)
     parser.add_argument("--policy-layers")
     parser.add_argument("--critic-layers")
     parser.add_argument("--num-samples", type=int)
+    parser.add_argument("--learning-rate", type=float, help="Adam rate of policy and critic")
     parser.add_argument("--checkpoint-interval", type=int)
     parser.add_argument("--train-move", help="path of the train_move executable")
     parser.add_argument("--plot-study", help="path of plot_study.py")
@@ -110,9 +116,11 @@ def run_name(task, condition, batch, seed):
 def command(args, train_move, task, condition, batch, seed, run_dir):
     cmd = [train_move, "--task", task, "--condition", condition, "--batch-size", str(batch),
            "--seed", str(seed), "--env-steps", str(args.env_steps), "--gradient-steps", str(args.gradient_steps),
-           "--eval-interval", str(args.eval_interval), "--episode-steps", str(args.episode_steps),
+           "--eval-interval", str(args.eval_interval), "--eval-episodes", str(args.eval_episodes),
+           "--episode-steps", str(args.episode_steps),
            "--min-replay", str(args.min_replay), "--policy-layers", args.policy_layers,
            "--critic-layers", args.critic_layers, "--num-samples", str(args.num_samples),
+           "--learning-rate", repr(args.learning_rate),
            "--checkpoint-interval", str(args.checkpoint_interval), "--threads", "1",
            "--output-dir", run_dir, "--resume"]
     return cmd + args.extra.split()

@@ -154,7 +154,11 @@ void Agent::finishEpisode() {
   ++counters_.episodes;
   if (episode_evaluation_) {
     ++counters_.evaluation_episodes;
-    counters_.training_since_evaluation = 0;
+    // The block of evaluation episodes ends after evaluation_episodes of them.
+    if (++counters_.evaluations_in_block >= config_.evaluation_episodes) {
+      counters_.evaluations_in_block = 0;
+      counters_.training_since_evaluation = 0;
+    }
   } else {
     ++counters_.training_episodes;
     ++counters_.training_since_evaluation;

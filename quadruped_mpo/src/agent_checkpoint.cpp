@@ -77,7 +77,8 @@ std::string fingerprint(const AgentConfig& config) {
   std::ostringstream out;
   out.precision(17);
   out << describe(config.mpo) << "learner_steps_per_env_step=" << config.learnerStepsPerEnvironmentStep() << '\n'
-      << "evaluation_interval=" << config.evaluation_interval << '\n';
+      << "evaluation_interval=" << config.evaluation_interval << '\n'
+      << "evaluation_episodes=" << config.evaluation_episodes << '\n';
   return out.str();
 }
 
@@ -119,7 +120,7 @@ void Agent::save(const std::string& path) const {
   const Counters& c = counters_;
   for (std::int64_t value : {c.environment_steps, c.evaluation_steps, c.episodes, c.training_episodes,
                              c.evaluation_episodes, c.interrupted_episodes, c.training_since_evaluation,
-                             c.ready_steps, c.scheduled_updates}) {
+                             c.evaluations_in_block, c.ready_steps, c.scheduled_updates}) {
     w.put(value);
   }
   const std::vector<double> sums = accumulator_.state();
@@ -162,7 +163,7 @@ void Agent::load(const std::string& path) {
   Counters c;
   for (std::int64_t* value : {&c.environment_steps, &c.evaluation_steps, &c.episodes, &c.training_episodes,
                               &c.evaluation_episodes, &c.interrupted_episodes, &c.training_since_evaluation,
-                              &c.ready_steps, &c.scheduled_updates}) {
+                              &c.evaluations_in_block, &c.ready_steps, &c.scheduled_updates}) {
     *value = r.get<std::int64_t>("counters");
   }
   std::vector<double> sums(r.get<std::uint64_t>("statistics sums"));

@@ -29,6 +29,10 @@ void AgentConfig::validate() const {
     throw std::invalid_argument("AgentConfig.evaluation_interval = " + std::to_string(evaluation_interval) +
                                 " is invalid: must be >= 0 (0: no evaluation episodes)");
   }
+  if (evaluation_episodes < 1) {
+    throw std::invalid_argument("AgentConfig.evaluation_episodes = " + std::to_string(evaluation_episodes) +
+                                " is invalid: must be >= 1");
+  }
 }
 
 double AgentConfig::learnerStepsPerEnvironmentStep() const {
@@ -44,6 +48,7 @@ std::string describe(const AgentConfig& config) {
   out << "learner_steps_per_env_step=" << config.learner_steps_per_env_step << '\n'
       << "learner_steps_per_env_step_used=" << config.learnerStepsPerEnvironmentStep() << '\n'
       << "evaluation_interval=" << config.evaluation_interval << '\n'
+      << "evaluation_episodes=" << config.evaluation_episodes << '\n'
       << "schedule=" << toString(config.schedule) << '\n';
   return out.str();
 }

@@ -190,6 +190,11 @@ ExperimentResult runExperiment(const ExperimentConfig& config_in, std::ostream& 
               << "\ngradient_step_budget=" << config.gradient_step_budget << '\n'
               << describe(agent.config());
   quadruped_common::writeFileAtomically(joinPath(config.output_dir, ExperimentFiles::kConfig), description.str());
+  if (!config.arguments.empty()) {
+    std::string arguments;
+    for (const std::string& argument : config.arguments) arguments += argument + "\n";
+    quadruped_common::writeFileAtomically(joinPath(config.output_dir, ExperimentFiles::kArguments), arguments);
+  }
   quadruped_common::CsvWriter curve(curve_path, statisticsColumns(), /*append=*/resume);
   if (config.progress) {
     progress << "train_move: " << quadruped_sim::toString(config.task) << ", " << toString(config.condition)

@@ -218,6 +218,21 @@ TEST(Agent, EvaluationEpisodesUseTheMeanAndChangeNothing) {
   EXPECT_EQ(rows[2].environment_steps, steps);
 }
 
+TEST(Agent, EvaluationsComeInBlocksOfTheConfiguredLength) {
+  AgentConfig config = tinyConfig();
+  config.evaluation_interval = 2;
+  config.evaluation_episodes = 3;
+  Agent agent(config);
+  ToyEnv env(6);
+  runEpisodes(agent, env, 10);
+  std::string kinds;
+  for (const StatisticsRow& row : popAll(agent)) kinds += row.evaluation ? 'E' : 'T';
+  EXPECT_EQ(kinds, "TTEEETTEEE");
+  EXPECT_EQ(agent.evaluationEpisodes(), 6);
+  config.evaluation_episodes = 0;
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+}
+
 TEST(Agent, EvaluationActionsAreThePolicyMeanAndTrainingActionsAreSamples) {
   AgentConfig config = tinyConfig();
   config.evaluation_interval = 1;

@@ -11,6 +11,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -23,6 +25,7 @@
 namespace {
 
 const std::string kTrainMove = QUADRUPED_MPO_TRAIN_MOVE;
+const std::string kGaitSymmetry = QUADRUPED_MPO_GAIT_SYMMETRY;
 const std::string kRunStudy = QUADRUPED_MPO_SCRIPTS "/run_study.py";
 const std::string kPlotStudy = QUADRUPED_MPO_SCRIPTS "/plot_study.py";
 const std::string kPython = QUADRUPED_MPO_PYTHON;
@@ -204,6 +207,20 @@ TEST_F(StudyEndToEnd, TheSmallGridRunsPlotsAndResumesWithoutRedoingFinishedRuns)
   ASSERT_EQ(run(kPython + " " + shellQuote(kPlotStudy) + " " + shellQuote(victim), dir_ + "/single.log"), 0)
       << quadruped_common::readWholeFile(dir_ + "/single.log");
   EXPECT_GT(sizeOf(victim + "/learning_curve.png"), 1000);
+
+  // The gait of its final policy: the checkpoint loads with the run's saved arguments.
+  ASSERT_EQ(run(shellQuote(kGaitSymmetry) + " --episodes 1 --run-dir " + shellQuote(victim), dir_ + "/gait.log"), 0)
+      << quadruped_common::readWholeFile(dir_ + "/gait.log");
+  const std::string gait = quadruped_common::readWholeFile(dir_ + "/gait.log");
+  for (const char* key : {"policy_mirror_error: ", "torque_symmetry_index_instantaneous: ",
+                          "torque_symmetry_index_robinson: "}) {
+    const size_t at = gait.find(key);
+    ASSERT_NE(at, std::string::npos) << gait;
+    const double value = std::atof(gait.c_str() + at + std::strlen(key));
+    EXPECT_GT(value, 0.0) << key;  // an untrained policy is not exactly symmetric
+    EXPECT_LE(value, 2.0) << key;
+  }
+  EXPECT_NE(gait.find("pairs: 8"), std::string::npos) << gait;
 }
 
 TEST_F(StudyEndToEnd, TrainMoveRefusesBadArgumentsNamingThem) {

@@ -7,7 +7,7 @@
 // action is zeros: only the lockstep handshake needs an answer), then the next episode's first step.
 // An episode is a training episode (sampled actions, n-step transitions into the replay, gradient
 // steps in lockstep) or an evaluation episode (the mean action; nothing inserted, nothing learnt),
-// chosen by the agent at the first step (AgentConfig::evaluation_interval).
+// chosen by the agent at the first step (AgentConfig::evaluation_interval, evaluation_episodes).
 #pragma once
 
 #include <Eigen/Core>
@@ -102,7 +102,8 @@ class Agent {
     std::int64_t training_episodes = 0;
     std::int64_t evaluation_episodes = 0;
     std::int64_t interrupted_episodes = 0;
-    std::int64_t training_since_evaluation = 0;  // training episodes since the last evaluation one
+    std::int64_t training_since_evaluation = 0;  // training episodes since the last evaluation block
+    std::int64_t evaluations_in_block = 0;       // evaluation episodes of the running block
     std::int64_t ready_steps = 0;                // training steps taken with the replay ready
     std::int64_t scheduled_updates = 0;          // lockstep updates run for those steps
   };

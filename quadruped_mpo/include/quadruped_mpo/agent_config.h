@@ -33,11 +33,13 @@ struct AgentConfig {
   // more data per gradient step than the ratio allows, whatever the machine's speed.
   double learner_steps_per_env_step = 0.0;
 
-  // One evaluation episode (mean action, no inserts, no learning) after every evaluation_interval
-  // training episodes; 0: never. Episodes are told apart by the agent, not by the environment, so
-  // one environment (the in-process one or the ROS sim) serves both and the two paths see the
-  // same stream of episodes and seeds.
+  // evaluation_episodes evaluation episodes (mean action, no inserts, no learning) after every
+  // evaluation_interval training episodes; interval 0: never. Episodes are told apart by the
+  // agent, not by the environment, so one environment (the in-process one or the ROS sim) serves
+  // both and the two paths see the same stream of episodes and seeds. Several episodes per
+  // evaluation average over the random start orientation (a return is ~0 upside down, ~500 upright).
   int evaluation_interval = 10;
+  int evaluation_episodes = 1;
 
   LearnerSchedule schedule = LearnerSchedule::kLockstep;
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "quadruped_mpo/agent.h"
 #include "quadruped_mpo/mirror_augmentation.h"
@@ -39,6 +40,9 @@ struct ExperimentConfig {
   // budget continues it). Without resume the directory's files are replaced.
   bool resume = false;
   bool progress = true;          // a line per episode on the progress stream
+  // The command line that made this config (experiment_arguments.h), saved with the run so that
+  // its checkpoint can be read back with the same config later; empty: not saved.
+  std::vector<std::string> arguments;
 
   // Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;
@@ -50,6 +54,7 @@ struct ExperimentFiles {
   static constexpr const char* kCheckpoint = "checkpoint.bin";
   static constexpr const char* kConfig = "config.txt";
   static constexpr const char* kDone = "done";
+  static constexpr const char* kArguments = "arguments.txt";
 };
 
 struct ExperimentResult {

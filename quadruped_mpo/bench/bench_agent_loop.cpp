@@ -1,0 +1,145 @@
+// Speed of the in-process training loop, the figures a study's budget is sized from:
+//   bench_agent_loop [--policy-layers 64,64] [--critic-layers 128,128] [--updates N] [--env-steps N]
+// For batch 256 and 512, normal and augmented: gradient steps per second of Agent::learnerStep()
+// alone (a filled replay), and environment steps per second of the lockstep loop with learning
+// (MoveEnv walk + Agent::observe at the default ratio samples_per_insert / batch_size). Rates over
+// wall time and over this thread's CPU time (steadier when other processes share the cores), with
+// the load average before and after (the machine may be shared). One thread (as run_study runs).
+#include <Eigen/Core>
+#include <time.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "quadruped_mpo/experiment.h"
+#include "quadruped_sim/seed_sequence.h"
+
+namespace {
+
+using quadruped_mpo::Agent;
+using quadruped_mpo::AgentConfig;
+using quadruped_sim::MoveEnv;
+
+double cpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+double wallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string loadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+std::vector<int> layers(const char* text) {
+  std::vector<int> out;
+  std::stringstream parts(text);
+  for (std::string part; std::getline(parts, part, ',');) out.push_back(std::atoi(part.c_str()));
+  return out;
+}
+
+quadruped_mpo::StepInfo info(const quadruped_sim::TimeStep& s) {
+  quadruped_mpo::StepInfo i;
+  i.reward = s.reward;
+  i.discount = s.discount;
+  i.first = s.first;
+  i.last = s.last;
+  i.truncated = s.truncated;
+  return i;
+}
+
+// Runs `steps` environment steps through the agent (resetting as episodes end).
+void drive(Agent& agent, MoveEnv& env, std::int64_t steps, quadruped_sim::TimeStep& step, std::uint64_t& episode) {
+  std::vector<double> action(MoveEnv::kActionSize);
+  const Eigen::VectorXf* next = nullptr;
+  auto first = [&]() {
+    step = env.reset(quadruped_sim::episodeSeed(1, episode++));
+    next = &agent.observe(step.observation.data(), MoveEnv::kObservationSize, info(step));
+  };
+  if (!env.episodeRunning()) first();
+  for (std::int64_t i = 0; i < steps; ++i) {
+    if (step.last) first();
+    for (int k = 0; k < MoveEnv::kActionSize; ++k) action[k] = (*next)(k);
+    env.step(&step, action.data(), MoveEnv::kActionSize);
+    next = &agent.observe(step.observation.data(), MoveEnv::kObservationSize, info(step));
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> policy_layers{64, 64}, critic_layers{128, 128};
+  int updates = 100;
+  std::int64_t env_steps = 4000;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string arg = argv[i];
+    if (arg == "--policy-layers") policy_layers = layers(argv[i + 1]);
+    else if (arg == "--critic-layers") critic_layers = layers(argv[i + 1]);
+    else if (arg == "--updates") updates = std::atoi(argv[i + 1]);
+    else if (arg == "--env-steps") env_steps = std::atoll(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "bench_agent_loop: unknown argument %s\n", arg.c_str());
+      return 2;
+    }
+  }
+  Eigen::setNbThreads(1);
+  std::printf("command:");
+  for (int i = 0; i < argc; ++i) std::printf(" %s", argv[i]);
+  std::printf("\nload average before: %s\n", loadAverage().c_str());
+  std::printf("%-6s %-10s | %-28s | %-28s\n", "batch", "condition", "learner alone: grad steps/s", "loop with learning: env steps/s");
+  std::printf("%-6s %-10s | %13s %14s | %13s %14s\n", "", "", "wall", "cpu", "wall", "cpu");
+
+  quadruped_sim::MoveEnvConfig env_config;
+  for (int batch : {256, 512}) {
+    for (bool augmented : {false, true}) {
+      MoveEnv env(env_config);
+      AgentConfig config;
+      config.mpo.policy_layers = policy_layers;
+      config.mpo.critic_layers = critic_layers;
+      config.mpo.batch_size = batch;
+      config.mpo.augmentation = augmented;
+      config.mpo.seed = 1;
+      config.evaluation_interval = 0;
+      config.schedule = quadruped_mpo::LearnerSchedule::kFreeRunning;
+      Agent filler(config, quadruped_mpo::moveMirror(env));
+      // Fill the replay past min_replay_size without learning (free-running: observe only inserts).
+      quadruped_sim::TimeStep step;
+      std::uint64_t episode = 0;
+      drive(filler, env, 2000, step, episode);
+
+      // The learner alone.
+      double wall = wallSeconds(), cpu = cpuSeconds();
+      for (int u = 0; u < updates; ++u) filler.learnerStep();
+      const double learner_wall = updates / (wallSeconds() - wall), learner_cpu = updates / (cpuSeconds() - cpu);
+
+      // The lockstep loop with learning, from a ready replay: a fresh agent in lockstep, filled first.
+      config.schedule = quadruped_mpo::LearnerSchedule::kLockstep;
+      MoveEnv env2(env_config);
+      Agent agent(config, quadruped_mpo::moveMirror(env2));
+      episode = 0;
+      drive(agent, env2, config.mpo.min_replay_size, step, episode);
+      wall = wallSeconds();
+      cpu = cpuSeconds();
+      const std::int64_t before = agent.gradientSteps();
+      drive(agent, env2, env_steps, step, episode);
+      const double loop_wall = env_steps / (wallSeconds() - wall), loop_cpu = env_steps / (cpuSeconds() - cpu);
+      std::printf("%-6d %-10s | %13.1f %14.1f | %13.1f %14.1f   (%lld updates in the loop)\n", batch,
+                  augmented ? "augmented" : "normal", learner_wall, learner_cpu, loop_wall, loop_cpu,
+                  static_cast<long long>(agent.gradientSteps() - before));
+      std::fflush(stdout);
+    }
+  }
+  std::printf("load average after: %s\n", loadAverage().c_str());
+  return 0;
+}
