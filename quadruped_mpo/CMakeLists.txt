@@ -1,7 +1,9 @@
 cmake_minimum_required(VERSION 3.10)
 project(quadruped_mpo)
 
-find_package(catkin REQUIRED COMPONENTS quadruped_common quadruped_symmetry quadruped_sim)
+# roscpp and quadruped_msgs only for the learner node (nodes/); the libraries stay ROS-free and
+# neither is exported.
+find_package(catkin REQUIRED COMPONENTS quadruped_common quadruped_symmetry quadruped_sim roscpp quadruped_msgs)
 find_package(Eigen3 REQUIRED)
 # Eigen spreads its matrix products over threads through OpenMP (Eigen::setNbThreads).
 find_package(OpenMP)
@@ -142,4 +144,27 @@ if(CATKIN_ENABLE_TESTING)
       QUADRUPED_MPO_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
       QUADRUPED_MPO_PYTHON="${PYTHON_EXECUTABLE}")
   endif()
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# The ROS learner node (nodes/): the Agent behind the sims' step topics. Its ROS-free decisions
+# (which steps to feed, whose turn, the mirror map's checks) have a plain gtest.
+# ---------------------------------------------------------------------------------------------
+add_library(quadruped_mpo_node_logic STATIC
+  nodes/step_stream.cpp
+  nodes/episode_turns.cpp
+  nodes/mirror_from_message.cpp
+)
+target_include_directories(quadruped_mpo_node_logic PUBLIC nodes)
+target_link_libraries(quadruped_mpo_node_logic PUBLIC quadruped_mpo_core)
+add_dependencies(quadruped_mpo_node_logic ${catkin_EXPORTED_TARGETS})
+
+add_executable(learner_node nodes/learner_node.cpp nodes/learner_params.cpp)
+target_link_libraries(learner_node quadruped_mpo_node_logic quadruped_mpo_experiment ${catkin_LIBRARIES})
+add_dependencies(learner_node ${catkin_EXPORTED_TARGETS})
+install(TARGETS learner_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_learner_node_logic nodes/test/test_learner_node_logic.cpp)
+  target_link_libraries(test_learner_node_logic quadruped_mpo_node_logic quadruped_move_mirror ${GTEST_MAIN_LIBRARIES})
 endif()

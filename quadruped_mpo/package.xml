@@ -16,5 +16,10 @@
   <depend>quadruped_symmetry</depend>
   <!-- the in-process runner (quadruped_mpo_experiment, train_move) drives the Move environment -->
   <depend>quadruped_sim</depend>
+  <!-- the learner node (nodes/learner_node.cpp) only; the libraries are ROS-free -->
+  <build_depend>roscpp</build_depend>
+  <exec_depend>roscpp</exec_depend>
+  <build_depend>quadruped_msgs</build_depend>
+  <exec_depend>quadruped_msgs</exec_depend>
   <test_depend>rosunit</test_depend>
 </package>

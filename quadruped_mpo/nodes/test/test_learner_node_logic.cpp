@@ -1,0 +1,159 @@
+// The learner node's ROS-free decisions: which EnvSteps reach the agent, whose turn it is with
+// several sims, and which mirror maps it accepts.
+#include <gtest/gtest.h>
+
+#include "episode_turns.h"
+#include "mirror_from_message.h"
+#include "quadruped_symmetry/move_mirror.h"
+#include "step_stream.h"
+
+using quadruped_mpo_node::EpisodeTurns;
+using quadruped_mpo_node::StepStream;
+using quadruped_mpo_node::StepVerdict;
+
+TEST(StepStream, FeedsAnEpisodeInOrderAndDropsDuplicates) {
+  StepStream s;
+  EXPECT_EQ(s.accept(0, 0, true, false), StepVerdict::kFirst);
+  EXPECT_TRUE(s.inEpisode());
+  EXPECT_EQ(s.accept(0, 0, true, false), StepVerdict::kStale);  // the reset's answer, then its topic copy
+  EXPECT_EQ(s.accept(0, 1, false, false), StepVerdict::kNext);
+  EXPECT_EQ(s.accept(0, 1, false, false), StepVerdict::kStale);
+  EXPECT_EQ(s.accept(0, 2, false, true), StepVerdict::kNext);
+  EXPECT_FALSE(s.inEpisode());
+  EXPECT_EQ(s.accept(0, 2, false, true), StepVerdict::kStale);
+  EXPECT_EQ(s.accept(1, 0, true, false), StepVerdict::kFirst);
+  EXPECT_EQ(s.staleSteps(), 3u);
+  EXPECT_EQ(s.brokenEpisodes(), 0u);
+}
+
+TEST(StepStream, AGapCutsTheEpisodeAndItsLaterStepsAreStale) {
+  StepStream s;
+  ASSERT_EQ(s.accept(4, 0, true, false), StepVerdict::kFirst);
+  ASSERT_EQ(s.accept(4, 1, false, false), StepVerdict::kNext);
+  EXPECT_EQ(s.accept(4, 3, false, false), StepVerdict::kBroken);  // step 2 was lost
+  EXPECT_FALSE(s.inEpisode());
+  EXPECT_EQ(s.accept(4, 4, false, false), StepVerdict::kStale);   // never joined to steps 0..1
+  EXPECT_EQ(s.accept(4, 5, false, true), StepVerdict::kStale);
+  EXPECT_EQ(s.accept(5, 0, true, false), StepVerdict::kFirst);
+  EXPECT_EQ(s.brokenEpisodes(), 1u);
+}
+
+TEST(StepStream, ANewEpisodeWithoutItsFirstStepIsBroken) {
+  StepStream s;
+  ASSERT_EQ(s.accept(0, 0, true, false), StepVerdict::kFirst);
+  ASSERT_EQ(s.accept(0, 1, false, false), StepVerdict::kNext);
+  // Episode 1's first step was lost: its step 1 must not continue episode 0.
+  EXPECT_EQ(s.accept(1, 1, false, false), StepVerdict::kBroken);
+  EXPECT_EQ(s.accept(1, 2, false, false), StepVerdict::kStale);
+  // A learner that starts in the middle of a sim's episode never opens it.
+  StepStream late;
+  EXPECT_EQ(late.accept(7, 30, false, false), StepVerdict::kBroken);
+  EXPECT_EQ(late.accept(7, 31, false, false), StepVerdict::kStale);
+}
+
+TEST(StepStream, SkipBeforeMakesEarlierEpisodesStale) {
+  StepStream s;
+  s.skipBefore(3);  // a reset opened episode 3; the sim's latched episode 2 arrives late
+  EXPECT_EQ(s.accept(2, 0, true, false), StepVerdict::kStale);
+  EXPECT_EQ(s.accept(2, 5, false, false), StepVerdict::kStale);
+  EXPECT_EQ(s.accept(3, 0, true, false), StepVerdict::kFirst);
+  EXPECT_EQ(s.accept(3, 1, false, false), StepVerdict::kNext);
+}
+
+TEST(EpisodeTurns, OneEpisodeAtATimeInTheOrderTheSimsAsked) {
+  EpisodeTurns turns;
+  EXPECT_TRUE(turns.request(0));
+  EXPECT_FALSE(turns.request(1));
+  EXPECT_FALSE(turns.request(2));
+  EXPECT_FALSE(turns.request(1));  // queued once
+  EXPECT_TRUE(turns.request(0));   // its own turn
+  EXPECT_EQ(turns.owner(), 0);
+  // 0 ends its episode, then asks again: behind 1 and 2.
+  EXPECT_EQ(turns.release(), 1);
+  EXPECT_FALSE(turns.request(0));
+  EXPECT_EQ(turns.release(), 2);
+  EXPECT_EQ(turns.release(), 0);
+  EXPECT_EQ(turns.release(), -1);
+  EXPECT_EQ(turns.owner(), -1);
+  EXPECT_TRUE(turns.request(2));
+}
+
+TEST(EpisodeTurns, AWithdrawnSimLosesItsPlace) {
+  EpisodeTurns turns;
+  ASSERT_TRUE(turns.request(0));
+  ASSERT_FALSE(turns.request(1));
+  ASSERT_FALSE(turns.request(2));
+  turns.withdraw(1);
+  EXPECT_FALSE(turns.waiting(1));
+  EXPECT_TRUE(turns.waiting(2));
+  EXPECT_EQ(turns.release(), 2);
+}
+
+namespace {
+
+quadruped_msgs::MirrorMap goodMap() {
+  const quadruped_symmetry::SagittalMirror mirror = quadruped_symmetry::deriveMoveMirror();
+  quadruped_msgs::MirrorMap msg;
+  msg.observation_perm = mirror.observation.perm();
+  msg.observation_sign.assign(mirror.observation.sign().begin(), mirror.observation.sign().end());
+  msg.action_perm = mirror.action.perm();
+  msg.action_sign.assign(mirror.action.sign().begin(), mirror.action.sign().end());
+  return msg;
+}
+
+// The message of the std::invalid_argument mirrorFromMessage throws ("" if none).
+std::string refusal(const quadruped_msgs::MirrorMap& msg, int observation_dim = 78, int action_dim = 12) {
+  try {
+    quadruped_mpo_node::mirrorFromMessage(msg, observation_dim, action_dim, "/mirror_map");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(MirrorFromMessage, TheSymmetryNodesMapIsTheLibrarysMirror) {
+  const quadruped_symmetry::SagittalMirror mirror = quadruped_symmetry::deriveMoveMirror();
+  const quadruped_mpo::MpoMirror m = quadruped_mpo_node::mirrorFromMessage(goodMap(), 78, 12, "/mirror_map");
+  EXPECT_EQ(m.observation.perm(), mirror.observation.perm());
+  EXPECT_EQ(m.observation.sign(), mirror.observation.sign());
+  EXPECT_EQ(m.action.perm(), mirror.action.perm());
+  EXPECT_EQ(m.action.sign(), mirror.action.sign());
+}
+
+TEST(MirrorFromMessage, RefusesMapsThatDoNotFitTheLayout) {
+  quadruped_msgs::MirrorMap short_observation = goodMap();
+  short_observation.observation_perm.pop_back();
+  short_observation.observation_sign.pop_back();
+  const std::string why = refusal(short_observation);
+  EXPECT_NE(why.find("/mirror_map"), std::string::npos) << why;
+  EXPECT_NE(why.find("observation_perm has 77 entries"), std::string::npos) << why;
+  EXPECT_NE(why.find("78"), std::string::npos) << why;
+  EXPECT_NE(why.find("~observation_dim"), std::string::npos) << why;
+
+  // The learner's own sizes count: a right map for another layout is refused too.
+  EXPECT_NE(refusal(goodMap(), 78, 8).find("action_perm has 12 entries"), std::string::npos);
+
+  quadruped_msgs::MirrorMap short_sign = goodMap();
+  short_sign.action_sign.pop_back();
+  EXPECT_NE(refusal(short_sign).find("action_sign has 11 entries"), std::string::npos) << refusal(short_sign);
+}
+
+TEST(MirrorFromMessage, RefusesWhatIsNotAMirror) {
+  quadruped_msgs::MirrorMap repeated = goodMap();
+  repeated.action_perm[1] = repeated.action_perm[0];  // not a permutation
+  EXPECT_NE(refusal(repeated).find("action"), std::string::npos);
+
+  quadruped_msgs::MirrorMap zero_sign = goodMap();
+  zero_sign.observation_sign[3] = 0;
+  EXPECT_NE(refusal(zero_sign).find("observation"), std::string::npos);
+
+  // A 3-cycle is a permutation but mirroring twice would not give the input back.
+  quadruped_msgs::MirrorMap cycle = goodMap();
+  for (int i = 0; i < 12; ++i) cycle.action_perm[i] = i;
+  cycle.action_perm[0] = 1;
+  cycle.action_perm[1] = 2;
+  cycle.action_perm[2] = 0;
+  EXPECT_NE(refusal(cycle).find("not its own inverse"), std::string::npos) << refusal(cycle);
+}
