@@ -5,8 +5,8 @@ find_package(catkin REQUIRED)
 # What the rostests of the sim node build against (catkin wants every find_package before catkin_package).
 if(CATKIN_ENABLE_TESTING)
   find_package(catkin REQUIRED COMPONENTS
-    quadruped_msgs quadruped_sim quadruped_symmetry rosbag roscpp rosgraph_msgs rostest sensor_msgs std_srvs tf2_eigen
-    tf2_msgs tf2_ros xmlrpcpp)
+    quadruped_mpo quadruped_msgs quadruped_sim quadruped_symmetry rosbag roscpp rosgraph_msgs rostest sensor_msgs std_srvs
+    tf2_eigen tf2_msgs tf2_ros xmlrpcpp)
 endif()
 catkin_package()
 
@@ -50,6 +50,26 @@ if(CATKIN_ENABLE_TESTING)
     foreach(dependency symmetry_node sim_node quadruped_move_mirror)
       if(TARGET ${dependency})
         add_dependencies(test_${symmetry_test} ${dependency})
+      endif()
+    endforeach()
+  endforeach()
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# rostests of the learner node (train.launch, learner.launch; test nodes compare the graph's run
+# with quadruped_mpo's in-process runner)
+# ---------------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  # a lockstep run with checkpoint, in-process equality and resume; two sims; a refused mirror map
+  foreach(learner_test learner_lockstep learner_two_sims learner_bad_mirror)
+    add_rostest_gtest(test_${learner_test} test/${learner_test}.test test/test_${learner_test}.cpp)
+    target_include_directories(test_${learner_test} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(test_${learner_test} ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+    add_dependencies(test_${learner_test} ${catkin_EXPORTED_TARGETS})
+    # The nodes under test, built with the test.
+    foreach(dependency learner_node sim_node symmetry_node)
+      if(TARGET ${dependency})
+        add_dependencies(test_${learner_test} ${dependency})
       endif()
     endforeach()
   endforeach()

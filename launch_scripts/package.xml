@@ -19,6 +19,8 @@
   <exec_depend>rosbag</exec_depend>
   <!-- symmetry.launch -->
   <exec_depend>quadruped_symmetry</exec_depend>
+  <!-- train.launch, learner.launch -->
+  <exec_depend>quadruped_mpo</exec_depend>
   <!-- rostests of the sim node -->
   <test_depend>rosbag</test_depend>
   <test_depend>roscpp</test_depend>
@@ -29,6 +31,8 @@
   <test_depend>std_srvs</test_depend>
   <test_depend>tf2_msgs</test_depend>
   <test_depend>xmlrpcpp</test_depend>
+  <!-- rostests of the learner node (and its in-process twin) -->
+  <test_depend>quadruped_mpo</test_depend>
   <!-- rostests of the symmetry node -->
   <test_depend>quadruped_symmetry</test_depend>
   <test_depend>tf2_eigen</test_depend>

@@ -1,0 +1,99 @@
+<launch>
+  <!-- MPO training through the ROS graph: the sim(s) (sim.launch), the symmetry node
+       (symmetry.launch: the mirror map, and the mirrored twin for rviz) and the learner
+       (quadruped_mpo learner_node, the same Agent as the in-process runner train_move).
+       mode:=lockstep  the sim waits for each action; the learner runs its gradient steps between
+                       step and action (deterministic: same seed, same curve as train_move).
+       mode:=free      the sim runs paced at `pace` steps per second; a learner thread steps
+                       continuously (the paper's data-limited regime).
+       The default is a short run that ends on its own: after max_environment_steps the learner
+       saves its checkpoint and curve and exits, and (required) roslaunch with it.
+       Scale-out: num_sims sims here (sim 0 in the root namespace, sim1.. in namespaces), plus
+       remote_sims: namespaces of sims launched on other machines under this master, e.g.
+       remote_sims:=sim4,sim5 and there `roslaunch quadruped_launch sim.launch ns:=sim4 publish_clock:=false`. -->
+  <arg name="task" default="walk"/>                 <!-- walk | run -->
+  <arg name="seed" default="0"/>                    <!-- learner and episode seeds -->
+  <arg name="condition" default="augmented"/>       <!-- normal | augmented (mirrored data) -->
+  <arg name="batch" default="256"/>
+  <arg name="mode" default="lockstep"/>             <!-- lockstep | free -->
+  <arg name="pace" default="33.333"/>               <!-- free: sim steps per second (1000 per 30 s) -->
+  <arg name="rviz" default="false"/>                <!-- the robot and its mirror image as they learn -->
+  <arg name="num_sims" default="1"/>                <!-- 1 to 4 sims on this machine -->
+  <arg name="remote_sims" default=""/>              <!-- comma-separated namespaces of sims elsewhere -->
+  <arg name="episode_steps" default="1000"/>
+  <arg name="max_environment_steps" default="20000"/>  <!-- 0: until Ctrl-C -->
+  <arg name="max_gradient_steps" default="0"/>
+  <arg name="output_dir" default="$(env HOME)/.ros/quadruped_train"/>  <!-- checkpoint, curve, config, done -->
+  <arg name="resume" default=""/>                   <!-- "": afresh; auto: output_dir's checkpoint; or a file -->
+  <arg name="checkpoint_every_steps" default="10000"/>
+  <!-- Networks: the reference's 256-256-256 / 512-512-256 learn ~15x slower per step than these. -->
+  <arg name="policy_layers" default="64,64"/>
+  <arg name="critic_layers" default="128,128"/>
+  <arg name="min_replay_size" default="1000"/>
+  <arg name="evaluation_interval" default="2"/>
+  <arg name="learning" default="true"/>             <!-- false: act and store only (benchmarks) -->
+  <arg name="threads" default="1"/>
+  <arg name="publish_rate" default="30"/>           <!-- Hz (wall) of the sims' robot topics and tf -->
+  <arg name="statistics_period" default="1.0"/>
+  <arg name="required" default="true"/>             <!-- the learner's exit ends the launch -->
+  <arg name="wait_for_subscribers" default="0"/>    <!-- learner: hold the start until this many listen to statistics -->
+
+  <arg name="sim_mode" value="$(eval 'lockstep' if arg('mode') == 'lockstep' else 'paced')"/>
+  <!-- sim 0 is in the root namespace (drawn with its mirror image); sim1, sim2, sim3 beside it -->
+  <arg name="sim_namespaces" value="$(eval ','.join([''] + ['sim%d' % i for i in range(1, int(arg('num_sims')))] + [s for s in arg('remote_sims').split(',') if s]))"/>
+
+  <include file="$(find quadruped_launch)/launch/sim.launch">
+    <arg name="task" value="$(arg task)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="mode" value="$(arg sim_mode)"/>
+    <arg name="pace" value="$(arg pace)"/>
+    <arg name="episode_steps" value="$(arg episode_steps)"/>
+    <arg name="publish_rate" value="$(arg publish_rate)"/>
+  </include>
+  <include if="$(eval int(arg('num_sims')) >= 2)" file="$(find quadruped_launch)/launch/sim.launch">
+    <arg name="ns" value="sim1"/> <arg name="frame_prefix" value="sim1/"/> <arg name="publish_clock" value="false"/>
+    <arg name="task" value="$(arg task)"/> <arg name="seed" value="$(eval int(arg('seed')) + 1)"/>
+    <arg name="mode" value="$(arg sim_mode)"/> <arg name="pace" value="$(arg pace)"/>
+    <arg name="episode_steps" value="$(arg episode_steps)"/> <arg name="publish_rate" value="$(arg publish_rate)"/>
+  </include>
+  <include if="$(eval int(arg('num_sims')) >= 3)" file="$(find quadruped_launch)/launch/sim.launch">
+    <arg name="ns" value="sim2"/> <arg name="frame_prefix" value="sim2/"/> <arg name="publish_clock" value="false"/>
+    <arg name="task" value="$(arg task)"/> <arg name="seed" value="$(eval int(arg('seed')) + 2)"/>
+    <arg name="mode" value="$(arg sim_mode)"/> <arg name="pace" value="$(arg pace)"/>
+    <arg name="episode_steps" value="$(arg episode_steps)"/> <arg name="publish_rate" value="$(arg publish_rate)"/>
+  </include>
+  <include if="$(eval int(arg('num_sims')) >= 4)" file="$(find quadruped_launch)/launch/sim.launch">
+    <arg name="ns" value="sim3"/> <arg name="frame_prefix" value="sim3/"/> <arg name="publish_clock" value="false"/>
+    <arg name="task" value="$(arg task)"/> <arg name="seed" value="$(eval int(arg('seed')) + 3)"/>
+    <arg name="mode" value="$(arg sim_mode)"/> <arg name="pace" value="$(arg pace)"/>
+    <arg name="episode_steps" value="$(arg episode_steps)"/> <arg name="publish_rate" value="$(arg publish_rate)"/>
+  </include>
+
+  <!-- The mirror map for the learner; with rviz, the mirrored twin of sim 0 beside it. -->
+  <include file="$(find quadruped_launch)/launch/symmetry.launch">
+    <arg name="sim" value="false"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+  </include>
+
+  <include file="$(find quadruped_launch)/launch/learner.launch">
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="condition" value="$(arg condition)"/>
+    <arg name="batch" value="$(arg batch)"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="sim_namespaces" value="$(arg sim_namespaces)"/>
+    <arg name="max_environment_steps" value="$(arg max_environment_steps)"/>
+    <arg name="max_gradient_steps" value="$(arg max_gradient_steps)"/>
+    <arg name="output_dir" value="$(arg output_dir)"/>
+    <arg name="resume" value="$(arg resume)"/>
+    <arg name="checkpoint_every_steps" value="$(arg checkpoint_every_steps)"/>
+    <arg name="policy_layers" value="$(arg policy_layers)"/>
+    <arg name="critic_layers" value="$(arg critic_layers)"/>
+    <arg name="min_replay_size" value="$(arg min_replay_size)"/>
+    <arg name="evaluation_interval" value="$(arg evaluation_interval)"/>
+    <arg name="learning" value="$(arg learning)"/>
+    <arg name="threads" value="$(arg threads)"/>
+    <arg name="statistics_period" value="$(arg statistics_period)"/>
+    <arg name="required" value="$(arg required)"/>
+    <arg name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
+  </include>
+</launch>

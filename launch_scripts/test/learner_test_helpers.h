@@ -1,0 +1,185 @@
+// What the learner node's rostests share: its statistics as they arrive, its output files (the
+// learning curve, the done marker) read back, and the in-process run with the same settings
+// (quadruped_mpo's runExperiment, the Agent the node drives) to compare the graph with.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <quadruped_msgs/LearnerStatistics.h>
+#include <ros/ros.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "quadruped_mpo/experiment.h"
+#include "sim_client.h"
+
+namespace quadruped_launch_test {
+
+// The statistics the learner publishes, in order.
+class StatisticsLog {
+ public:
+  StatisticsLog() { sub_ = nh_.subscribe("/statistics", 1000, &StatisticsLog::onStatistics, this); }
+  const std::vector<quadruped_msgs::LearnerStatistics>& all() const { return all_; }
+  // The first message of each episode count: the row published at that episode's end.
+  std::vector<quadruped_msgs::LearnerStatistics> rows() const {
+    std::vector<quadruped_msgs::LearnerStatistics> rows;
+    for (const auto& m : all_) {
+      if (m.episodes > 0 && (rows.empty() || m.episodes > rows.back().episodes)) rows.push_back(m);
+    }
+    return rows;
+  }
+
+ private:
+  void onStatistics(const quadruped_msgs::LearnerStatistics::ConstPtr& msg) { all_.push_back(*msg); }
+  ros::NodeHandle nh_;
+  ros::Subscriber sub_;
+  std::vector<quadruped_msgs::LearnerStatistics> all_;
+};
+
+inline bool fileExists(const std::string& path) { return std::ifstream(path).good(); }
+
+inline std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// "key=value" lines (config.txt, the done marker).
+inline std::map<std::string, std::string> readKeyValues(const std::string& path) {
+  std::map<std::string, std::string> values;
+  std::istringstream lines(readText(path));
+  for (std::string line; std::getline(lines, line);) {
+    const auto eq = line.find('=');
+    if (eq != std::string::npos) values[line.substr(0, eq)] = line.substr(eq + 1);
+  }
+  return values;
+}
+
+// A CSV as its header and rows of fields (text, compared exactly).
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int column(const std::string& name) const {
+    for (size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return static_cast<int>(i);
+    }
+    return -1;
+  }
+};
+
+inline std::vector<std::string> splitFields(const std::string& line, char separator = ',') {
+  std::vector<std::string> fields;
+  std::stringstream parts(line);
+  for (std::string field; std::getline(parts, field, separator);) fields.push_back(field);
+  return fields;
+}
+
+inline Csv readCsv(const std::string& path) {
+  Csv csv;
+  std::istringstream lines(readText(path));
+  std::string line;
+  if (std::getline(lines, line)) csv.header = splitFields(line);
+  while (std::getline(lines, line)) {
+    if (!line.empty()) csv.rows.push_back(splitFields(line));
+  }
+  return csv;
+}
+
+// Counts the rows of two learning curves that differ in any column but the wall-clock rate, and
+// describes the first difference in *why. Compares min(rows) rows.
+inline int curveDifferences(const Csv& a, const Csv& b, std::string* why) {
+  int count = 0;
+  const int rate = a.column("gradient_steps_per_second");
+  if (a.header != b.header) {
+    *why = "headers differ";
+    return 1;
+  }
+  for (size_t r = 0; r < std::min(a.rows.size(), b.rows.size()); ++r) {
+    for (size_t c = 0; c < a.header.size(); ++c) {
+      if (static_cast<int>(c) == rate) continue;
+      const std::string& x = c < a.rows[r].size() ? a.rows[r][c] : "";
+      const std::string& y = c < b.rows[r].size() ? b.rows[r][c] : "";
+      if (x != y) {
+        if (count == 0) *why = "row " + std::to_string(r + 1) + ", " + a.header[c] + ": " + x + " against " + y;
+        ++count;
+      }
+    }
+  }
+  return count;
+}
+
+// The describe() part of a config.txt (mpo.* and the agent's fields): what both paths ran with.
+inline std::map<std::string, std::string> agentSettings(const std::string& config_path) {
+  std::map<std::string, std::string> all = readKeyValues(config_path), settings;
+  for (const auto& [key, value] : all) {
+    if (key.rfind("mpo.", 0) == 0 || key.rfind("learner_steps_per_env_step", 0) == 0 || key.rfind("evaluation_", 0) == 0 ||
+        key == "schedule") {
+      settings[key] = value;
+    }
+  }
+  return settings;
+}
+
+inline std::vector<int> parseLayers(const std::string& text) {
+  std::vector<int> layers;
+  for (const std::string& part : splitFields(text)) layers.push_back(std::stoi(part));
+  return layers;
+}
+
+// The in-process run that the graph's run must equal: the settings the .test gives both, from
+// the test node's private parameters (the same names as train.launch's arguments).
+inline quadruped_mpo::ExperimentConfig inProcessConfig(const ros::NodeHandle& pnh, const std::string& output_dir,
+                                                       std::int64_t environment_steps) {
+  quadruped_mpo::ExperimentConfig config;
+  std::string condition = "normal", policy = "256,256,256", critic = "512,512,256";
+  int seed = 0, batch = 256, min_replay = 1000, evaluation_interval = 10, episode_steps = 1000;
+  pnh.getParam("condition", condition);
+  pnh.getParam("policy_layers", policy);
+  pnh.getParam("critic_layers", critic);
+  pnh.getParam("seed", seed);
+  pnh.getParam("batch", batch);
+  pnh.getParam("min_replay_size", min_replay);
+  pnh.getParam("evaluation_interval", evaluation_interval);
+  pnh.getParam("episode_steps", episode_steps);
+  config.condition = quadruped_mpo::parseCondition(condition);
+  config.agent.mpo.policy_layers = parseLayers(policy);
+  config.agent.mpo.critic_layers = parseLayers(critic);
+  config.agent.mpo.seed = static_cast<std::uint64_t>(seed);
+  config.agent.mpo.batch_size = batch;
+  config.agent.mpo.min_replay_size = min_replay;
+  config.agent.evaluation_interval = evaluation_interval;
+  config.episode_steps = episode_steps;
+  config.environment_step_budget = environment_steps;
+  config.output_dir = output_dir;
+  config.checkpoint_interval = 0;
+  config.progress = false;
+  return config;
+}
+
+// Waits for the learner's done marker in dir (it writes it last, before it exits).
+inline bool waitForDone(const std::string& dir, double timeout) {
+  return spinUntil([&] { return fileExists(dir + "/" + quadruped_mpo::ExperimentFiles::kDone); }, timeout);
+}
+
+// Starts `rosrun quadruped_mpo learner_node <args>` under this test's master, in the background.
+inline pid_t startLearner(const std::vector<std::string>& args) {
+  std::vector<std::string> argv_strings{"rosrun", "quadruped_mpo", "learner_node"};
+  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (std::string& s : argv_strings) argv.push_back(&s[0]);
+    argv.push_back(nullptr);
+    execvp("rosrun", argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+}  // namespace quadruped_launch_test
