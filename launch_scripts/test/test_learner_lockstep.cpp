@@ -1,7 +1,8 @@
 // rostest of the learner node in lockstep through the real graph (learner_lockstep.test):
 // statistics arrive, the replay grows by one transition per training step, a checkpoint is
 // written, the curve equals the in-process runner's with the same settings, and a restarted
-// learner continues from the checkpoint exactly as an uninterrupted in-process run does.
+// learner continues from the checkpoint exactly as an uninterrupted in-process run does, and
+// Ctrl-C lets the running episode end, saves and exits.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -138,6 +139,32 @@ TEST(LearnerLockstep, RestartedLearnerResumesFromTheCheckpoint) {
   EXPECT_EQ(ros_curve.rows.size(), in_process.rows.size());
   std::string why;
   EXPECT_EQ(curveDifferences(ros_curve, in_process, &why), 0) << why;
+}
+
+TEST(LearnerLockstep, CtrlCEndsTheEpisodeSavesAndExits) {
+  ASSERT_TRUE(fileExists(file("done")));
+  const auto before = readKeyValues(file("done"));
+  const size_t messages_before = g_statistics->all().size();
+  std::remove(file("done").c_str());
+  // No budget: it would run until stopped.
+  const pid_t pid = startLearner({"__name:=learner", "_resume:=auto", "_max_environment_steps:=0"});
+  ASSERT_GT(pid, 0);
+  const bool running = spinUntil([&] { return g_statistics->all().size() >= messages_before + 2; }, 60.0);
+  kill(pid, SIGINT);  // what Ctrl-C sends
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(running) << "the learner published no statistics";
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "exit status " << status;
+  ASSERT_TRUE(fileExists(file("done")));
+  const auto after = readKeyValues(file("done"));
+  EXPECT_EQ(after.at("reason"), "shutdown requested");
+  // The sim still answered, so the running episode ended and the agent saved at its end.
+  EXPECT_EQ(after.at("checkpoint_saved"), "true");
+  const std::int64_t steps = std::stoll(after.at("environment_steps"));
+  EXPECT_GT(steps, std::stoll(before.at("environment_steps")));
+  EXPECT_EQ(steps % 100, 0) << "saved inside an episode";
+  EXPECT_EQ(after.at("replay_size"), after.at("environment_steps"));
+  EXPECT_EQ(after.at("interrupted_episodes"), "0");
 }
 
 int main(int argc, char** argv) {

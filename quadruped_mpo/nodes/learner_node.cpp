@@ -54,8 +54,12 @@ constexpr const char* kNode = "learner";
 
 // Set by SIGINT/SIGTERM; the node polls it, saves and shuts down (ROS's own handler would not save).
 std::atomic<bool> g_shutdown_requested{false};
+std::atomic<int> g_signals{0};  // a second signal stops at once
 
-void onSignal(int) { g_shutdown_requested = true; }
+void onSignal(int) {
+  g_shutdown_requested = true;
+  ++g_signals;
+}
 
 // "123.4" or "-" for NaN (the in-process runner's progress format).
 std::string number(double value, int precision = 1) {
@@ -99,6 +103,7 @@ struct LearnerNodeConfig {
   double statistics_period = 1.0;              // s (wall) between periodic statistics; 0: one per episode only
   int threads = 1;                             // Eigen/OpenMP threads of the learner's products
   int wait_for_subscribers = 0;                // hold the first episode until this many listen to statistics
+  double shutdown_grace = 5.0;                 // s (wall) a signal waits for the running episode to end
   double answer_timeout = 10.0;                // s (wall) without a step after an answer before resending; 0: never
 
   void validate() const {
@@ -120,6 +125,9 @@ struct LearnerNodeConfig {
       bad("statistics_period", std::to_string(statistics_period), "is not a period >= 0");
     }
     if (threads < 1) bad("threads", std::to_string(threads), "is below 1");
+    if (!(std::isfinite(shutdown_grace) && shutdown_grace >= 0)) {
+      bad("shutdown_grace", std::to_string(shutdown_grace), "is not a time >= 0");
+    }
     if (wait_for_subscribers < 0) bad("wait_for_subscribers", std::to_string(wait_for_subscribers), "is negative");
     if (!(std::isfinite(answer_timeout) && answer_timeout >= 0)) {
       bad("answer_timeout", std::to_string(answer_timeout), "is not a time >= 0");
@@ -226,6 +234,7 @@ class LearnerNode {
     reader.read("threads", &config_.threads);
     reader.read("wait_for_subscribers", &config_.wait_for_subscribers);
     reader.read("answer_timeout", &config_.answer_timeout);
+    reader.read("shutdown_grace", &config_.shutdown_grace);
     config_.validate();
     if (agent_config_.mpo.augmentation && !config_.use_mirror) {
       throw std::invalid_argument("parameter ~use_mirror = false, but ~condition = augmented needs the mirror map");
@@ -516,8 +525,18 @@ class LearnerNode {
   void onShutdownTick(const ros::WallTimerEvent&) {
     if (finished_) return;
     if (g_shutdown_requested) {
-      finish("shutdown requested (signal)");
-      return;
+      // The agent checkpoints between episodes: let a running episode end if its sim still
+      // answers (only the learner was stopped), for ~shutdown_grace seconds at most.
+      if (agent_->betweenEpisodes() || g_signals > 1 || config_.shutdown_grace <= 0) {
+        finish("shutdown requested");
+      } else if (grace_start_.isZero()) {
+        grace_start_ = ros::WallTime::now();
+        ROS_INFO("%s: shutdown requested; finishing the running episode to save (%.0f s at most)", kNode,
+                 config_.shutdown_grace);
+      } else if ((ros::WallTime::now() - grace_start_).toSec() > config_.shutdown_grace) {
+        finish("shutdown requested");
+      }
+      if (finished_) return;
     }
     for (std::size_t k = 0; k < sims_.size(); ++k) {
       Sim& sim = *sims_[k];
@@ -622,6 +641,7 @@ class LearnerNode {
   double last_episode_return_ = std::numeric_limits<double>::quiet_NaN();
   double last_evaluation_return_ = std::numeric_limits<double>::quiet_NaN();
   bool finished_ = false;
+  ros::WallTime grace_start_;  // when a signal began waiting for the running episode
 
   std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();
   std::int64_t start_gradient_steps_ = 0;
