@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -20,6 +21,8 @@ namespace {
 // Sample columns per target-critic chunk: activations of a chunk stay in cache, and chunks
 // spread over threads. 640 columns keep Eigen's products near their peak (see bench_mpo_step).
 constexpr int kTargetChunkColumns = 640;
+// States per target-policy chunk.
+constexpr int kPolicyChunkColumns = 64;
 
 // Layout of the dual vector.
 constexpr int kTemperature = 0;
@@ -109,15 +112,40 @@ void MpoLearner::validateBatch(const TransitionBatch& batch) const {
   }
 }
 
+int MpoLearner::threads() const { return std::max(1, Eigen::nbThreads()); }
+
+void MpoLearner::evaluateTargetPolicy() {
+  const Eigen::Index cols = ws_.policy_states.cols();
+  ws_.target_mean.resize(config_.action_dim, cols);
+  ws_.target_stddev.resize(config_.action_dim, cols);
+  const int chunks = static_cast<int>((cols + kPolicyChunkColumns - 1) / kPolicyChunkColumns);
+  const int team = threads();
+  if (static_cast<int>(ws_.target_policy.size()) < team) ws_.target_policy.resize(team);
+#pragma omp parallel for num_threads(team) schedule(dynamic, 1)
+  for (int c = 0; c < chunks; ++c) {
+    int thread = 0;
+#ifdef _OPENMP
+    thread = omp_get_thread_num();
+#endif
+    const Eigen::Index first = static_cast<Eigen::Index>(c) * kPolicyChunkColumns;
+    const Eigen::Index count = std::min<Eigen::Index>(kPolicyChunkColumns, cols - first);
+    GaussianPolicy<float>::Workspace& w = ws_.target_policy[thread];
+    state_.target_policy.forward(w, ws_.policy_states.middleCols(first, count));
+    ws_.target_mean.middleCols(first, count) = w.mean;
+    ws_.target_stddev.middleCols(first, count) = w.stddev;
+  }
+}
+
 void MpoLearner::evaluateTargetCritic(const Eigen::MatrixXf& next_observation) {
   const int batch = static_cast<int>(next_observation.cols()), n = config_.num_samples;
   ws_.q_samples.resize(n, batch);
   const int chunk = std::max(1, kTargetChunkColumns / n);
   const int chunks = (batch + chunk - 1) / chunk;
-  const int threads = std::max(1, std::min(Eigen::nbThreads(), chunks));
-  if (static_cast<int>(ws_.target_critic.size()) < threads) ws_.target_critic.resize(threads);
+  const int team = threads();
+  if (static_cast<int>(ws_.target_critic.size()) < team) ws_.target_critic.resize(team);
   // Each chunk is one product per layer on one thread: the result is the same for any thread count.
-#pragma omp parallel for num_threads(threads) schedule(static)
+  // Dynamic scheduling: on a busy machine a thread that is not running leaves its chunks to the other.
+#pragma omp parallel for num_threads(team) schedule(dynamic, 1)
   for (int c = 0; c < chunks; ++c) {
     int thread = 0;
 #ifdef _OPENMP
@@ -132,49 +160,24 @@ void MpoLearner::evaluateTargetCritic(const Eigen::MatrixXf& next_observation) {
   }
 }
 
-MpoStatistics MpoLearner::update(const TransitionBatch& batch) {
-  validateBatch(batch);
+void MpoLearner::fitCritic(const TransitionBatch& batch, MpoStatistics& stats) {
   State& s = state_;
   Workspace& ws = ws_;
-  const int b = batch.size(), n = config_.num_samples, act = config_.action_dim;
-
-  // Hard target copies every target_update_period applied steps, before the step (as Acme).
-  if (s.steps % config_.target_update_period == 0) {
-    s.target_policy.network().parameters() = s.policy.network().parameters();
-    s.target_critic.network().parameters() = s.critic.network().parameters();
-  }
-
-  // The target policy at the M-step's states (s', and M_s s' when augmented).
-  augmentation_.policyStates(ws.policy_states, batch.next_observation);
-  s.target_policy.forward(ws.target_policy, ws.policy_states);
-
-  // N actions per state from the target policy at s', state-major (column j * N + i).
-  ws.noise.resize(act, static_cast<Eigen::Index>(n) * b);
-  fillStandardNormal(ws.noise, s.learner_rng);
-  ws.sampled_actions.resize(act, ws.noise.cols());
-  for (int j = 0; j < b; ++j) {
-    ws.sampled_actions.middleCols(static_cast<Eigen::Index>(j) * n, n) =
-        (ws.noise.middleCols(static_cast<Eigen::Index>(j) * n, n).array().colwise() *
-         ws.target_policy.stddev.col(j).array())
-            .colwise() +
-        ws.target_policy.mean.col(j).array();
-  }
-
-  // One batch of target-critic values serves the TD targets and the E-step.
-  evaluateTargetCritic(batch.next_observation);
-  expectedSarsaTargets<float>(ws.targets, batch.reward, batch.discount, ws.q_samples);
-
-  MpoStatistics stats;
   // Policy evaluation (on the mirrored transitions too when augmented, same targets).
   augmentation_.criticBatch(ws.critic_observations, ws.critic_actions, ws.critic_targets, batch.observation,
                             batch.action, ws.targets);
   const Eigen::MatrixXf& q = s.critic.forward(ws.critic, ws.critic_observations, ws.critic_actions);
   stats.mean_q = q.mean();
-  stats.mean_target = ws.targets.mean();
   stats.critic_loss = criticLoss<float>(ws.grad_q, q, ws.critic_targets);
   ws.critic_gradient.setZero(s.critic.network().numParameters());
   s.critic.backward(ws.critic_gradient, ws.critic, ws.grad_q);
+  stats.critic_gradient_norm = clipByGlobalNorm(ws.critic_gradient, config_.max_gradient_norm);
+}
 
+bool MpoLearner::improvePolicy(const TransitionBatch& batch, MpoStatistics& stats) {
+  State& s = state_;
+  Workspace& ws = ws_;
+  const int n = config_.num_samples, act = config_.action_dim;
   // E-step, plus the action penalisation's own weights added to the weights.
   const Eigen::VectorXf duals = dualValues(s.duals);
   const EStepResult<float> e = eStep<float>(ws.weights, ws.q_samples, duals(kTemperature), config_.epsilon);
@@ -190,11 +193,12 @@ MpoStatistics MpoLearner::update(const TransitionBatch& batch) {
   s.policy.forward(ws.policy, ws.policy_states);
   const Eigen::VectorXf alpha_mean = duals.segment(kAlphaMean, act), alpha_stddev = duals.segment(kAlphaMean + act, act);
   const MStepResult<float> m =
-      mStep<float>(ws.grad_mean, ws.grad_stddev, ws.policy.mean, ws.policy.stddev, ws.target_policy.mean,
-                   ws.target_policy.stddev, ws.policy_actions, ws.policy_weights, alpha_mean, alpha_stddev,
+      mStep<float>(ws.grad_mean, ws.grad_stddev, ws.policy.mean, ws.policy.stddev, ws.target_mean,
+                   ws.target_stddev, ws.policy_actions, ws.policy_weights, alpha_mean, alpha_stddev,
                    config_.epsilonMeanPerDimension(), config_.epsilon_stddev);
   ws.policy_gradient.setZero(s.policy.network().numParameters());
   s.policy.backward(ws.policy_gradient, ws.policy, ws.policy_states, ws.grad_mean, ws.grad_stddev);
+  stats.policy_gradient_norm = clipByGlobalNorm(ws.policy_gradient, config_.max_gradient_norm);
 
   // Dual gradients through softplus; the temperature duals' own losses have d/d eta = eps - KL.
   ws.dual_gradient.setZero(s.duals.size());
@@ -223,14 +227,75 @@ MpoStatistics MpoLearner::update(const TransitionBatch& batch) {
   stats.mirror_error = augmentation_.mirror()
                            ? policyMirrorError(s.policy, ws.mirror, *augmentation_.mirror(), batch.next_observation)
                            : std::numeric_limits<float>::quiet_NaN();
-  stats.critic_gradient_norm = clipByGlobalNorm(ws.critic_gradient, config_.max_gradient_norm);
-  stats.policy_gradient_norm = clipByGlobalNorm(ws.policy_gradient, config_.max_gradient_norm);
+  return std::isfinite(e.temperature_loss) && std::isfinite(penalty.temperature_loss);
+}
+
+MpoStatistics MpoLearner::update(const TransitionBatch& batch) {
+  validateBatch(batch);
+  State& s = state_;
+  Workspace& ws = ws_;
+  const int b = batch.size(), n = config_.num_samples, act = config_.action_dim;
+
+  // Hard target copies every target_update_period applied steps, before the step (as Acme).
+  if (s.steps % config_.target_update_period == 0) {
+    s.target_policy.network().parameters() = s.policy.network().parameters();
+    s.target_critic.network().parameters() = s.critic.network().parameters();
+  }
+
+  // The target policy at the M-step's states (s', and M_s s' when augmented).
+  augmentation_.policyStates(ws.policy_states, batch.next_observation);
+  evaluateTargetPolicy();
+
+  // N actions per state from the target policy at s', state-major (column j * N + i).
+  ws.noise.resize(act, static_cast<Eigen::Index>(n) * b);
+  fillStandardNormal(ws.noise, s.learner_rng);
+  ws.sampled_actions.resize(act, ws.noise.cols());
+  for (int j = 0; j < b; ++j) {
+    ws.sampled_actions.middleCols(static_cast<Eigen::Index>(j) * n, n) =
+        (ws.noise.middleCols(static_cast<Eigen::Index>(j) * n, n).array().colwise() *
+         ws.target_stddev.col(j).array())
+            .colwise() +
+        ws.target_mean.col(j).array();
+  }
+
+  // One batch of target-critic values serves the TD targets and the E-step.
+  evaluateTargetCritic(batch.next_observation);
+  expectedSarsaTargets<float>(ws.targets, batch.reward, batch.discount, ws.q_samples);
+
+  MpoStatistics stats;
+  stats.mean_target = ws.targets.mean();
+  // Policy evaluation and improvement share only the values above: with two threads they run side
+  // by side, each product on one thread (no waiting inside Eigen's parallel products).
+  bool temperatures_finite = true;
+  std::exception_ptr failures[2];
+#pragma omp parallel sections num_threads(threads())
+  {
+#pragma omp section
+    {
+      try {
+        fitCritic(batch, stats);
+      } catch (...) {
+        failures[0] = std::current_exception();
+      }
+    }
+#pragma omp section
+    {
+      try {
+        temperatures_finite = improvePolicy(batch, stats);
+      } catch (...) {
+        failures[1] = std::current_exception();
+      }
+    }
+  }
+  for (const std::exception_ptr& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
+  }
 
   // A non-finite loss or gradient: refuse the step, keep every parameter and optimiser state.
   const bool finite = std::isfinite(stats.critic_loss) && std::isfinite(stats.policy_loss) &&
-                      std::isfinite(stats.kl_loss) && std::isfinite(e.temperature_loss) &&
-                      std::isfinite(penalty.temperature_loss) && std::isfinite(stats.critic_gradient_norm) &&
-                      std::isfinite(stats.policy_gradient_norm) && ws.dual_gradient.allFinite();
+                      std::isfinite(stats.kl_loss) && temperatures_finite &&
+                      std::isfinite(stats.critic_gradient_norm) && std::isfinite(stats.policy_gradient_norm) &&
+                      ws.dual_gradient.allFinite();
   if (!finite) {
     ++s.skipped_updates;
     stats.skipped = true;

@@ -102,14 +102,25 @@ class MpoLearner {
   struct Workspace {
     Eigen::MatrixXf policy_states, noise, sampled_actions, q_samples, penalty_costs, penalty_weights;
     Eigen::MatrixXf weights, policy_actions, policy_weights, critic_observations, critic_actions;
-    Eigen::MatrixXf grad_q, grad_mean, grad_stddev;
+    Eigen::MatrixXf grad_q, grad_mean, grad_stddev, target_mean, target_stddev;
     Eigen::VectorXf targets, critic_targets, policy_gradient, critic_gradient, dual_gradient;
-    GaussianPolicy<float>::Workspace policy, target_policy, act, mirror;
+    GaussianPolicy<float>::Workspace policy, act, mirror;
     Critic<float>::Workspace critic;
-    std::vector<Critic<float>::Workspace> target_critic;  // one per thread
+    std::vector<GaussianPolicy<float>::Workspace> target_policy;  // one per thread
+    std::vector<Critic<float>::Workspace> target_critic;          // one per thread
   };
 
   void validateBatch(const TransitionBatch& batch) const;
+  // Policy evaluation: critic loss and clipped gradient into ws_ and stats.
+  void fitCritic(const TransitionBatch& batch, MpoStatistics& stats);
+  // E-step, M-step and dual gradients into ws_ and stats; false if a temperature loss is not finite.
+  bool improvePolicy(const TransitionBatch& batch, MpoStatistics& stats);
+  // Threads of one update: Eigen::nbThreads(). Every product of an update runs inside a parallel
+  // region of that many threads, where Eigen's products stay on one thread each: the work is
+  // split by the learner only, and the results are the same for any thread count.
+  int threads() const;
+  // The target policy's mean and stddev at ws_.policy_states, in chunks of states over threads.
+  void evaluateTargetPolicy();
   // Q_target(s'_j, a_ij) into ws_.q_samples (N x B), in chunks of states spread over threads.
   void evaluateTargetCritic(const Eigen::MatrixXf& next_observation);
   std::string serialize() const;
