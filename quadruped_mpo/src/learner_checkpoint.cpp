@@ -81,13 +81,22 @@ class Reader {
     Eigen::VectorXf v(expected);
     std::memcpy(v.data(), bytes_.data() + at_, size * sizeof(float));
     at_ += size * sizeof(float);
+    // A learner never saves non-finite numbers (it skips such steps): these are not its numbers.
+    if (!v.allFinite()) fail(std::string(what) + " holds non-finite values");
     return v;
+  }
+  // A counter, which cannot be negative.
+  std::int64_t getCount(const char* what) {
+    const std::int64_t value = get<std::int64_t>(what);
+    if (value < 0) fail(std::string(what) + " is " + std::to_string(value) + ", negative");
+    return value;
   }
   AdamState getAdam(const char* what, Eigen::Index expected) {
     AdamState a;
-    a.steps = get<std::int64_t>(what);
+    a.steps = getCount(what);
     a.first_moment = getVector(what, expected);
     a.second_moment = getVector(what, expected);
+    if ((a.second_moment.array() < 0.0f).any()) fail(std::string(what) + " has a negative second moment");
     return a;
   }
   bool atEnd() const { return at_ == end_; }
@@ -198,8 +207,8 @@ MpoLearner::State MpoLearner::deserialize(const std::string& bytes, const std::s
   s.critic_adam = r.getAdam("critic Adam state", critic_size);
   s.dual_adam = r.getAdam("dual Adam state", dual_size);
   s.duals = r.getVector("duals", dual_size);
-  s.steps = r.get<std::int64_t>("steps");
-  s.skipped_updates = r.get<std::int64_t>("skipped updates");
+  s.steps = r.getCount("steps");
+  s.skipped_updates = r.getCount("skipped updates");
   std::istringstream learner_rng(r.getString("learner random state"));
   std::istringstream actor_rng(r.getString("actor random state"));
   learner_rng >> s.learner_rng;

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -136,6 +137,32 @@ TEST_F(CheckpointTest, CorruptTruncatedForeignAndMissingFilesAreRefused) {
   reframed.append(reinterpret_cast<const char*>(&crc), 4);
   quadruped_common::writeFileAtomically(path_, reframed);
   expectRefused(other, "payload ends inside actor random state");
+
+  // Consistent framing around numbers no learner saves: a NaN parameter, a negative step count.
+  auto reframe = [&](std::string b) {
+    const std::uint32_t c = quadruped_common::crc32(b.data(), b.size() - 4);
+    std::memcpy(&b[b.size() - 4], &c, 4);
+    return b;
+  };
+  bytes = good;
+  const std::string listing = describe(config_);
+  // The policy vector follows the listing (8-byte length + text), three counts and its own length.
+  const std::size_t policy_at = 24 + 8 + listing.size() + 3 * 8 + 8;
+  const float nan = std::nanf("");
+  std::memcpy(&bytes[policy_at + 4 * 5], &nan, 4);
+  quadruped_common::writeFileAtomically(path_, reframe(bytes));
+  expectRefused(other, "policy holds non-finite values");
+  bytes = good;
+  // steps follows the networks (policy, target, critic, target), three Adam states and the duals.
+  const std::size_t p = learner.policyParameters().size(), c = learner.critic().network().parameters().size();
+  const std::size_t d = learner.rawDuals().size();
+  auto vector_bytes = [](std::size_t n) { return 8 + 4 * n; };
+  const std::size_t steps_at = policy_at - 8 + 2 * vector_bytes(p) + 2 * vector_bytes(c) + (8 + 2 * vector_bytes(p)) +
+                               (8 + 2 * vector_bytes(c)) + (8 + 2 * vector_bytes(d)) + vector_bytes(d);
+  const std::int64_t negative = -3;
+  std::memcpy(&bytes[steps_at], &negative, 8);
+  quadruped_common::writeFileAtomically(path_, reframe(bytes));
+  expectRefused(other, "steps is -3, negative");
 
   std::remove(path_.c_str());
   expectRefused(other, path_);
