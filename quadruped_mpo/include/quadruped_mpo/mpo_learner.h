@@ -1,7 +1,8 @@
 // The MPO learner: online and target policy and critic, their Adam states, the duals, and one
 // gradient step per update(batch), with the paper's mirror augmentation as an option
 // (MpoConfig::augmentation). ROS-free; not thread-safe (one thread calls act and update, or
-// the caller locks).
+// the caller locks). update() spreads its work over Eigen::nbThreads() threads (OpenMP; set it
+// with Eigen::setNbThreads) with the same results for any count.
 #pragma once
 
 #include <Eigen/Core>
