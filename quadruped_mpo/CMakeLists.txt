@@ -97,7 +97,8 @@ add_library(quadruped_mpo_agent
   src/agent.cpp
   src/agent_checkpoint.cpp
 )
-target_link_libraries(quadruped_mpo_agent PUBLIC quadruped_mpo_core)
+# (quadruped_sim_node_logic, ROS- and MuJoCo-free, for the episode seed sequence of nextEpisodeSeed.)
+target_link_libraries(quadruped_mpo_agent PUBLIC quadruped_mpo_core quadruped_sim_node_logic)
 
 # One training run on the Move environment in-process (links MuJoCo through quadruped_move_env);
 # episode seeds come from the sim node's sequence (quadruped_sim_node_logic, ROS-free) so that a

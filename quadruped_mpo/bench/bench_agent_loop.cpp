@@ -49,30 +49,20 @@ std::vector<int> layers(const char* text) {
   return out;
 }
 
-quadruped_mpo::StepInfo info(const quadruped_sim::TimeStep& s) {
-  quadruped_mpo::StepInfo i;
-  i.reward = s.reward;
-  i.discount = s.discount;
-  i.first = s.first;
-  i.last = s.last;
-  i.truncated = s.truncated;
-  return i;
-}
-
 // Runs `steps` environment steps through the agent (resetting as episodes end).
 void drive(Agent& agent, MoveEnv& env, std::int64_t steps, quadruped_sim::TimeStep& step, std::uint64_t& episode) {
   std::vector<double> action(MoveEnv::kActionSize);
   const Eigen::VectorXf* next = nullptr;
   auto first = [&]() {
     step = env.reset(quadruped_sim::episodeSeed(1, episode++));
-    next = &agent.observe(step.observation.data(), MoveEnv::kObservationSize, info(step));
+    next = &agent.observe(step.observation.data(), MoveEnv::kObservationSize, quadruped_mpo::toStepInfo(step));
   };
   if (!env.episodeRunning()) first();
   for (std::int64_t i = 0; i < steps; ++i) {
     if (step.last) first();
     for (int k = 0; k < MoveEnv::kActionSize; ++k) action[k] = (*next)(k);
     env.step(&step, action.data(), MoveEnv::kActionSize);
-    next = &agent.observe(step.observation.data(), MoveEnv::kObservationSize, info(step));
+    next = &agent.observe(step.observation.data(), MoveEnv::kObservationSize, quadruped_mpo::toStepInfo(step));
   }
 }
 

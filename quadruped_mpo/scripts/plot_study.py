@@ -111,7 +111,8 @@ def panel_layout(panels):
 def draw_grid(panels, series, ylabel, path, title):
     """One subplot per (task, batch); series(curve) -> (x, y) of one run."""
     tasks, batches = panel_layout(panels)
-    fig, axes = plt.subplots(len(tasks), len(batches), figsize=(5.5 * len(batches), 4 * len(tasks)), squeeze=False)
+    fig, axes = plt.subplots(len(tasks), len(batches), figsize=(max(7.5, 5.5 * len(batches)), 4 * len(tasks)),
+                             squeeze=False)
     for r, task in enumerate(tasks):
         for c, batch in enumerate(batches):
             ax = axes[r][c]

@@ -37,7 +37,7 @@ PRESETS = {
     },
     "study": {
         "tasks": "walk,run", "batches": "256,512", "conditions": "normal,augmented", "seeds": "0,1,2,3,4",
-        "env_steps": 100000, "gradient_steps": 0, "eval_interval": 5, "eval_episodes": 5, "episode_steps": 1000,
+        "env_steps": 100000, "gradient_steps": 0, "eval_interval": 5, "eval_episodes": 10, "episode_steps": 1000,
         "min_replay": 1000, "policy_layers": "64,64", "critic_layers": "128,128", "num_samples": 20,
         "learning_rate": 3e-4, "checkpoint_interval": 10,
     },

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "quadruped_sim/seed_sequence.h"
+
 namespace quadruped_mpo {
 
 namespace {
@@ -233,6 +235,14 @@ bool Agent::betweenEpisodes() const {
 bool Agent::evaluating() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return in_episode_ ? episode_evaluation_ : nextEpisodeEvaluates();
+}
+
+std::uint64_t Agent::nextEpisodeSeed() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::uint64_t id = nextEpisodeEvaluates()
+                               ? kEvaluationSeedBase + static_cast<std::uint64_t>(counters_.evaluations_in_block)
+                               : static_cast<std::uint64_t>(counters_.episodes);
+  return quadruped_sim::episodeSeed(config_.mpo.seed, id);
 }
 
 bool Agent::nextEpisodeEvaluates() const {

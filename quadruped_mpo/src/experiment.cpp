@@ -17,7 +17,6 @@
 
 #include "quadruped_common/atomic_file.h"
 #include "quadruped_common/csv_writer.h"
-#include "quadruped_sim/seed_sequence.h"
 #include "quadruped_symmetry/move_mirror.h"
 
 namespace quadruped_mpo {
@@ -44,16 +43,6 @@ void makeDirectories(const std::string& dir) {
 }
 
 std::string joinPath(const std::string& dir, const char* name) { return dir + "/" + name; }
-
-quadruped_mpo::StepInfo stepInfo(const quadruped_sim::TimeStep& step) {
-  StepInfo info;
-  info.reward = step.reward;
-  info.discount = step.discount;
-  info.first = step.first;
-  info.last = step.last;
-  info.truncated = step.truncated;
-  return info;
-}
 
 // "123.4" or "-" for NaN.
 std::string number(double value, int precision = 1) {
@@ -115,6 +104,16 @@ void ExperimentConfig::validate() const {
     throw std::invalid_argument("ExperimentConfig.checkpoint_interval = " + std::to_string(checkpoint_interval) +
                                 " is invalid: must be >= 0");
   }
+}
+
+StepInfo toStepInfo(const quadruped_sim::TimeStep& step) {
+  StepInfo info;
+  info.reward = step.reward;
+  info.discount = step.discount;
+  info.first = step.first;
+  info.last = step.last;
+  info.truncated = step.truncated;
+  return info;
 }
 
 MpoMirror moveMirror(const quadruped_sim::MoveEnv& env) {
@@ -211,14 +210,14 @@ ExperimentResult runExperiment(const ExperimentConfig& config_in, std::ostream& 
   quadruped_sim::TimeStep step;
   std::vector<double> action(quadruped_sim::MoveEnv::kActionSize);
   while (!budgetReached(config, agent) || agent.evaluating()) {
-    // The episode's seed as the sim node draws it: episode id = episodes so far.
-    step = env.reset(quadruped_sim::episodeSeed(config.agent.mpo.seed, static_cast<std::uint64_t>(agent.episodes())));
+    // The episode's seed as the agent gives it (and the ROS learner node asks the sim for).
+    step = env.reset(agent.nextEpisodeSeed());
     const Eigen::VectorXf* next = &agent.observe(step.observation.data(), static_cast<int>(step.observation.size()),
-                                                 stepInfo(step));
+                                                 toStepInfo(step));
     while (!step.last) {
       for (int i = 0; i < quadruped_sim::MoveEnv::kActionSize; ++i) action[i] = (*next)(i);
       env.step(&step, action.data(), quadruped_sim::MoveEnv::kActionSize);
-      next = &agent.observe(step.observation.data(), static_cast<int>(step.observation.size()), stepInfo(step));
+      next = &agent.observe(step.observation.data(), static_cast<int>(step.observation.size()), toStepInfo(step));
       ++steps_run;
     }
 

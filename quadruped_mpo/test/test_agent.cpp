@@ -14,6 +14,7 @@
 
 #include "quadruped_common/atomic_file.h"
 #include "quadruped_mpo/agent.h"
+#include "quadruped_sim/seed_sequence.h"
 
 namespace quadruped_mpo {
 namespace {
@@ -231,6 +232,30 @@ TEST(Agent, EvaluationsComeInBlocksOfTheConfiguredLength) {
   EXPECT_EQ(agent.evaluationEpisodes(), 6);
   config.evaluation_episodes = 0;
   EXPECT_THROW(config.validate(), std::invalid_argument);
+}
+
+TEST(Agent, EvaluationsStartFromAFixedSetOfSeedsAndTrainingFollowsTheSimSequence) {
+  AgentConfig config = tinyConfig();
+  config.evaluation_interval = 2;
+  config.evaluation_episodes = 2;
+  Agent agent(config);
+  ToyEnv env(4);
+  std::vector<std::uint64_t> seeds;
+  std::string kinds;
+  for (int e = 0; e < 8; ++e) {
+    seeds.push_back(agent.nextEpisodeSeed());
+    kinds += agent.evaluating() ? 'E' : 'T';
+    runEpisodes(agent, env, 1);
+  }
+  ASSERT_EQ(kinds, "TTEETTEE");
+  // Training episodes: the sim node's sequence, episode id = episodes so far.
+  for (int e : {0, 1, 4, 5}) EXPECT_EQ(seeds[e], quadruped_sim::episodeSeed(config.mpo.seed, e)) << e;
+  // Evaluation blocks: the same two start seeds each time, distinct from each other and from training.
+  EXPECT_EQ(seeds[2], seeds[6]);
+  EXPECT_EQ(seeds[3], seeds[7]);
+  EXPECT_NE(seeds[2], seeds[3]);
+  for (int e : {0, 1, 4, 5}) EXPECT_NE(seeds[e], seeds[2]);
+  EXPECT_EQ(seeds[2], quadruped_sim::episodeSeed(config.mpo.seed, Agent::kEvaluationSeedBase));
 }
 
 TEST(Agent, EvaluationActionsAreThePolicyMeanAndTrainingActionsAreSamples) {

@@ -78,6 +78,13 @@ class Agent {
   bool betweenEpisodes() const;
   // Whether the running episode (or, between episodes, the next one) is an evaluation episode.
   bool evaluating() const;
+  // The reset seed for the next episode (between episodes; quadruped_sim::episodeSeed of the
+  // config's seed): a training episode gets episode id episodes(), as the sim node's own sequence
+  // would, an evaluation episode the j-th seed of a fixed set (j = its place in its block, ids from
+  // kEvaluationSeedBase), so every evaluation measures the policy from the same start states. The
+  // in-process runner and the ROS learner node both reset with it.
+  std::uint64_t nextEpisodeSeed() const;
+  static constexpr std::uint64_t kEvaluationSeedBase = std::uint64_t{1} << 62;
 
   const AgentConfig& config() const { return config_; }
   std::int64_t gradientSteps() const;

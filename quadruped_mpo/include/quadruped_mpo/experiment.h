@@ -70,6 +70,9 @@ struct ExperimentResult {
   double gradient_steps_per_second = 0;     // this invocation's updates over wall_seconds
 };
 
+// The flags and reward of an environment step as the agent takes them.
+StepInfo toStepInfo(const quadruped_sim::TimeStep& step);
+
 // The sagittal mirror of env in the learner's terms (quadruped_symmetry::deriveMoveMirror from the
 // URDF shipped with quadruped_sim).
 MpoMirror moveMirror(const quadruped_sim::MoveEnv& env);
