@@ -127,16 +127,22 @@ def command(args, train_move, task, condition, batch, seed, run_dir):
 
 
 def run_one(cmd, run_dir):
-    """Runs one train_move; its output goes to run_dir/train.log (appended across resumes)."""
+    """Runs one train_move; its output goes to run_dir/train.log as it comes (appended across
+    resumes: `tail -f` it to watch a run). Returns the exit status, this invocation's output and
+    the seconds it took."""
     os.makedirs(run_dir, exist_ok=True)
     env = dict(os.environ, OMP_NUM_THREADS="1")
     start = time.time()
-    with open(os.path.join(run_dir, "train.log"), "a") as log:
+    path = os.path.join(run_dir, "train.log")
+    with open(path, "a") as log:
         log.write("$ %s\n" % " ".join(cmd))
         log.flush()
-        proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env, text=True, check=False)
-        log.write(proc.stdout)
-    return proc.returncode, proc.stdout, time.time() - start
+        offset = log.tell()
+        rc = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, check=False).returncode
+    with open(path) as log:
+        log.seek(offset)
+        output = log.read()
+    return rc, output, time.time() - start
 
 
 def summary_line(output):

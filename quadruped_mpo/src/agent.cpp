@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "quadruped_mpo/random_normal.h"
 #include "quadruped_sim/seed_sequence.h"
 
 namespace quadruped_mpo {
@@ -27,10 +28,10 @@ NStepConfig nStepConfig(const MpoConfig& mpo) {
   return config;
 }
 
-// The replay's sampling stream: a third stream of the run's seed (the learner uses streams 1 and
-// 2 for its own and the actor's draws), mixed as the learner mixes its own.
-std::mt19937_64 replayEngine(std::uint64_t seed) {
-  std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), 3u};
+// Streams of the run's seed, mixed as the learner mixes its own (it uses 1 and 2): 3 samples the
+// replay, 4 the free-running actor's actions.
+std::mt19937_64 seededEngine(std::uint64_t seed, std::uint32_t stream) {
+  std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), stream};
   return std::mt19937_64(sequence);
 }
 
@@ -44,9 +45,11 @@ Agent::Agent(const AgentConfig& config, std::optional<MpoMirror> mirror)
       learner_(config_.mpo, mirror_),
       replay_(config_.mpo.observation_dim, config_.mpo.action_dim, replayConfig(config_.mpo)),
       adder_(&replay_, nStepConfig(config_.mpo)),
-      replay_rng_(replayEngine(config_.mpo.seed)),
+      replay_rng_(seededEngine(config_.mpo.seed, 3)),
       action_(Eigen::VectorXf::Zero(config_.mpo.action_dim)),
-      row_time_(std::chrono::steady_clock::now()) {}
+      row_time_(std::chrono::steady_clock::now()),
+      actor_policy_(learner_.policy()),
+      actor_rng_(seededEngine(config_.mpo.seed, 4)) {}
 
 const Eigen::VectorXf& Agent::observe(const float* observation, int size, const StepInfo& info) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -113,8 +116,22 @@ const Eigen::VectorXf& Agent::observeLocked(const float* observation, int size, 
     return action_;
   }
   if (episode_evaluation_) evaluation_states_.insert(evaluation_states_.end(), observation, observation + size);
-  action_ = learner_.act(observation_, /*sample=*/!episode_evaluation_);
+  act(/*sample=*/!episode_evaluation_);
   return action_;
+}
+
+void Agent::act(bool sample) {
+  if (config_.schedule == LearnerSchedule::kLockstep) {
+    action_ = learner_.act(observation_, sample);
+    return;
+  }
+  actor_policy_.forward(actor_ws_, observation_);
+  action_ = actor_ws_.mean.col(0);
+  if (sample) {
+    Eigen::MatrixXf noise(config_.mpo.action_dim, 1);
+    fillStandardNormal(noise, actor_rng_);
+    action_ += actor_ws_.stddev.col(0).cwiseProduct(noise.col(0));
+  }
 }
 
 void Agent::beginEpisode(const Eigen::VectorXf& observation) {
@@ -140,15 +157,37 @@ void Agent::runDueUpdates() {
 }
 
 bool Agent::learnerStep() {
+  std::lock_guard<std::mutex> learner_lock(learner_mutex_);
+  if (config_.schedule == LearnerSchedule::kLockstep) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return learnerStepLocked();
+  }
+  // Free-running: the batch under the state lock, the update outside it, its results under it again.
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!replay_.ready()) return false;
+    replay_.sample(&batch_, config_.mpo.batch_size, replay_rng_);
+  }
+  const MpoStatistics stats = learner_.update(batch_);
   std::lock_guard<std::mutex> lock(mutex_);
-  return learnerStepLocked();
+  publishUpdate(stats);
+  return true;
 }
 
 bool Agent::learnerStepLocked() {
   if (!replay_.ready()) return false;
   replay_.sample(&batch_, config_.mpo.batch_size, replay_rng_);
-  accumulator_.add(learner_.update(batch_));
+  publishUpdate(learner_.update(batch_));
   return true;
+}
+
+void Agent::publishUpdate(const MpoStatistics& stats) {
+  accumulator_.add(stats);
+  learner_steps_ = learner_.steps();
+  skipped_updates_ = learner_.skippedUpdates();
+  if (config_.schedule == LearnerSchedule::kFreeRunning) {
+    actor_policy_.network().parameters() = learner_.policyParameters();
+  }
 }
 
 void Agent::finishEpisode() {
@@ -173,15 +212,17 @@ void Agent::finishEpisode() {
   row.episode_return = episode_evaluation_ ? nan : episode_return_;
   row.evaluation_return = episode_evaluation_ ? episode_return_ : nan;
   accumulator_.take(&row);
-  // An evaluation row measures the mirror error on the states its episode visited.
+  // An evaluation row measures the mirror error of the acting policy on the states its episode visited.
   if (episode_evaluation_) {
     const int states = static_cast<int>(evaluation_states_.size()) / config_.mpo.observation_dim;
-    row.policy_mirror_error =
-        (mirror_ && states > 0)
-            ? learner_.mirrorError(Eigen::Map<const Eigen::MatrixXf>(evaluation_states_.data(),
-                                                                     config_.mpo.observation_dim, states),
-                                   *mirror_)
-            : nan;
+    const Eigen::Map<const Eigen::MatrixXf> visited(evaluation_states_.data(), config_.mpo.observation_dim, states);
+    if (!mirror_ || states == 0) {
+      row.policy_mirror_error = nan;
+    } else if (config_.schedule == LearnerSchedule::kLockstep) {
+      row.policy_mirror_error = learner_.mirrorError(visited, *mirror_);
+    } else {
+      row.policy_mirror_error = policyMirrorError(actor_policy_, actor_ws_, *mirror_, visited);
+    }
   }
   // Gradient steps per second of wall time since the previous row.
   const auto now = std::chrono::steady_clock::now();
@@ -195,11 +236,11 @@ void Agent::finishEpisode() {
 
 StatisticsRow Agent::countersRow() const {
   StatisticsRow row;
-  row.gradient_step = learner_.steps();
+  row.gradient_step = learner_steps_;
   row.environment_steps = counters_.environment_steps;
   row.episode = counters_.episodes;
   row.replay_size = replay_.size();
-  row.skipped_updates = learner_.skippedUpdates();
+  row.skipped_updates = skipped_updates_;
   return row;
 }
 
@@ -251,7 +292,7 @@ bool Agent::nextEpisodeEvaluates() const {
 
 std::int64_t Agent::gradientSteps() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return learner_.steps();
+  return learner_steps_;
 }
 std::int64_t Agent::environmentSteps() const {
   std::lock_guard<std::mutex> lock(mutex_);

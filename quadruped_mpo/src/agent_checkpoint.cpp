@@ -102,6 +102,7 @@ std::string learnerScratchPath(const std::string& path) { return path + ".learne
 }  // namespace
 
 void Agent::save(const std::string& path) const {
+  std::lock_guard<std::mutex> learner_lock(learner_mutex_);
   std::lock_guard<std::mutex> lock(mutex_);
   if (in_episode_) {
     throw std::logic_error("Agent::save('" + path + "'): an episode is running; save between episodes");
@@ -137,6 +138,7 @@ void Agent::save(const std::string& path) const {
 }
 
 void Agent::load(const std::string& path) {
+  std::lock_guard<std::mutex> learner_lock(learner_mutex_);
   std::lock_guard<std::mutex> lock(mutex_);
   const std::string bytes = quadruped_common::readWholeFile(path);
   auto fail = [&path](const std::string& what) { throw std::runtime_error("agent checkpoint '" + path + "' " + what); };
@@ -210,7 +212,10 @@ void Agent::load(const std::string& path) {
   evaluation_states_.clear();
   action_.setZero();
   row_time_ = std::chrono::steady_clock::now();
-  row_gradient_step_ = learner_.steps();
+  learner_steps_ = learner_.steps();
+  skipped_updates_ = learner_.skippedUpdates();
+  row_gradient_step_ = learner_steps_;
+  actor_policy_ = learner_.policy();
 }
 
 }  // namespace quadruped_mpo

@@ -6,10 +6,12 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "quadruped_common/atomic_file.h"
@@ -428,6 +430,7 @@ TEST(Agent, BadStepsAreRefusedWithoutChange) {
 TEST(Agent, FreeRunningLearnerStepsOnlyOnDemand) {
   AgentConfig config = tinyConfig();
   config.schedule = LearnerSchedule::kFreeRunning;
+  config.evaluation_interval = 0;
   Agent agent(config);
   EXPECT_FALSE(agent.learnerStep());  // empty replay
   ToyEnv env(30);
@@ -440,6 +443,32 @@ TEST(Agent, FreeRunningLearnerStepsOnlyOnDemand) {
   EXPECT_EQ(current.gradient_step, 3);
   EXPECT_TRUE(std::isfinite(current.critic_loss));
   EXPECT_EQ(parseLearnerSchedule("free"), LearnerSchedule::kFreeRunning);
+
+  // A learner thread beside the acting thread: every update it reports is counted, the acting
+  // side's episodes and inserts are all there, and a checkpoint between episodes loads.
+  std::atomic<bool> stop{false};
+  std::atomic<int> updates{0};
+  std::thread learner([&] {
+    while (!stop) updates += agent.learnerStep() ? 1 : 0;
+  });
+  int episodes = 2;
+  while (updates < 5 && episodes < 100000) {
+    runEpisodes(agent, env, 1);
+    ++episodes;
+  }
+  const std::string path = scratchPath("free.bin");
+  agent.save(path);
+  stop = true;
+  learner.join();
+  EXPECT_GE(updates.load(), 5);
+  EXPECT_EQ(agent.gradientSteps(), 3 + updates.load());
+  EXPECT_EQ(agent.trainingEpisodes(), episodes);
+  EXPECT_EQ(agent.environmentSteps(), episodes * 30);
+  EXPECT_EQ(agent.replaySize(), std::min(episodes * 30, config.mpo.replay_size));
+  Agent loaded(config);
+  loaded.load(path);
+  EXPECT_EQ(loaded.environmentSteps(), episodes * 30);
+  std::remove(path.c_str());
   EXPECT_THROW(parseLearnerSchedule("fast"), std::invalid_argument);
 }
 

@@ -54,10 +54,12 @@ class Agent {
   const Eigen::VectorXf& observe(const float* observation, int size, const StepInfo& info);
   const Eigen::VectorXf& observe(const double* observation, int size, const StepInfo& info);
 
-  // The free-running schedule's gradient step: samples a batch and updates (under the agent's
-  // mutex, so a learner thread may call it while another thread calls observe()). Returns false
-  // without stepping while the replay holds fewer than min_replay_size transitions. Callable in
-  // lockstep too (tests).
+  // The free-running schedule's gradient step: samples a batch and updates. A learner thread may
+  // call it while another thread calls observe(): the state lock is held only to sample the batch
+  // and to publish the result; in between observe() acts with a snapshot of the policy taken after
+  // the previous update (so acting never waits for an update). One learner thread at a time.
+  // Returns false without stepping while the replay holds fewer than min_replay_size transitions.
+  // In lockstep it runs one more update under the state lock (tests).
   bool learnerStep();
 
   // Pops the oldest statistics row not yet taken (one per finished episode); false when none.
@@ -95,7 +97,7 @@ class Agent {
   std::int64_t evaluationEpisodes() const;
   std::int64_t interruptedEpisodes() const;  // cut by a first step before their last
   std::int64_t replaySize() const;
-  // The learner itself (e.g. to publish policy parameters); not locked: the caller must not call it
+  // The learner itself (e.g. to publish policy parameters); not locked: the caller must not use it
   // while a learner thread runs.
   const MpoLearner& learner() const { return learner_; }
   const std::optional<MpoMirror>& mirror() const { return mirror_; }
@@ -123,6 +125,11 @@ class Agent {
   // Lockstep: the gradient steps due after this training step.
   void runDueUpdates();
   bool learnerStepLocked();
+  // The action at observation_: the learner's (lockstep: its acting stream, reproducible) or the
+  // snapshot actor's (free-running: never waits for an update).
+  void act(bool sample);
+  // After an update, under the state lock: the counters rows report and the free actor's policy.
+  void publishUpdate(const MpoStatistics& stats);
   StatisticsRow countersRow() const;
   std::string serializeAgentState() const;
 
@@ -150,6 +157,17 @@ class Agent {
   std::chrono::steady_clock::time_point row_time_;
   std::int64_t row_gradient_step_ = 0;
 
+  // The learner's counters as of the last published update (readable without the learner).
+  std::int64_t learner_steps_ = 0;
+  std::int64_t skipped_updates_ = 0;
+  // Free-running: the policy observe() acts with, a copy of the learner's after each update, and its
+  // own sampling stream (not checkpointed: free-running runs are not reproducible anyway).
+  GaussianPolicy<float> actor_policy_;
+  GaussianPolicy<float>::Workspace actor_ws_;
+  std::mt19937_64 actor_rng_;
+
+  // Lock order: learner_mutex_ (whole learnerStep, save, load) before mutex_ (all other state).
+  mutable std::mutex learner_mutex_;
   mutable std::mutex mutex_;
 };
 
