@@ -149,11 +149,10 @@ endif()
 
 # ---------------------------------------------------------------------------------------------
 # The ROS learner node (nodes/): the Agent behind the sims' step topics. Its ROS-free decisions
-# (which steps to feed, whose turn, the mirror map's checks) have a plain gtest.
+# (which steps to feed, the mirror map's checks) have a plain gtest.
 # ---------------------------------------------------------------------------------------------
 add_library(quadruped_mpo_node_logic STATIC
   nodes/step_stream.cpp
-  nodes/episode_turns.cpp
   nodes/mirror_from_message.cpp
 )
 target_include_directories(quadruped_mpo_node_logic PUBLIC nodes)

@@ -3,8 +3,9 @@
 // publishes the Action (same episode_id and step_index) to that sim; the agent stores the n-step
 // transitions and runs the gradient steps: in lockstep a fixed number per environment step before
 // the action goes out (same seed, same curve as the in-process runner train_move), or free-running
-// on a learner thread beside paced sims. Every episode starts with a reset of its sim, seeded from
-// ~seed as the in-process runner seeds its episodes, so both paths see the same episodes.
+// on a learner thread beside paced sims. Every episode starts with a reset of its sim with the seed
+// the agent gives (Agent::nextEpisodeSeed, as in-process), so both paths see the same episodes.
+// The Agent feeds one n-step adder, so several sims take the agent's episodes in turn, round robin.
 //
 // Topics (relative to the node's namespace): <sim>/step (in), <sim>/action (out), <sim>/reset
 // (service) per entry of ~sim_namespaces; mirror_map (in, latched, from the symmetry node);
@@ -36,7 +37,6 @@
 #include <thread>
 #include <vector>
 
-#include "episode_turns.h"
 #include "learner_params.h"
 #include "mirror_from_message.h"
 #include "quadruped_common/atomic_file.h"
@@ -193,7 +193,7 @@ class LearnerNode {
     if (config_.learning && agent_->config().schedule == quadruped_mpo::LearnerSchedule::kFreeRunning) {
       learner_thread_ = std::thread([this] { learnerLoop(); });
     }
-    for (std::size_t k = 0; k < sims_.size(); ++k) startEpisode(static_cast<int>(k));
+    startNextEpisode(static_cast<int>(sims_.size()) - 1);
   }
 
   ~LearnerNode() { stopLearnerThread(); }
@@ -207,8 +207,6 @@ class LearnerNode {
     ros::Subscriber step_sub;
     ros::ServiceClient reset;
     StepStream stream;
-    std::optional<quadruped_msgs::EnvStep> waiting_first;
-    bool needs_reset = false;  // its reset failed; retried by the shutdown tick
     // The last answer sent and whether the sim has not stepped since (a lockstep handshake that
     // could hang on a lost message): resent after ~answer_timeout, the sim reset after twice that.
     quadruped_msgs::Action answer;
@@ -277,7 +275,6 @@ class LearnerNode {
       // A fresh run replaces the directory's files (as the in-process runner does).
       std::remove(checkpoint_path_.c_str());
     }
-    next_seed_index_ = static_cast<std::uint64_t>(agent_->episodes());
     next_checkpoint_ = nextCheckpointAfter(agent_->environmentSteps());
   }
 
@@ -348,23 +345,34 @@ class LearnerNode {
            (config_.max_gradient_steps > 0 && agent_->gradientSteps() >= config_.max_gradient_steps);
   }
 
-  // Starts sim k's next episode with a reset seeded as the in-process runner seeds episode n.
-  void startEpisode(int k) {
+  // Gives the agent's next episode to the first sim after `after`, round robin, whose reset works;
+  // with none, the shutdown tick tries again.
+  void startNextEpisode(int after) {
+    const int n = static_cast<int>(sims_.size());
+    for (int i = 1; i <= n; ++i) {
+      if (startEpisode((after + i) % n)) return;
+    }
+    owner_ = -1;
+    retry_after_ = after;
+  }
+
+  // Starts the agent's next episode on sim k: a reset with the seed the agent gives it (the
+  // in-process runner resets with the same), whose first step goes to the agent at once.
+  bool startEpisode(int k) {
     Sim& sim = *sims_[k];
+    owner_ = k;
     quadruped_msgs::Reset srv;
     srv.request.use_seed = true;
-    srv.request.seed = quadruped_sim::episodeSeed(agent_->config().mpo.seed, next_seed_index_);
+    srv.request.seed = agent_->nextEpisodeSeed();
     if (!sim.reset.call(srv)) {
-      ROS_ERROR_THROTTLE(5.0, "%s: the reset service %s failed (is the sim running?); retrying", kNode,
+      ROS_ERROR_THROTTLE(5.0, "%s: the reset service %s failed (is the sim running?); trying the next sim", kNode,
                          sim.reset.getService().c_str());
-      sim.needs_reset = true;
-      return;
+      return false;
     }
-    sim.needs_reset = false;
-    ++next_seed_index_;
     // What the sim published before this reset (its own first episode, a leftover) is stale now.
     sim.stream.skipBefore(srv.response.step.episode_id);
     handleStep(k, srv.response.step);
+    return true;
   }
 
   void onStep(int k, const quadruped_msgs::EnvStep& msg) {
@@ -372,44 +380,26 @@ class LearnerNode {
     handleStep(k, msg);
   }
 
-  // Every step of sim k, from its topic or a reset's answer, once.
+  // Every step of the sim whose turn it is, from its topic or a reset's answer, once. The Agent
+  // runs one episode at a time (one n-step adder), so the other sims wait: a lockstep sim for its
+  // answer, a paced one runs unheard until its turn resets it.
   void handleStep(int k, const quadruped_msgs::EnvStep& msg) {
+    if (k != owner_) return;
     Sim& sim = *sims_[k];
     const StepVerdict verdict = sim.stream.accept(msg.episode_id, msg.step_index, msg.first, msg.last);
-    if (verdict != StepVerdict::kStale) sim.awaiting = false;
-    switch (verdict) {
-      case StepVerdict::kStale:
-        return;
-      case StepVerdict::kBroken:
-        // The agent's episode (if it is this sim's) is cut by the next first step: the adder
-        // flushes it as a truncation, so no transition joins the two.
-        ROS_WARN("%s: %s: step %u of episode %lu does not follow the last step handled (a lost message?); "
-                 "that episode is dropped from here and the sim reset (%lu so far)",
-                 kNode, sim.name.c_str(), msg.step_index, static_cast<unsigned long>(msg.episode_id),
-                 static_cast<unsigned long>(sim.stream.brokenEpisodes()));
-        sim.waiting_first.reset();
-        turns_.withdraw(k);
-        // The owner's new first step interrupts the agent's episode; another sim's just queues.
-        startEpisode(k);
-        return;
-      case StepVerdict::kFirst:
-        if (turns_.request(k)) {
-          sim.waiting_first.reset();
-          feed(k, msg);
-        } else {
-          sim.waiting_first = msg;  // a lockstep sim waits for its answer until its turn
-        }
-        return;
-      case StepVerdict::kNext:
-        if (turns_.owner() == k) {
-          feed(k, msg);
-        } else {
-          // A paced sim moved on while it waited for its turn: that episode is not ours.
-          sim.waiting_first.reset();
-          turns_.withdraw(k);
-        }
-        return;
+    if (verdict == StepVerdict::kStale) return;
+    sim.awaiting = false;
+    if (verdict == StepVerdict::kBroken) {
+      // The next first step interrupts the agent's episode: the adder flushes it as a truncation,
+      // so no transition joins the two.
+      ROS_WARN("%s: %s: step %u of episode %lu does not follow the last step handled (a lost message?); "
+               "that episode ends there (%lu so far)",
+               kNode, sim.name.c_str(), msg.step_index, static_cast<unsigned long>(msg.episode_id),
+               static_cast<unsigned long>(sim.stream.brokenEpisodes()));
+      startNextEpisode(k);
+      return;
     }
+    feed(k, msg);
   }
 
   // Hands one step of the turn's sim to the agent and publishes the answer.
@@ -430,9 +420,9 @@ class LearnerNode {
     } catch (const std::exception& e) {
       --acting_;
       // A step the agent refuses (wrong size, NaN, bad flags) changes nothing; the episode is dropped.
-      ROS_ERROR("%s: %s: refused step %u of episode %lu: %s; resetting the sim", kNode, sim.name.c_str(), msg.step_index,
-                static_cast<unsigned long>(msg.episode_id), e.what());
-      startEpisode(k);
+      ROS_ERROR("%s: %s: refused step %u of episode %lu: %s; starting a new episode", kNode, sim.name.c_str(),
+                msg.step_index, static_cast<unsigned long>(msg.episode_id), e.what());
+      startNextEpisode(k);
       return;
     }
     if (!msg.last) {
@@ -455,7 +445,6 @@ class LearnerNode {
   void episodeEnded(int k) {
     quadruped_mpo::StatisticsRow row;
     while (agent_->popRow(&row)) writeRow(row);
-    const int next = turns_.release();
     if (budgetReached() && !agent_->evaluating()) {
       finish("the budget was reached");
       return;
@@ -468,13 +457,7 @@ class LearnerNode {
       save("periodic");
       next_checkpoint_ = nextCheckpointAfter(agent_->environmentSteps());
     }
-    // The next sim in turn starts its waiting episode; this sim gets its next one.
-    if (next >= 0 && sims_[next]->waiting_first) {
-      const quadruped_msgs::EnvStep first = *sims_[next]->waiting_first;
-      sims_[next]->waiting_first.reset();
-      feed(next, first);
-    }
-    if (!finished_) startEpisode(k);
+    startNextEpisode(k);
   }
 
   // A row: CSV, progress line, statistics message.
@@ -521,7 +504,7 @@ class LearnerNode {
     if (!finished_) publishStatistics(agent_->currentStatistics());
   }
 
-  // Ctrl-C / SIGTERM, and sims whose reset failed.
+  // Ctrl-C / SIGTERM, a failed reset, a lockstep handshake that hangs.
   void onShutdownTick(const ros::WallTimerEvent&) {
     if (finished_) return;
     if (g_shutdown_requested) {
@@ -538,27 +521,25 @@ class LearnerNode {
       }
       if (finished_) return;
     }
-    for (std::size_t k = 0; k < sims_.size(); ++k) {
-      Sim& sim = *sims_[k];
-      if (sim.needs_reset) {
-        startEpisode(static_cast<int>(k));
-        continue;
-      }
-      // A lost answer (or step): send it again once; then give the sim a new episode.
-      if (!sim.awaiting || config_.answer_timeout <= 0) continue;
-      if ((ros::WallTime::now() - sim.answered_at).toSec() < config_.answer_timeout) continue;
-      if (!sim.resent) {
-        ROS_WARN("%s: no step from %s for %.1f s after the answer to step %u of episode %lu; sending it again", kNode,
-                 sim.name.c_str(), config_.answer_timeout, sim.answer.step_index,
-                 static_cast<unsigned long>(sim.answer.episode_id));
-        sim.action_pub.publish(sim.answer);
-        sim.resent = true;
-        sim.answered_at = ros::WallTime::now();
-      } else {
-        ROS_WARN("%s: still no step from %s; resetting it", kNode, sim.name.c_str());
-        sim.awaiting = false;
-        startEpisode(static_cast<int>(k));
-      }
+    if (owner_ < 0) {
+      startNextEpisode(retry_after_);
+      return;
+    }
+    // A lost answer (or step): send it again once; then give the agent a new episode.
+    Sim& sim = *sims_[owner_];
+    if (!sim.awaiting || config_.answer_timeout <= 0) return;
+    if ((ros::WallTime::now() - sim.answered_at).toSec() < config_.answer_timeout) return;
+    if (!sim.resent) {
+      ROS_WARN("%s: no step from %s for %.1f s after the answer to step %u of episode %lu; sending it again", kNode,
+               sim.name.c_str(), config_.answer_timeout, sim.answer.step_index,
+               static_cast<unsigned long>(sim.answer.episode_id));
+      sim.action_pub.publish(sim.answer);
+      sim.resent = true;
+      sim.answered_at = ros::WallTime::now();
+    } else {
+      ROS_WARN("%s: still no step from %s; starting a new episode", kNode, sim.name.c_str());
+      sim.awaiting = false;
+      startNextEpisode(owner_);
     }
   }
 
@@ -632,11 +613,11 @@ class LearnerNode {
   quadruped_mpo::AgentConfig agent_config_;
   std::unique_ptr<quadruped_mpo::Agent> agent_;
   std::vector<std::unique_ptr<Sim>> sims_;
-  EpisodeTurns turns_;
+  int owner_ = -1;        // the sim running the agent's episode; -1: none (its reset failed)
+  int retry_after_ = -1;  // where the next try continues the round robin
   std::unique_ptr<quadruped_common::CsvWriter> curve_;
   std::string checkpoint_path_;
   bool resumed_ = false;
-  std::uint64_t next_seed_index_ = 0;  // the episode count the next reset's seed is drawn for
   std::int64_t next_checkpoint_ = 0;   // env steps at which the next periodic checkpoint is due
   double last_episode_return_ = std::numeric_limits<double>::quiet_NaN();
   double last_evaluation_return_ = std::numeric_limits<double>::quiet_NaN();

@@ -1,6 +1,7 @@
 #include "learner_params.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -24,7 +25,8 @@ const char* typeName(XmlRpc::XmlRpcValue::Type type) {
   }
 }
 
-// A number as an integer or a float parameter holds it (floats accept integers).
+// A number as an integer or a float parameter holds it (floats accept integers), or as a string
+// that is wholly a number: roslaunch types value="3e-4" as a string (no '.' in it).
 bool asDouble(XmlRpc::XmlRpcValue& value, double* out) {
   if (value.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
     *out = static_cast<double>(value);
@@ -33,6 +35,15 @@ bool asDouble(XmlRpc::XmlRpcValue& value, double* out) {
   if (value.getType() == XmlRpc::XmlRpcValue::TypeInt) {
     *out = static_cast<int>(value);
     return true;
+  }
+  if (value.getType() == XmlRpc::XmlRpcValue::TypeString) {
+    const std::string text = static_cast<std::string>(value);
+    char* end = nullptr;
+    const double number = std::strtod(text.c_str(), &end);
+    if (!text.empty() && end == text.c_str() + text.size()) {
+      *out = number;
+      return true;
+    }
   }
   return false;
 }

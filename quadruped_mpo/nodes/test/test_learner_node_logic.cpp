@@ -1,13 +1,11 @@
-// The learner node's ROS-free decisions: which EnvSteps reach the agent, whose turn it is with
-// several sims, and which mirror maps it accepts.
+// The learner node's ROS-free decisions: which EnvSteps reach the agent, and which mirror maps it
+// accepts.
 #include <gtest/gtest.h>
 
-#include "episode_turns.h"
 #include "mirror_from_message.h"
 #include "quadruped_symmetry/move_mirror.h"
 #include "step_stream.h"
 
-using quadruped_mpo_node::EpisodeTurns;
 using quadruped_mpo_node::StepStream;
 using quadruped_mpo_node::StepVerdict;
 
@@ -58,35 +56,6 @@ TEST(StepStream, SkipBeforeMakesEarlierEpisodesStale) {
   EXPECT_EQ(s.accept(2, 5, false, false), StepVerdict::kStale);
   EXPECT_EQ(s.accept(3, 0, true, false), StepVerdict::kFirst);
   EXPECT_EQ(s.accept(3, 1, false, false), StepVerdict::kNext);
-}
-
-TEST(EpisodeTurns, OneEpisodeAtATimeInTheOrderTheSimsAsked) {
-  EpisodeTurns turns;
-  EXPECT_TRUE(turns.request(0));
-  EXPECT_FALSE(turns.request(1));
-  EXPECT_FALSE(turns.request(2));
-  EXPECT_FALSE(turns.request(1));  // queued once
-  EXPECT_TRUE(turns.request(0));   // its own turn
-  EXPECT_EQ(turns.owner(), 0);
-  // 0 ends its episode, then asks again: behind 1 and 2.
-  EXPECT_EQ(turns.release(), 1);
-  EXPECT_FALSE(turns.request(0));
-  EXPECT_EQ(turns.release(), 2);
-  EXPECT_EQ(turns.release(), 0);
-  EXPECT_EQ(turns.release(), -1);
-  EXPECT_EQ(turns.owner(), -1);
-  EXPECT_TRUE(turns.request(2));
-}
-
-TEST(EpisodeTurns, AWithdrawnSimLosesItsPlace) {
-  EpisodeTurns turns;
-  ASSERT_TRUE(turns.request(0));
-  ASSERT_FALSE(turns.request(1));
-  ASSERT_FALSE(turns.request(2));
-  turns.withdraw(1);
-  EXPECT_FALSE(turns.waiting(1));
-  EXPECT_TRUE(turns.waiting(2));
-  EXPECT_EQ(turns.release(), 2);
 }
 
 namespace {
