@@ -17,6 +17,8 @@
   <arg name="critic_layers" default="512,512,256"/>
   <arg name="min_replay_size" default="1000"/>
   <arg name="evaluation_interval" default="10"/>
+  <arg name="evaluation_episodes" default="1"/>     <!-- evaluation episodes each time -->
+  <arg name="learning_rate" default="1e-4"/>        <!-- Adam rate of policy and critic -->
   <arg name="learning" default="true"/>
   <arg name="threads" default="1"/>
   <arg name="statistics_period" default="1.0"/>
@@ -40,9 +42,12 @@
     <param name="critic_layers" type="str" value="$(arg critic_layers)"/>
     <param name="min_replay_size" value="$(arg min_replay_size)"/>
     <param name="evaluation_interval" value="$(arg evaluation_interval)"/>
+    <param name="evaluation_episodes" value="$(arg evaluation_episodes)"/>
+    <param name="policy_learning_rate" type="double" value="$(arg learning_rate)"/>
+    <param name="critic_learning_rate" type="double" value="$(arg learning_rate)"/>
     <param name="learning" value="$(arg learning)"/>
     <param name="threads" value="$(arg threads)"/>
-    <param name="statistics_period" value="$(arg statistics_period)"/>
+    <param name="statistics_period" type="double" value="$(arg statistics_period)"/>
     <param name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
   </node>
 </launch>

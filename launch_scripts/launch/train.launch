@@ -30,7 +30,10 @@
   <arg name="policy_layers" default="64,64"/>
   <arg name="critic_layers" default="128,128"/>
   <arg name="min_replay_size" default="1000"/>
-  <arg name="evaluation_interval" default="2"/>
+  <arg name="evaluation_interval" default="4"/>
+  <arg name="evaluation_episodes" default="4"/>     <!-- averaged over start orientations -->
+  <!-- Adam 3e-4 (the reference 1e-4 shows no progress in a run this short), as train.sh's preset. -->
+  <arg name="learning_rate" default="3e-4"/>
   <arg name="learning" default="true"/>             <!-- false: act and store only (benchmarks) -->
   <arg name="threads" default="1"/>
   <arg name="publish_rate" default="30"/>           <!-- Hz (wall) of the sims' robot topics and tf -->
@@ -90,6 +93,8 @@
     <arg name="critic_layers" value="$(arg critic_layers)"/>
     <arg name="min_replay_size" value="$(arg min_replay_size)"/>
     <arg name="evaluation_interval" value="$(arg evaluation_interval)"/>
+    <arg name="evaluation_episodes" value="$(arg evaluation_episodes)"/>
+    <arg name="learning_rate" value="$(arg learning_rate)"/>
     <arg name="learning" value="$(arg learning)"/>
     <arg name="threads" value="$(arg threads)"/>
     <arg name="statistics_period" value="$(arg statistics_period)"/>

@@ -138,7 +138,8 @@ inline quadruped_mpo::ExperimentConfig inProcessConfig(const ros::NodeHandle& pn
                                                        std::int64_t environment_steps) {
   quadruped_mpo::ExperimentConfig config;
   std::string condition = "normal", policy = "256,256,256", critic = "512,512,256";
-  int seed = 0, batch = 256, min_replay = 1000, evaluation_interval = 10, episode_steps = 1000;
+  int seed = 0, batch = 256, min_replay = 1000, evaluation_interval = 10, evaluation_episodes = 1, episode_steps = 1000;
+  double learning_rate = 1e-4;
   pnh.getParam("condition", condition);
   pnh.getParam("policy_layers", policy);
   pnh.getParam("critic_layers", critic);
@@ -147,6 +148,8 @@ inline quadruped_mpo::ExperimentConfig inProcessConfig(const ros::NodeHandle& pn
   pnh.getParam("min_replay_size", min_replay);
   pnh.getParam("evaluation_interval", evaluation_interval);
   pnh.getParam("episode_steps", episode_steps);
+  pnh.getParam("evaluation_episodes", evaluation_episodes);
+  pnh.getParam("learning_rate", learning_rate);
   config.condition = quadruped_mpo::parseCondition(condition);
   config.agent.mpo.policy_layers = parseLayers(policy);
   config.agent.mpo.critic_layers = parseLayers(critic);
@@ -154,6 +157,9 @@ inline quadruped_mpo::ExperimentConfig inProcessConfig(const ros::NodeHandle& pn
   config.agent.mpo.batch_size = batch;
   config.agent.mpo.min_replay_size = min_replay;
   config.agent.evaluation_interval = evaluation_interval;
+  config.agent.evaluation_episodes = evaluation_episodes;
+  config.agent.mpo.policy_learning_rate = static_cast<float>(learning_rate);
+  config.agent.mpo.critic_learning_rate = static_cast<float>(learning_rate);
   config.episode_steps = episode_steps;
   config.environment_step_budget = environment_steps;
   config.output_dir = output_dir;
