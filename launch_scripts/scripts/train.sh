@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The README's main job: set up and build, then a short visible training run of MPO with mirrored
-# data on the quadruped's walk task (in-process, full speed, one core), and its learning curve.
+# data on the quadruped's walk task through the ROS graph (roslaunch train.launch: sim, symmetry
+# node, learner in lockstep, one core for learning), and its learning curve.
 # Leaves learning_curve.csv, learning_curve.png and checkpoint.bin in the results directory it
 # names at the end (default results/main_job/ in the repository; QUADRUPED_RESULTS_DIR overrides).
 # QUADRUPED_TRAIN_ENV_STEPS sets the budget (default 40000 environment steps: a few minutes on 2
@@ -17,13 +18,24 @@ results=${QUADRUPED_RESULTS_DIR:-$repo/results/main_job}
 env_steps=${QUADRUPED_TRAIN_ENV_STEPS:-40000}
 echo "train: walk, augmented, batch 256, seed 0, ${env_steps} environment steps -> ${results}"
 
-# A fresh run each time (train_move --resume would continue an earlier one instead). The study
-# preset's settings: networks of 64-64 (policy) and 128-128 (critic), whose steps are ~15x cheaper
-# than the reference sizes', and Adam 3e-4 (the reference 1e-4 shows no progress in a short run).
+# A fresh run each time (resume:=auto would continue an earlier one instead), through the ROS
+# graph: roslaunch starts a master if none runs, the sim in lockstep, the symmetry node and the
+# learner (the same Agent as the in-process runner train_move: same seed, same curve); the
+# learner ends the launch once the budget is reached, after its checkpoint. The study preset's
+# settings: networks of 64-64 (policy) and 128-128 (critic), whose steps are ~15x cheaper than the
+# reference sizes', and Adam 3e-4 (the reference 1e-4 shows no progress in a short run).
 rm -rf "$results"
-rosrun quadruped_mpo train_move --task walk --condition augmented --batch-size 256 --seed 0 \
-  --env-steps "$env_steps" --eval-interval 4 --eval-episodes 4 --checkpoint-interval 10 \
-  --policy-layers 64,64 --critic-layers 128,128 --learning-rate 3e-4 --threads 1 --output-dir "$results"
+roslaunch quadruped_launch train.launch task:=walk condition:=augmented batch:=256 seed:=0 \
+  max_environment_steps:="$env_steps" evaluation_interval:=4 evaluation_episodes:=4 checkpoint_every_steps:=10000 \
+  policy_layers:=64,64 critic_layers:=128,128 learning_rate:=3e-4 threads:=1 output_dir:="$results"
+if ! grep -q "^reason=the budget was reached" "$results/done" 2>/dev/null; then
+  echo "train: the learner did not finish its budget (see the log above and $results/done)" >&2
+  exit 1
+fi
+# The in-process runner does the same run without ROS:
+#   rosrun quadruped_mpo train_move --task walk --condition augmented --batch-size 256 --seed 0 \
+#     --env-steps "$env_steps" --eval-interval 4 --eval-episodes 4 --policy-layers 64,64 \
+#     --critic-layers 128,128 --learning-rate 3e-4 --output-dir DIR
 
 # The learning curve as a picture, headless.
 MPLBACKEND=Agg rosrun quadruped_mpo plot_study.py "$results" --output "$results/learning_curve.png"
