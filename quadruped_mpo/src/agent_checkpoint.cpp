@@ -168,8 +168,10 @@ void Agent::load(const std::string& path) {
                               &c.evaluations_in_block, &c.ready_steps, &c.scheduled_updates}) {
     *value = r.get<std::int64_t>("counters");
   }
-  std::vector<double> sums(r.get<std::uint64_t>("statistics sums"));
-  if (sums.size() != accumulator_.state().size()) fail("has " + std::to_string(sums.size()) + " statistics sums");
+  // The count is checked before it sizes anything: a forged one must not allocate (or throw length_error).
+  const auto sum_count = r.get<std::uint64_t>("statistics sums");
+  if (sum_count != accumulator_.state().size()) fail("has " + std::to_string(sum_count) + " statistics sums");
+  std::vector<double> sums(sum_count);
   for (double& value : sums) value = r.get<double>("statistics sums");
   StatisticsAccumulator accumulator;
   accumulator.setState(sums);
