@@ -73,3 +73,6 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_move_mirror test/test_move_mirror.cpp test/test_mirrored_physics.cpp)
   target_link_libraries(test_move_mirror quadruped_move_mirror ${GTEST_MAIN_LIBRARIES})
 endif()
+
+# libFuzzer targets (-DQUADRUPED_FUZZ=ON, launch_scripts/scripts/fuzz.sh) and the gtest replaying their corpus.
+include(fuzz/fuzz.cmake)

@@ -1,0 +1,19 @@
+<?xml version="1.0"?>
+<!-- The reflected axis of pitch_left is (0, 1, 0); pitch_right's is tilted: neither equal nor opposite. -->
+<robot name="skew_axis">
+  <link name="torso"/>
+  <link name="leg_a"/>
+  <link name="leg_b"/>
+  <joint name="pitch_left" type="revolute">
+    <parent link="torso"/><child link="leg_a"/>
+    <origin xyz="0.2 0.2 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/>
+  </joint>
+  <joint name="pitch_right" type="revolute">
+    <parent link="torso"/><child link="leg_b"/>
+    <origin xyz="0.2 -0.2 0" rpy="0 0 0"/>
+    <axis xyz="0.6 0.8 0"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/>
+  </joint>
+</robot>
