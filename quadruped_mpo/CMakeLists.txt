@@ -168,3 +168,6 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_learner_node_logic nodes/test/test_learner_node_logic.cpp)
   target_link_libraries(test_learner_node_logic quadruped_mpo_node_logic quadruped_move_mirror ${GTEST_MAIN_LIBRARIES})
 endif()
+
+# libFuzzer targets (-DQUADRUPED_FUZZ=ON, launch_scripts/scripts/fuzz.sh) and the gtest replaying their corpus.
+include(fuzz/fuzz.cmake)

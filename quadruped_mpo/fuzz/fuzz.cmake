@@ -1,0 +1,27 @@
+# quadruped_mpo's fuzz targets: fuzz_checkpoint (learner and agent checkpoints, replay blobs) and
+# fuzz_agent_steps (environment steps into the agent, transitions into the adder and the replay).
+# With -DQUADRUPED_FUZZ=ON (clang, see launch_scripts/scripts/fuzz.sh) libFuzzer binaries and the
+# checkpoint seed writer; always, one gtest per target replaying its corpus.
+option(QUADRUPED_FUZZ "Build the libFuzzer targets (needs clang; launch_scripts/scripts/fuzz.sh)" OFF)
+foreach(_fuzz_target fuzz_checkpoint fuzz_agent_steps)
+  file(GLOB _fuzz_seeds ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_fuzz_target}/*)
+  list(LENGTH _fuzz_seeds _fuzz_seed_count)
+  if(CATKIN_ENABLE_TESTING)
+    catkin_add_gtest(test_${_fuzz_target}_corpus fuzz/test_${_fuzz_target}_corpus.cpp fuzz/${_fuzz_target}.cpp)
+    target_link_libraries(test_${_fuzz_target}_corpus quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
+    target_include_directories(test_${_fuzz_target}_corpus PRIVATE ${quadruped_sim_INCLUDE_DIRS})
+    target_compile_definitions(test_${_fuzz_target}_corpus PRIVATE
+      FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_fuzz_target}"
+      FUZZ_CORPUS_MIN_FILES=${_fuzz_seed_count})
+  endif()
+  if(QUADRUPED_FUZZ)
+    add_executable(${_fuzz_target} fuzz/${_fuzz_target}.cpp)
+    target_compile_options(${_fuzz_target} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${_fuzz_target} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${_fuzz_target} quadruped_mpo_agent)
+  endif()
+endforeach()
+if(QUADRUPED_FUZZ)
+  add_executable(make_checkpoint_seeds fuzz/make_checkpoint_seeds.cpp)
+  target_link_libraries(make_checkpoint_seeds quadruped_mpo_agent)
+endif()
