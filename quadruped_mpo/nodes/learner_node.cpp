@@ -151,12 +151,23 @@ class LearnerNode {
       sim->reset = sim->nh.serviceClient<quadruped_msgs::Reset>("reset");
       sims_.push_back(std::move(sim));
     }
+    // Step subscriptions first: a paced sim steps on while they connect (its steps are ignored
+    // until the first reset, but the connection must be up by then, or the episode starts with a gap).
+    for (std::size_t k = 0; k < sims_.size(); ++k) {
+      sims_[k]->step_sub = sims_[k]->nh.subscribe<quadruped_msgs::EnvStep>(
+          "step", 1000, [this, k](const quadruped_msgs::EnvStep::ConstPtr& msg) { onStep(static_cast<int>(k), *msg); },
+          ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+    }
     createAgent();
     openFiles();
     // The sims' reset services: every episode starts with one.
     for (auto& sim : sims_) {
       waitFor(ros::getGlobalCallbackQueue(), [&] { return sim->reset.waitForExistence(ros::Duration(0.2)); }, 5.0,
               "the sim's reset service " + sim->reset.getService() + " (start sim_node there)");
+    }
+    // ... their step topics (a latched step arrives once connected) ...
+    for (auto& sim : sims_) {
+      waitFor(ros::getGlobalCallbackQueue(), [&] { return sim->heard; }, 5.0, "a step on " + sim->name);
     }
     // ... and their subscriptions to our actions: a lockstep sim would wait forever for a lost first answer.
     for (auto& sim : sims_) {
@@ -168,11 +179,6 @@ class LearnerNode {
             [&] { return statistics_pub_.getNumSubscribers() >= static_cast<std::uint32_t>(config_.wait_for_subscribers); },
             5.0, std::to_string(config_.wait_for_subscribers) + " subscribers to " + statistics_pub_.getTopic());
     if (g_shutdown_requested || !ros::ok()) return;
-    for (std::size_t k = 0; k < sims_.size(); ++k) {
-      sims_[k]->step_sub = sims_[k]->nh.subscribe<quadruped_msgs::EnvStep>(
-          "step", 1000, [this, k](const quadruped_msgs::EnvStep::ConstPtr& msg) { onStep(static_cast<int>(k), *msg); },
-          ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
-    }
     shutdown_timer_ = nh_.createWallTimer(ros::WallDuration(0.1), &LearnerNode::onShutdownTick, this);
     if (config_.statistics_period > 0) {
       statistics_timer_ = nh_.createWallTimer(ros::WallDuration(config_.statistics_period), &LearnerNode::onStatisticsTick, this);
@@ -206,6 +212,7 @@ class LearnerNode {
     ros::Publisher action_pub;
     ros::Subscriber step_sub;
     ros::ServiceClient reset;
+    bool heard = false;  // a step arrived: the subscription is connected
     StepStream stream;
     // The last answer sent and whether the sim has not stepped since (a lockstep handshake that
     // could hang on a lost message): resent after ~answer_timeout, the sim reset after twice that.
@@ -376,6 +383,7 @@ class LearnerNode {
   }
 
   void onStep(int k, const quadruped_msgs::EnvStep& msg) {
+    sims_[k]->heard = true;
     if (finished_) return;
     handleStep(k, msg);
   }
