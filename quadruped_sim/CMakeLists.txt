@@ -131,3 +131,6 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_sim_node_logic test/test_sim_node_logic.cpp)
   target_link_libraries(test_sim_node_logic quadruped_sim_node_logic ${GTEST_MAIN_LIBRARIES})
 endif()
+
+# libFuzzer targets (-DQUADRUPED_FUZZ=ON, launch_scripts/scripts/fuzz.sh) and the gtest replaying their corpus.
+include(fuzz/fuzz.cmake)

@@ -61,6 +61,8 @@ for t in "${targets[@]}"; do
   corpus=$repo/${package[$t]}/fuzz/corpus/$t
   found=$build/corpus/$t
   artifacts=$build/artifacts/$t
+  # Reproducers of this run only (earlier ones were merged by their run).
+  rm -rf "$artifacts"
   mkdir -p "$corpus" "$found" "$artifacts"
   # The checkpoint target's seeds are real checkpoints of its config, written fresh (the format may change).
   if [ "$t" = fuzz_checkpoint ]; then
@@ -87,7 +89,11 @@ for t in "${targets[@]}"; do
     "$binary" -merge=1 -timeout=10 -rss_limit_mb=2048 -max_len=65536 "$corpus" "$candidates" >"$build/$t.merge.log" 2>&1 ||
       echo "fuzz: $t: merge failed, see $build/$t.merge.log"
     for artifact in "$artifacts"/crash-* "$artifacts"/timeout-* "$artifacts"/leak-* "$artifacts"/oom-*; do
-      [ -f "$artifact" ] && cp "$artifact" "$corpus/" && echo "fuzz: $t: kept $(basename "$artifact") in $corpus"
+      [ -f "$artifact" ] || continue
+      # Once per content: a reproducer renamed in the corpus (crash-what-it-shows) stays the only copy.
+      if ! find "$corpus" -type f -exec cmp -s "$artifact" {} \; -print | grep -q .; then
+        cp "$artifact" "$corpus/" && echo "fuzz: $t: kept $(basename "$artifact") in $corpus"
+      fi
     done
     bytes=$(find "$corpus" -type f -printf '%s\n' | awk '{s += $1} END {print s + 0}')
     echo "fuzz: $t corpus now $(find "$corpus" -type f | wc -l) files, $bytes bytes"
