@@ -178,12 +178,16 @@ class LearnerNode {
     waitFor(ros::getGlobalCallbackQueue(),
             [&] { return statistics_pub_.getNumSubscribers() >= static_cast<std::uint32_t>(config_.wait_for_subscribers); },
             5.0, std::to_string(config_.wait_for_subscribers) + " subscribers to " + statistics_pub_.getTopic());
-    if (g_shutdown_requested || !ros::ok()) return;
+    if (g_shutdown_requested || !ros::ok()) {
+      ros::shutdown();  // stopped while waiting: nothing ran, nothing to save
+      return;
+    }
     shutdown_timer_ = nh_.createWallTimer(ros::WallDuration(0.1), &LearnerNode::onShutdownTick, this);
     if (config_.statistics_period > 0) {
       statistics_timer_ = nh_.createWallTimer(ros::WallDuration(config_.statistics_period), &LearnerNode::onStatisticsTick, this);
     }
     start_time_ = std::chrono::steady_clock::now();
+    started_ = true;
     start_gradient_steps_ = agent_->gradientSteps();
     start_steps_ = agent_->environmentSteps() + agent_->evaluationSteps();
     ROS_INFO("%s: %s, %s, batch %d, seed %lu, %zu sim(s), %s -> %s%s", kNode, condition(),
@@ -203,6 +207,12 @@ class LearnerNode {
   }
 
   ~LearnerNode() { stopLearnerThread(); }
+
+  // After spin: ROS stopped without us (rosnode kill, the master gone): the same end, without a
+  // graph (a checkpoint if between episodes, the done marker).
+  void stop() {
+    if (started_) finish("ROS shut down");
+  }
 
  private:
   // One sim: its topics, what of its step stream was handled, and its first step while it waits for its turn.
@@ -629,6 +639,7 @@ class LearnerNode {
   std::int64_t next_checkpoint_ = 0;   // env steps at which the next periodic checkpoint is due
   double last_episode_return_ = std::numeric_limits<double>::quiet_NaN();
   double last_evaluation_return_ = std::numeric_limits<double>::quiet_NaN();
+  bool started_ = false;   // the constructor got through its waits
   bool finished_ = false;
   ros::WallTime grace_start_;  // when a signal began waiting for the running episode
 
@@ -658,9 +669,14 @@ int main(int argc, char** argv) {
   try {
     node = std::make_unique<quadruped_mpo_node::LearnerNode>(nh, pnh);
   } catch (const std::exception& e) {
+    if (quadruped_mpo_node::g_shutdown_requested) {
+      ROS_INFO("learner: stopped before the run began (%s)", e.what());
+      return 0;
+    }
     ROS_FATAL("learner: %s", e.what());
     return 1;
   }
   ros::spin();
+  node->stop();
   return 0;
 }
