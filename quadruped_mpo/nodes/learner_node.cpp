@@ -431,12 +431,8 @@ class LearnerNode {
     info.truncated = msg.truncated;
     const Eigen::VectorXf* action = nullptr;
     try {
-      // The learner thread gives way while the actor waits (a mutex alone lets it starve acting).
-      ++acting_;
       action = &agent_->observe(msg.observation.data(), static_cast<int>(msg.observation.size()), info);
-      --acting_;
     } catch (const std::exception& e) {
-      --acting_;
       // A step the agent refuses (wrong size, NaN, bad flags) changes nothing; the episode is dropped.
       ROS_ERROR("%s: %s: refused step %u of episode %lu: %s; starting a new episode", kNode, sim.name.c_str(),
                 msg.step_index, static_cast<unsigned long>(msg.episode_id), e.what());
@@ -570,9 +566,10 @@ class LearnerNode {
              static_cast<long>(agent_->gradientSteps()), checkpoint_path_.c_str(), seconds);
   }
 
+  // The free-running schedule: the agent acts with a snapshot of the policy, so observe() on the
+  // ROS thread never waits for these updates.
   void learnerLoop() {
     while (!stop_learner_) {
-      while (acting_ > 0 && !stop_learner_) std::this_thread::yield();
       // Before the replay holds min_replay_size transitions there is nothing to learn from yet.
       if (!agent_->learnerStep()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
@@ -649,7 +646,6 @@ class LearnerNode {
 
   std::thread learner_thread_;
   std::atomic<bool> stop_learner_{false};
-  std::atomic<int> acting_{0};  // observe() calls waiting or running
 
   ros::Publisher statistics_pub_;
   ros::WallTimer shutdown_timer_;
