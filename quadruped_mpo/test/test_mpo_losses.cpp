@@ -249,7 +249,7 @@ TEST(MStep, GradientWithRespectToPolicyParameters) {
 TEST(MStep, ShapeMismatchIsRefused) {
   MStepInputs in;
   Md gm, gs;
-  in.weights = in.weights.topRows(4);
+  in.weights = in.weights.topRows(4).eval();  // eval: a block of itself would be read after the resize frees it
   EXPECT_THROW(in.run(gm, gs), std::invalid_argument);
 }
 
