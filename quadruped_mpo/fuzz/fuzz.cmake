@@ -4,7 +4,7 @@
 # checkpoint seed writer; always, one gtest per target replaying its corpus.
 option(QUADRUPED_FUZZ "Build the libFuzzer targets (needs clang; launch_scripts/scripts/fuzz.sh)" OFF)
 foreach(_fuzz_target fuzz_checkpoint fuzz_agent_steps)
-  file(GLOB _fuzz_seeds ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_fuzz_target}/*)
+  file(GLOB _fuzz_seeds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_fuzz_target}/*)
   list(LENGTH _fuzz_seeds _fuzz_seed_count)
   if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(test_${_fuzz_target}_corpus fuzz/test_${_fuzz_target}_corpus.cpp fuzz/${_fuzz_target}.cpp)
@@ -17,7 +17,8 @@ foreach(_fuzz_target fuzz_checkpoint fuzz_agent_steps)
   if(QUADRUPED_FUZZ)
     add_executable(${_fuzz_target} fuzz/${_fuzz_target}.cpp)
     target_compile_options(${_fuzz_target} PRIVATE -fsanitize=fuzzer)
-    target_link_options(${_fuzz_target} PRIVATE -fsanitize=fuzzer)
+    # libFuzzer supplies main() (a link flag; target_link_options needs CMake 3.13).
+    target_link_libraries(${_fuzz_target} -fsanitize=fuzzer)
     target_link_libraries(${_fuzz_target} quadruped_mpo_agent)
   endif()
 endforeach()

@@ -2,7 +2,7 @@
 # -DQUADRUPED_FUZZ=ON (clang, see launch_scripts/scripts/fuzz.sh) a libFuzzer binary; always, a
 # gtest replaying its corpus.
 option(QUADRUPED_FUZZ "Build the libFuzzer targets (needs clang; launch_scripts/scripts/fuzz.sh)" OFF)
-file(GLOB _fuzz_sim_seeds ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/fuzz_sim_inputs/*)
+file(GLOB _fuzz_sim_seeds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/fuzz_sim_inputs/*)
 list(LENGTH _fuzz_sim_seeds _fuzz_sim_seed_count)
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_fuzz_sim_inputs_corpus fuzz/test_fuzz_sim_inputs_corpus.cpp fuzz/fuzz_sim_inputs.cpp)
@@ -14,6 +14,7 @@ endif()
 if(QUADRUPED_FUZZ)
   add_executable(fuzz_sim_inputs fuzz/fuzz_sim_inputs.cpp)
   target_compile_options(fuzz_sim_inputs PRIVATE -fsanitize=fuzzer)
-  target_link_options(fuzz_sim_inputs PRIVATE -fsanitize=fuzzer)
+  # libFuzzer supplies main() (a link flag; target_link_options needs CMake 3.13).
+  target_link_libraries(fuzz_sim_inputs -fsanitize=fuzzer)
   target_link_libraries(fuzz_sim_inputs quadruped_move_env quadruped_sim_node_logic)
 endif()

@@ -1,7 +1,7 @@
 # The URDF-to-mirror fuzz target (fuzz_urdf_mirror.cpp): with -DQUADRUPED_FUZZ=ON (clang, see
 # launch_scripts/scripts/fuzz.sh) a libFuzzer binary; always, a gtest replaying its corpus.
 option(QUADRUPED_FUZZ "Build the libFuzzer targets (needs clang; launch_scripts/scripts/fuzz.sh)" OFF)
-file(GLOB _fuzz_urdf_seeds ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/fuzz_urdf_mirror/*)
+file(GLOB _fuzz_urdf_seeds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/fuzz_urdf_mirror/*)
 list(LENGTH _fuzz_urdf_seeds _fuzz_urdf_seed_count)
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_fuzz_urdf_mirror_corpus fuzz/test_fuzz_urdf_mirror_corpus.cpp fuzz/fuzz_urdf_mirror.cpp)
@@ -13,6 +13,7 @@ endif()
 if(QUADRUPED_FUZZ)
   add_executable(fuzz_urdf_mirror fuzz/fuzz_urdf_mirror.cpp)
   target_compile_options(fuzz_urdf_mirror PRIVATE -fsanitize=fuzzer)
-  target_link_options(fuzz_urdf_mirror PRIVATE -fsanitize=fuzzer)
+  # libFuzzer supplies main() (a link flag; target_link_options needs CMake 3.13).
+  target_link_libraries(fuzz_urdf_mirror -fsanitize=fuzzer)
   target_link_libraries(fuzz_urdf_mirror quadruped_move_mirror)
 endif()
