@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -186,6 +187,15 @@ inline pid_t startLearner(const std::vector<std::string>& args) {
     _exit(127);
   }
   return pid;
+}
+
+// Removes the run directory the .test gave this test node (~dir).
+inline void removeRunDirectory() {
+  std::string dir;
+  if (ros::NodeHandle("~").getParam("dir", dir) && dir.rfind("/tmp/", 0) == 0) {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir, ignored);
+  }
 }
 
 }  // namespace quadruped_launch_test

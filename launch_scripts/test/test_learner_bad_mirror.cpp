@@ -74,5 +74,8 @@ int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_learner_bad_mirror");
   ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
+  const int result = RUN_ALL_TESTS();
+  // A passing run leaves nothing in /tmp; a failing one keeps its files to look at.
+  if (result == 0) removeRunDirectory();
+  return result;
 }

@@ -172,5 +172,8 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "test_learner_lockstep");
   ros::NodeHandle nh;
   g_statistics = new StatisticsLog;
-  return RUN_ALL_TESTS();
+  const int result = RUN_ALL_TESTS();
+  // A passing run leaves nothing in /tmp; a failing one keeps its files to look at.
+  if (result == 0) removeRunDirectory();
+  return result;
 }
