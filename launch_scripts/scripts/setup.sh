@@ -28,4 +28,10 @@ mkdir -p build devel
 # The build and devel spaces live inside the source space: keep catkin from searching them.
 touch build/CATKIN_IGNORE devel/CATKIN_IGNORE
 jobs=${QUADRUPED_BUILD_JOBS:-$(nproc)}
-catkin_make --source . -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 -j"$jobs" "$@"
+# This build runs on the machine that built it, so it uses the CPU's vector units: the learner's
+# matrix products are ~3x faster with AVX2/AVX-512 than with the portable SSE2 baseline. The flag
+# is workspace-wide (Eigen's alignment must agree across libraries); QUADRUPED_CXX_FLAGS="" gives
+# a portable build.
+cxx_flags=${QUADRUPED_CXX_FLAGS--march=native}
+catkin_make --source . -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
+  -DCMAKE_CXX_FLAGS="$cxx_flags" -j"$jobs" "$@"

@@ -11,7 +11,8 @@ set +u; source devel/setup.bash; set -u
 # Stale results of an earlier run must not count.
 rm -rf build/test_results
 # One test at a time: rostests start their own masters, and CI has two cores.
-catkin_make --source . -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 run_tests -j1
+# Same configuration as setup.sh's (catkin_make keeps the cached flags), then the tests.
+catkin_make --source . run_tests -j1
 
 # catkin_make run_tests exits 0 on failures; catkin_test_results is the verdict.
 set +e
