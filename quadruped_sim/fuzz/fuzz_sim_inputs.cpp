@@ -103,9 +103,7 @@ quadruped_sim::MoveEnv& environment() {
   return env;
 }
 
-// Whether two states are identical; names the first difference on stderr when not. qpos to 1e-15
-// relative: the roll-back's mj_forward renormalises the free joint's quaternion in place (MuJoCo
-// 2.2), which moves an already unit quaternion by an ulp (found by this target; reported, not fixed).
+// Whether two states are bit-identical; names the first difference on stderr when not.
 bool sameState(const quadruped_sim::PhysicsState& a, const quadruped_sim::PhysicsState& b) {
   const std::vector<double>* fields[3][2] = {{&a.qpos, &b.qpos}, {&a.qvel, &b.qvel}, {&a.act, &b.act}};
   const char* names[3] = {"qpos", "qvel", "act"};
@@ -113,8 +111,7 @@ bool sameState(const quadruped_sim::PhysicsState& a, const quadruped_sim::Physic
     const std::vector<double>& x = *fields[f][0];
     const std::vector<double>& y = *fields[f][1];
     for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i) {
-      const bool same = f == 0 ? std::abs(x[i] - y[i]) <= 1e-15 * std::max(1.0, std::abs(y[i]))
-                               : std::memcmp(&x[i], &y[i], sizeof(double)) == 0;
+      const bool same = std::memcmp(&x[i], &y[i], sizeof(double)) == 0;
       if (!same) {
         std::fprintf(stderr, "fuzz_sim_inputs: %s[%zu] %.17g, was %.17g\n", names[f], i, x[i], y[i]);
         return false;

@@ -80,8 +80,11 @@ MoveEnv::MoveEnv(const MoveEnvConfig& config) : config_(config) {
     }
 
     data_ = mj_makeData(model_);
-    if (data_ == nullptr) throw std::runtime_error(path + ": mj_makeData failed");
+    rollback_ = mj_makeData(model_);
+    if (data_ == nullptr || rollback_ == nullptr) throw std::runtime_error(path + ": mj_makeData failed");
   } catch (...) {
+    if (data_ != nullptr) mj_deleteData(data_);
+    if (rollback_ != nullptr) mj_deleteData(rollback_);
     mj_deleteModel(model_);
     throw;
   }
@@ -92,6 +95,7 @@ MoveEnv::MoveEnv(const MoveEnvConfig& config) : config_(config) {
 
 MoveEnv::~MoveEnv() {
   if (data_ != nullptr) mj_deleteData(data_);
+  if (rollback_ != nullptr) mj_deleteData(rollback_);
   if (model_ != nullptr) mj_deleteModel(model_);
 }
 
@@ -248,12 +252,9 @@ void MoveEnv::setState(const PhysicsState& state) {
   checkFinite("qacc_warmstart", state.qacc_warmstart);
   if (!std::isfinite(state.time)) throw std::invalid_argument("PhysicsState.time = " + std::to_string(state.time) + " is not finite");
 
-  // Keep the current state to roll back to if MuJoCo rejects the new one.
-  saved_qpos_.assign(data_->qpos, data_->qpos + model_->nq);
-  saved_qvel_.assign(data_->qvel, data_->qvel + model_->nv);
-  saved_act_.assign(data_->act, data_->act + model_->na);
-  std::vector<double> saved_warmstart(data_->qacc_warmstart, data_->qacc_warmstart + model_->nv);
-  const double saved_time = data_->time;
+  // Keep the whole current mjData to roll back to if MuJoCo rejects the new one: restoring only
+  // qpos/qvel/act and forwarding again would renormalise the torso quaternion (an ulp off).
+  mj_copyData(rollback_, model_, data_);
 
   // Write and forward; without a warm start the solver starts from zero (then from this state's solution).
   std::copy(state.qpos.begin(), state.qpos.end(), data_->qpos);
@@ -274,14 +275,7 @@ void MoveEnv::setState(const PhysicsState& state) {
   // MuJoCo's checks (those mj_step runs) reset a state they find unstable: undo and refuse.
   const std::string rejected = checkDivergence(model_, data_);
   if (!rejected.empty()) {
-    std::copy(saved_qpos_.begin(), saved_qpos_.end(), data_->qpos);
-    std::copy(saved_qvel_.begin(), saved_qvel_.end(), data_->qvel);
-    std::copy(saved_act_.begin(), saved_act_.end(), data_->act);
-    std::fill(data_->qacc_warmstart, data_->qacc_warmstart + model_->nv, 0.0);
-    data_->time = saved_time;
-    clearInstabilityWarnings(data_);
-    mj_forward(model_, data_);
-    std::copy(saved_warmstart.begin(), saved_warmstart.end(), data_->qacc_warmstart);
+    mj_copyData(data_, model_, rollback_);
     throw std::invalid_argument("MoveEnv::setState: MuJoCo rejected the state (" + rejected + "); state unchanged");
   }
   // mj_forward's constraint solve overwrote the warm start; the next step must start from the given one.

@@ -128,9 +128,7 @@ class MoveEnv {
   int upright_entry_ = 0;             // observation index of torso_upright
   bool running_ = false;              // reset() called and the episode not over
   std::vector<double> last_observation_;  // the last finite observation, for a diverged step
-  std::vector<double> saved_qpos_;    // scratch for setState's roll-back
-  std::vector<double> saved_qvel_;
-  std::vector<double> saved_act_;
+  mjData* rollback_ = nullptr;        // setState's snapshot of the whole mjData, restored on refusal
 
   // Fills out with the observation and reward of the current mjData (first/last flags untouched).
   void writeTimeStep(TimeStep* out) const;
