@@ -16,6 +16,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "quadruped_sim/fuzz_input.h"
+
 #include "fuzz_setup.h"
 #include "quadruped_mpo/agent.h"
 #include "quadruped_mpo/n_step_adder.h"
@@ -26,32 +28,9 @@ namespace fz = quadruped_mpo::fuzz;
 namespace {
 
 // An oracle failure: abort so that libFuzzer (and the corpus test) reports it with the input.
-void require(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "fuzz_agent_steps: invariant violated: %s\n", what);
-    std::abort();
-  }
-}
+void require(bool ok, const char* what) { quadruped_sim::fuzzRequire(ok, "fuzz_agent_steps", what); }
 
-// Reads values off the input; zeros once it is used up.
-class Bytes {
- public:
-  Bytes(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
-  bool empty() const { return at_ >= size_; }
-  template <typename T>
-  T get() {
-    T value{};
-    const std::size_t n = std::min(sizeof(T), size_ - std::min(at_, size_));
-    if (n > 0) std::memcpy(&value, data_ + at_, n);
-    at_ += sizeof(T);
-    return value;
-  }
-
- private:
-  const std::uint8_t* data_;
-  std::size_t size_;
-  std::size_t at_ = 0;
-};
+using Bytes = quadruped_sim::FuzzInput;
 
 // Mostly well-formed values (so that episodes run), sometimes raw bit patterns (NaN, inf, 1e308).
 double value(Bytes& in) {

@@ -16,44 +16,17 @@
 #include <stdexcept>
 #include <vector>
 
+#include "quadruped_sim/fuzz_input.h"
+
 #include "quadruped_sim/action_gate.h"
 #include "quadruped_sim/move_env.h"
 
 namespace {
 
 // An oracle failure: abort so that libFuzzer (and the corpus test) reports it with the input.
-void require(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "fuzz_sim_inputs: invariant violated: %s\n", what);
-    std::abort();
-  }
-}
+void require(bool ok, const char* what) { quadruped_sim::fuzzRequire(ok, "fuzz_sim_inputs", what); }
 
-// Reads values off the input; zeros once it is used up.
-class Bytes {
- public:
-  Bytes(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
-  bool empty() const { return at_ >= size_; }
-  template <typename T>
-  T get() {
-    T value{};
-    const std::size_t n = std::min(sizeof(T), size_ - std::min(at_, size_));
-    if (n > 0) std::memcpy(&value, data_ + at_, n);
-    at_ += sizeof(T);
-    return value;
-  }
-  // count raw doubles.
-  std::vector<double> doubles(int count) {
-    std::vector<double> v(static_cast<std::size_t>(count));
-    for (double& x : v) x = get<double>();
-    return v;
-  }
-
- private:
-  const std::uint8_t* data_;
-  std::size_t size_;
-  std::size_t at_ = 0;
-};
+using Bytes = quadruped_sim::FuzzInput;
 
 bool allFinite(const std::vector<double>& v) {
   for (double x : v) {
