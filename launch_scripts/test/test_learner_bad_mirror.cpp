@@ -47,8 +47,14 @@ TEST(LearnerBadMirror, RefusesAMapOfTheWrongSizeAndStartsOnTheRightOne) {
   bad.observation_perm.pop_back();
   bad.observation_sign.pop_back();
   ASSERT_TRUE(spinUntil([&] { return map_pub.getNumSubscribers() > 0; }, 30.0)) << "the learner does not subscribe to /mirror_map";
-  map_pub.publish(bad);
-  ASSERT_TRUE(spinUntil([&] { return !errors.empty(); }, 20.0)) << "no error from the learner";
+  // The learner refuses (and logs) every map it gets, but our /rosout subscription connects to it
+  // in its own time: an error logged before then is lost. So the bad map goes out once a second
+  // until its error comes back (CI once lost the only copy).
+  for (int attempt = 0; attempt < 20 && errors.empty(); ++attempt) {
+    map_pub.publish(bad);
+    spinUntil([&] { return !errors.empty(); }, 1.0);
+  }
+  ASSERT_FALSE(errors.empty()) << "no error from the learner in 20 s of refused maps";
   const std::string& why = errors.front().msg;
   EXPECT_NE(why.find("/mirror_map"), std::string::npos) << why;
   EXPECT_NE(why.find("observation_perm has 77 entries"), std::string::npos) << why;
