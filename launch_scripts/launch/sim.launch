@@ -17,13 +17,15 @@
   <arg name="use_sim_time" default="true"/>         <!-- rviz and robot_state_publisher follow /clock -->
   <arg name="publish_clock" default="true"/>        <!-- only one sim per master should publish /clock -->
   <arg name="wait_for_subscribers" default="0"/>    <!-- hold the first step until this many listen -->
+  <arg name="respawn" default="false"/>             <!-- restart a sim that dies (else the launch ends with it) -->
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
 
   <group ns="/$(arg ns)">
     <param name="robot_description" textfile="$(find quadruped_sim)/urdf/quadruped.urdf"/>
 
-    <node name="sim" pkg="quadruped_sim" type="sim_node" output="screen" required="true">
+    <node name="sim" pkg="quadruped_sim" type="sim_node" output="screen"
+          required="$(eval not arg('respawn'))" respawn="$(arg respawn)">
       <param name="task" value="$(arg task)"/>
       <param name="seed" value="$(arg seed)"/>
       <param name="mode" value="$(arg mode)"/>

@@ -122,13 +122,17 @@ TEST(LearnerLockstep, RestartedLearnerResumesFromTheCheckpoint) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "exit status " << status;
   spinFor(0.5);
 
-  // Its first row continues the counters: episode 5, env steps 400, more gradient steps than before.
+  // Then its first row continues the counters: episode 5, env steps 400, more gradient steps than before.
   std::vector<quadruped_msgs::LearnerStatistics> later(g_statistics->all().begin() + messages_before,
                                                        g_statistics->all().end());
-  ASSERT_FALSE(later.empty()) << "no statistics from the restarted learner";
-  EXPECT_EQ(later.front().episodes, 5u);
-  EXPECT_EQ(later.front().environment_steps, 400u);
-  EXPECT_GT(later.front().gradient_steps, std::stoull(before.at("gradient_steps")));
+  ASSERT_GE(later.size(), 2u) << "no statistics from the restarted learner";
+  // Its start message: the checkpoint's counters, where the first learner stopped.
+  EXPECT_EQ(later[0].episodes, std::stoull(before.at("episodes")));
+  EXPECT_EQ(later[0].environment_steps, std::stoull(before.at("environment_steps")));
+  EXPECT_EQ(later[0].gradient_steps, std::stoull(before.at("gradient_steps")));
+  EXPECT_EQ(later[1].episodes, 5u);
+  EXPECT_EQ(later[1].environment_steps, 400u);
+  EXPECT_GT(later[1].gradient_steps, std::stoull(before.at("gradient_steps")));
   const auto after = readKeyValues(file("done"));
   EXPECT_EQ(std::stoll(after.at("environment_steps")), kSecondBudget);
   EXPECT_EQ(after.at("replay_size"), std::to_string(kSecondBudget));

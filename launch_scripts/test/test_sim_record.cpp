@@ -2,51 +2,24 @@
 // step in order with none missing (and the same as was received live), every action, and the
 // robot topics of each step.
 #include <gtest/gtest.h>
-#include <ros/master.h>
-#include <ros/network.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/JointState.h>
 #include <tf2_msgs/TFMessage.h>
-#include <xmlrpcpp/XmlRpcClient.h>
 
 #include <cstdio>
 #include <fstream>
 
 #include "quadruped_sim/seed_sequence.h"
+#include "node_api.h"
 #include "sim_client.h"
 
+using quadruped_launch_test::shutdownNode;
 using quadruped_launch_test::SimClient;
 using quadruped_launch_test::spinFor;
 using quadruped_launch_test::spinUntil;
 
 namespace {
-
-// Asks a node to shut down through its XML-RPC API (what rosnode kill does); false if it cannot.
-bool shutdownNode(const std::string& name, std::string* why) {
-  XmlRpc::XmlRpcValue args, result, payload;
-  args[0] = ros::this_node::getName();
-  args[1] = name;
-  if (!ros::master::execute("lookupNode", args, result, payload, true)) {
-    *why = "the master does not know " + name;
-    return false;
-  }
-  std::string host;
-  uint32_t port = 0;
-  if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) {
-    *why = "bad URI " + static_cast<std::string>(payload);
-    return false;
-  }
-  XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
-  XmlRpc::XmlRpcValue request, response;
-  request[0] = ros::this_node::getName();
-  request[1] = std::string("test_sim_record is done");
-  if (!client.execute("shutdown", request, response)) {
-    *why = "the shutdown call to " + name + " failed";
-    return false;
-  }
-  return true;
-}
 
 bool exists(const std::string& path) { return std::ifstream(path).good(); }
 
@@ -81,7 +54,7 @@ TEST(SimRecord, BagHoldsEveryStepInOrder) {
   // Let the recorder take the last messages off the wire, then stop it: it closes the bag.
   spinFor(1.0);
   std::string why;
-  ASSERT_TRUE(shutdownNode(ros::names::resolve(recorder), &why)) << why;
+  ASSERT_TRUE(shutdownNode(ros::names::resolve(recorder), "test_sim_record is done", &why)) << why;
   ASSERT_TRUE(spinUntil([&] { return exists(bag_path) && !exists(bag_path + ".active"); }, 30.0))
       << "no closed bag at " << bag_path;
 

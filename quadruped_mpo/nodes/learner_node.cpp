@@ -9,7 +9,8 @@
 //
 // Topics (relative to the node's namespace): <sim>/step (in), <sim>/action (out), <sim>/reset
 // (service) per entry of ~sim_namespaces; mirror_map (in, latched, from the symmetry node);
-// statistics (out, quadruped_msgs/LearnerStatistics). Files in ~checkpoint_dir: checkpoint.bin,
+// statistics (out, quadruped_msgs/LearnerStatistics: one at the start, one per episode, and
+// every ~statistics_period). Files in ~checkpoint_dir: checkpoint.bin,
 // learning_curve.csv (the in-process runner's format; ~csv_path overrides), config.txt, done.
 #include <quadruped_msgs/Action.h>
 #include <quadruped_msgs/EnvStep.h>
@@ -103,6 +104,7 @@ struct LearnerNodeConfig {
   double statistics_period = 1.0;              // s (wall) between periodic statistics; 0: one per episode only
   int threads = 1;                             // Eigen/OpenMP threads of the learner's products
   int wait_for_subscribers = 0;                // hold the first episode until this many listen to statistics
+  int action_subscribers = 1;                  // ... and until this many listen to each sim's actions (+1: a recorder)
   double shutdown_grace = 5.0;                 // s (wall) a signal waits for the running episode to end
   double answer_timeout = 10.0;                // s (wall) without a step after an answer before resending; 0: never
 
@@ -129,6 +131,7 @@ struct LearnerNodeConfig {
       bad("shutdown_grace", std::to_string(shutdown_grace), "is not a time >= 0");
     }
     if (wait_for_subscribers < 0) bad("wait_for_subscribers", std::to_string(wait_for_subscribers), "is negative");
+    if (action_subscribers < 1) bad("action_subscribers", std::to_string(action_subscribers), "is below 1 (the sim itself)");
     if (!(std::isfinite(answer_timeout) && answer_timeout >= 0)) {
       bad("answer_timeout", std::to_string(answer_timeout), "is not a time >= 0");
     }
@@ -169,10 +172,12 @@ class LearnerNode {
     for (auto& sim : sims_) {
       waitFor(ros::getGlobalCallbackQueue(), [&] { return sim->heard; }, 5.0, "a step on " + sim->name);
     }
-    // ... and their subscriptions to our actions: a lockstep sim would wait forever for a lost first answer.
+    // ... and their subscriptions to our actions: a lockstep sim would wait forever for a lost first
+    // answer, and a bag recorded for offline training (train_from_bag) needs every action.
+    const auto action_listeners = static_cast<std::uint32_t>(config_.action_subscribers);
     for (auto& sim : sims_) {
-      waitFor(ros::getGlobalCallbackQueue(), [&] { return sim->action_pub.getNumSubscribers() > 0; }, 5.0,
-              "a subscriber to " + sim->action_pub.getTopic());
+      waitFor(ros::getGlobalCallbackQueue(), [&] { return sim->action_pub.getNumSubscribers() >= action_listeners; }, 5.0,
+              std::to_string(action_listeners) + " subscriber(s) to " + sim->action_pub.getTopic());
     }
     // ... and for recorders (rosbag, tests) that must see every statistics row.
     waitFor(ros::getGlobalCallbackQueue(),
@@ -195,6 +200,8 @@ class LearnerNode {
              agent_->config().mpo.batch_size, static_cast<unsigned long>(agent_->config().mpo.seed), sims_.size(),
              learningRate().c_str(), config_.checkpoint_dir.c_str(),
              resumed_ ? (" (resumed at episode " + std::to_string(agent_->episodes()) + ")").c_str() : "");
+    // Where this run starts (a resumed one: the checkpoint's counters), before any step.
+    publishStatistics(agent_->currentStatistics());
     if (budgetReached()) {
       finish("the budget was reached before this start");
       return;
@@ -248,6 +255,7 @@ class LearnerNode {
     reader.read("statistics_period", &config_.statistics_period);
     reader.read("threads", &config_.threads);
     reader.read("wait_for_subscribers", &config_.wait_for_subscribers);
+    reader.read("action_subscribers", &config_.action_subscribers);
     reader.read("answer_timeout", &config_.answer_timeout);
     reader.read("shutdown_grace", &config_.shutdown_grace);
     config_.validate();
@@ -387,7 +395,7 @@ class LearnerNode {
       return false;
     }
     // What the sim published before this reset (its own first episode, a leftover) is stale now.
-    sim.stream.skipBefore(srv.response.step.episode_id);
+    sim.stream.skipBefore(srv.response.step.session, srv.response.step.episode_id);
     handleStep(k, srv.response.step);
     return true;
   }
@@ -404,9 +412,18 @@ class LearnerNode {
   void handleStep(int k, const quadruped_msgs::EnvStep& msg) {
     if (k != owner_) return;
     Sim& sim = *sims_[k];
-    const StepVerdict verdict = sim.stream.accept(msg.episode_id, msg.step_index, msg.first, msg.last);
+    const StepVerdict verdict = sim.stream.accept(msg.session, msg.episode_id, msg.step_index, msg.first, msg.last);
     if (verdict == StepVerdict::kStale) return;
     sim.awaiting = false;
+    if (verdict == StepVerdict::kRestarted) {
+      // A new sim process: the episode it was running is gone (the agent's reset below flushes it
+      // as a truncation), and the new process is reset with the agent's next seed.
+      ROS_WARN("%s: %s restarted (a new session); the agent's episode ends there and a new one starts (%lu restarts "
+               "so far)",
+               kNode, sim.name.c_str(), static_cast<unsigned long>(sim.stream.restarts()));
+      startNextEpisode(k);
+      return;
+    }
     if (verdict == StepVerdict::kBroken) {
       // The next first step interrupts the agent's episode: the adder flushes it as a truncation,
       // so no transition joins the two.
@@ -468,7 +485,15 @@ class LearnerNode {
       return;
     }
     if (agent_->environmentSteps() >= next_checkpoint_) {
-      save("periodic");
+      // A full disk or an unwritable directory must not end hours of training: the write is
+      // atomic, so the previous checkpoint is still whole, and the next period tries again.
+      try {
+        save("periodic");
+      } catch (const std::exception& e) {
+        ROS_ERROR("%s: the periodic checkpoint failed: %s; %s keeps the previous checkpoint (if any), training goes on "
+                  "and tries again in %d env steps",
+                  kNode, e.what(), checkpoint_path_.c_str(), config_.checkpoint_every_steps);
+      }
       next_checkpoint_ = nextCheckpointAfter(agent_->environmentSteps());
     }
     startNextEpisode(k);
@@ -613,7 +638,11 @@ class LearnerNode {
          << "\nlast_episode_return=" << last_episode_return_ << "\nlast_evaluation_return=" << last_evaluation_return_
          << "\nwall_seconds=" << wall << "\nenvironment_steps_per_second=" << (wall > 0 ? steps / wall : 0.0)
          << "\ngradient_steps_per_second=" << (wall > 0 ? gradient_steps / wall : 0.0) << '\n';
-    quadruped_common::writeFileAtomically(config_.checkpoint_dir + "/" + quadruped_mpo::ExperimentFiles::kDone, done.str());
+    try {
+      quadruped_common::writeFileAtomically(config_.checkpoint_dir + "/" + quadruped_mpo::ExperimentFiles::kDone, done.str());
+    } catch (const std::exception& e) {
+      ROS_ERROR("%s: the done marker failed: %s", kNode, e.what());
+    }
     ROS_INFO("%s: done (%s): %ld episodes, %ld env steps, %ld gradient steps, replay %ld (+%ld mirrored in each batch) "
              "in %.1f s (%.1f env steps/s, %.2f gradient steps/s); curve %s, checkpoint %s",
              kNode, reason.c_str(), static_cast<long>(agent_->episodes()), static_cast<long>(agent_->environmentSteps()),

@@ -10,11 +10,21 @@ const char* toString(StepVerdict verdict) {
     case StepVerdict::kFirst: return "first";
     case StepVerdict::kNext: return "next";
     case StepVerdict::kBroken: return "broken";
+    case StepVerdict::kRestarted: return "restarted";
   }
   return "?";
 }
 
-StepVerdict StepStream::accept(std::uint64_t episode_id, std::uint32_t step_index, bool first, bool last) {
+StepVerdict StepStream::accept(std::uint64_t session, std::uint64_t episode_id, std::uint32_t step_index, bool first,
+                               bool last) {
+  // Another session: the sim restarted under us, and its ids mean nothing next to the old ones.
+  if (has_session_ && session != session_) {
+    beginSession(session);
+    ++restarts_;
+    floor_ = episode_id + 1;  // this step is not the learner's to take: it resets the sim
+    return StepVerdict::kRestarted;
+  }
+  if (!has_session_) beginSession(session);
   // Older than the floor or than the last step handled: a duplicate or a leftover.
   const bool older = episode_id < floor_ ||
                      (has_step_ && (episode_id < episode_id_ || (episode_id == episode_id_ && step_index <= step_index_)));
@@ -41,6 +51,17 @@ StepVerdict StepStream::accept(std::uint64_t episode_id, std::uint32_t step_inde
   return StepVerdict::kBroken;
 }
 
-void StepStream::skipBefore(std::uint64_t episode_id) { floor_ = std::max(floor_, episode_id); }
+void StepStream::skipBefore(std::uint64_t session, std::uint64_t episode_id) {
+  if (!has_session_ || session != session_) beginSession(session);
+  floor_ = std::max(floor_, episode_id);
+}
+
+void StepStream::beginSession(std::uint64_t session) {
+  has_session_ = true;
+  session_ = session;
+  has_step_ = false;
+  in_episode_ = false;
+  floor_ = 0;
+}
 
 }  // namespace quadruped_mpo_node

@@ -1,6 +1,7 @@
 # One environment step, bundled so that a learner receives it atomically.
 # header.stamp is the simulation time (it never jumps backwards across episodes).
 std_msgs/Header header
+uint64 session           # random, drawn when the sim node starts: a new value means the sim restarted
 uint64 episode_id        # counts episodes of this sim node since it started
 uint32 step_index        # 0 for the first step after a reset, then 1..episode_steps
 float32[] observation    # 78 values in the Move layout order

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <random>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -212,6 +213,7 @@ class SimNode {
   void publish(const TimeStep& step, bool force_robot) {
     const ros::Time stamp = ros::Time().fromSec(clock_->stamp(env_->data()->time));
     toEnvStepMsg(step, episode_id_, seed_, stamp, &last_msg_);
+    last_msg_.session = session_;
     gate_->published(last_msg_.episode_id, last_msg_.step_index);
     step_pub_.publish(last_msg_);
     if (config_.publish_clock) {
@@ -319,6 +321,9 @@ class SimNode {
   std::unique_ptr<SimClock> clock_;
   std::unique_ptr<RobotTopics> robot_;
 
+  // Drawn at start: episode_id counts from 0 again after a restart, so a learner needs this to
+  // tell a restarted sim's episode 0 from a leftover of the old one.
+  const uint64_t session_ = (uint64_t{std::random_device{}()} << 32) | std::random_device{}();
   bool started_ = false;
   bool have_episode_ = false;
   uint64_t episode_id_ = 0;

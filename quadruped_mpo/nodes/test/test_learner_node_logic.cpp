@@ -9,53 +9,86 @@
 using quadruped_mpo_node::StepStream;
 using quadruped_mpo_node::StepVerdict;
 
+namespace {
+constexpr std::uint64_t kSession = 0x5e55;  // one sim process's session
+}  // namespace
+
 TEST(StepStream, FeedsAnEpisodeInOrderAndDropsDuplicates) {
   StepStream s;
-  EXPECT_EQ(s.accept(0, 0, true, false), StepVerdict::kFirst);
+  EXPECT_EQ(s.accept(kSession, 0, 0, true, false), StepVerdict::kFirst);
   EXPECT_TRUE(s.inEpisode());
-  EXPECT_EQ(s.accept(0, 0, true, false), StepVerdict::kStale);  // the reset's answer, then its topic copy
-  EXPECT_EQ(s.accept(0, 1, false, false), StepVerdict::kNext);
-  EXPECT_EQ(s.accept(0, 1, false, false), StepVerdict::kStale);
-  EXPECT_EQ(s.accept(0, 2, false, true), StepVerdict::kNext);
+  EXPECT_EQ(s.accept(kSession, 0, 0, true, false), StepVerdict::kStale);  // the reset's answer, then its topic copy
+  EXPECT_EQ(s.accept(kSession, 0, 1, false, false), StepVerdict::kNext);
+  EXPECT_EQ(s.accept(kSession, 0, 1, false, false), StepVerdict::kStale);
+  EXPECT_EQ(s.accept(kSession, 0, 2, false, true), StepVerdict::kNext);
   EXPECT_FALSE(s.inEpisode());
-  EXPECT_EQ(s.accept(0, 2, false, true), StepVerdict::kStale);
-  EXPECT_EQ(s.accept(1, 0, true, false), StepVerdict::kFirst);
+  EXPECT_EQ(s.accept(kSession, 0, 2, false, true), StepVerdict::kStale);
+  EXPECT_EQ(s.accept(kSession, 1, 0, true, false), StepVerdict::kFirst);
   EXPECT_EQ(s.staleSteps(), 3u);
   EXPECT_EQ(s.brokenEpisodes(), 0u);
 }
 
 TEST(StepStream, AGapCutsTheEpisodeAndItsLaterStepsAreStale) {
   StepStream s;
-  ASSERT_EQ(s.accept(4, 0, true, false), StepVerdict::kFirst);
-  ASSERT_EQ(s.accept(4, 1, false, false), StepVerdict::kNext);
-  EXPECT_EQ(s.accept(4, 3, false, false), StepVerdict::kBroken);  // step 2 was lost
+  ASSERT_EQ(s.accept(kSession, 4, 0, true, false), StepVerdict::kFirst);
+  ASSERT_EQ(s.accept(kSession, 4, 1, false, false), StepVerdict::kNext);
+  EXPECT_EQ(s.accept(kSession, 4, 3, false, false), StepVerdict::kBroken);  // step 2 was lost
   EXPECT_FALSE(s.inEpisode());
-  EXPECT_EQ(s.accept(4, 4, false, false), StepVerdict::kStale);   // never joined to steps 0..1
-  EXPECT_EQ(s.accept(4, 5, false, true), StepVerdict::kStale);
-  EXPECT_EQ(s.accept(5, 0, true, false), StepVerdict::kFirst);
+  EXPECT_EQ(s.accept(kSession, 4, 4, false, false), StepVerdict::kStale);   // never joined to steps 0..1
+  EXPECT_EQ(s.accept(kSession, 4, 5, false, true), StepVerdict::kStale);
+  EXPECT_EQ(s.accept(kSession, 5, 0, true, false), StepVerdict::kFirst);
   EXPECT_EQ(s.brokenEpisodes(), 1u);
 }
 
 TEST(StepStream, ANewEpisodeWithoutItsFirstStepIsBroken) {
   StepStream s;
-  ASSERT_EQ(s.accept(0, 0, true, false), StepVerdict::kFirst);
-  ASSERT_EQ(s.accept(0, 1, false, false), StepVerdict::kNext);
+  ASSERT_EQ(s.accept(kSession, 0, 0, true, false), StepVerdict::kFirst);
+  ASSERT_EQ(s.accept(kSession, 0, 1, false, false), StepVerdict::kNext);
   // Episode 1's first step was lost: its step 1 must not continue episode 0.
-  EXPECT_EQ(s.accept(1, 1, false, false), StepVerdict::kBroken);
-  EXPECT_EQ(s.accept(1, 2, false, false), StepVerdict::kStale);
+  EXPECT_EQ(s.accept(kSession, 1, 1, false, false), StepVerdict::kBroken);
+  EXPECT_EQ(s.accept(kSession, 1, 2, false, false), StepVerdict::kStale);
   // A learner that starts in the middle of a sim's episode never opens it.
   StepStream late;
-  EXPECT_EQ(late.accept(7, 30, false, false), StepVerdict::kBroken);
-  EXPECT_EQ(late.accept(7, 31, false, false), StepVerdict::kStale);
+  EXPECT_EQ(late.accept(kSession, 7, 30, false, false), StepVerdict::kBroken);
+  EXPECT_EQ(late.accept(kSession, 7, 31, false, false), StepVerdict::kStale);
 }
 
 TEST(StepStream, SkipBeforeMakesEarlierEpisodesStale) {
   StepStream s;
-  s.skipBefore(3);  // a reset opened episode 3; the sim's latched episode 2 arrives late
-  EXPECT_EQ(s.accept(2, 0, true, false), StepVerdict::kStale);
-  EXPECT_EQ(s.accept(2, 5, false, false), StepVerdict::kStale);
-  EXPECT_EQ(s.accept(3, 0, true, false), StepVerdict::kFirst);
-  EXPECT_EQ(s.accept(3, 1, false, false), StepVerdict::kNext);
+  s.skipBefore(kSession, 3);  // a reset opened episode 3; the sim's latched episode 2 arrives late
+  EXPECT_EQ(s.accept(kSession, 2, 0, true, false), StepVerdict::kStale);
+  EXPECT_EQ(s.accept(kSession, 2, 5, false, false), StepVerdict::kStale);
+  EXPECT_EQ(s.accept(kSession, 3, 0, true, false), StepVerdict::kFirst);
+  EXPECT_EQ(s.accept(kSession, 3, 1, false, false), StepVerdict::kNext);
+}
+
+TEST(StepStream, ASimRestartEndsTheEpisodeAndItsNewIdsAreNotStale) {
+  StepStream s;
+  ASSERT_EQ(s.accept(kSession, 0, 0, true, false), StepVerdict::kFirst);
+  ASSERT_EQ(s.accept(kSession, 5, 0, true, false), StepVerdict::kFirst);
+  ASSERT_EQ(s.accept(kSession, 5, 1, false, false), StepVerdict::kNext);
+  // The sim is restarted: its new process counts episodes from 0 again.
+  const std::uint64_t restarted = kSession + 1;
+  EXPECT_EQ(s.accept(restarted, 0, 0, true, false), StepVerdict::kRestarted);
+  EXPECT_FALSE(s.inEpisode());
+  EXPECT_EQ(s.restarts(), 1u);
+  // The rest of that unasked-for episode is not the learner's; its reset opens episode 1.
+  EXPECT_EQ(s.accept(restarted, 0, 1, false, false), StepVerdict::kStale);
+  s.skipBefore(restarted, 1);
+  EXPECT_EQ(s.accept(restarted, 1, 0, true, false), StepVerdict::kFirst);
+  EXPECT_EQ(s.accept(restarted, 1, 1, false, false), StepVerdict::kNext);
+  // A leftover of the old process (a late message) is another restart, never a continuation.
+  EXPECT_EQ(s.accept(kSession, 5, 2, false, false), StepVerdict::kRestarted);
+  EXPECT_FALSE(s.inEpisode());
+}
+
+TEST(StepStream, AResetInANewSessionStartsTheStreamThere) {
+  // A sim that restarted while another sim had the agent's turn: its reset's answer is the start.
+  StepStream s;
+  ASSERT_EQ(s.accept(kSession, 9, 0, true, false), StepVerdict::kFirst);
+  s.skipBefore(kSession + 1, 1);
+  EXPECT_EQ(s.accept(kSession + 1, 1, 0, true, false), StepVerdict::kFirst);
+  EXPECT_EQ(s.restarts(), 0u);
 }
 
 namespace {
