@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "quadruped_common/atomic_file.h"
+#include "quadruped_common/file_size_limit.h"
 #include "quadruped_mpo/agent.h"
 #include "quadruped_sim/seed_sequence.h"
 
@@ -399,6 +400,38 @@ TEST(Agent, CheckpointsAreRefusedMidEpisodeAndWhenBadAndLeaveTheAgentAsItWas) {
   EXPECT_EQ(third.environmentSteps(), 0);
   std::remove(path.c_str());
   std::remove(corrupt.c_str());
+}
+
+TEST(Agent, ASaveOnAFullDiskFailsClearlyAndKeepsThePreviousCheckpoint) {
+  const AgentConfig config = tinyConfig();
+  const std::string path = scratchPath("full_disk.bin");
+  ToyEnv env(20);
+  Agent agent(config);
+  runEpisodes(agent, env, 2);
+  agent.save(path);
+  const std::string previous = quadruped_common::readWholeFile(path);
+  runEpisodes(agent, env, 2);
+  {
+    // Room for less than half a checkpoint.
+    quadruped_common::FileSizeLimit full_disk(previous.size() / 2);
+    try {
+      agent.save(path);
+      ADD_FAILURE() << "the save went through a full disk";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+  // The previous checkpoint is whole and loads; the agent itself goes on and saves later.
+  EXPECT_EQ(quadruped_common::readWholeFile(path), previous);
+  Agent resumed(config);
+  resumed.load(path);
+  EXPECT_EQ(resumed.episodes(), 2);
+  EXPECT_EQ(agent.episodes(), 4);
+  agent.save(path);
+  Agent later(config);
+  later.load(path);
+  EXPECT_EQ(later.episodes(), 4);
+  std::remove(path.c_str());
 }
 
 TEST(Agent, BadStepsAreRefusedWithoutChange) {

@@ -3,10 +3,12 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "quadruped_common/atomic_file.h"
 #include "quadruped_common/crc32.h"
+#include "quadruped_common/file_size_limit.h"
 
 using quadruped_common::crc32;
 using quadruped_common::readWholeFile;
@@ -71,6 +73,47 @@ TEST(AtomicFile, FailedWriteLeavesThePreviousVersion) {
   EXPECT_THROW(writeFileAtomically(path, "new"), std::runtime_error);
   chmod(dir.c_str(), 0700);
   EXPECT_EQ(readWholeFile(path), "old");
+}
+
+TEST(AtomicFile, AFullDiskLeavesThePreviousVersionAndNoTemporaryFile) {
+  const std::string dir = makeTempDir();
+  const std::string path = dir + "/checkpoint.bin";
+  writeFileAtomically(path, "the previous checkpoint");
+  const std::string big(1 << 16, 'x');
+  {
+    quadruped_common::FileSizeLimit full_disk(4096);
+    try {
+      writeFileAtomically(path, big);
+      ADD_FAILURE() << "a 64 KiB write went through a 4 KiB limit";
+    } catch (const std::runtime_error& e) {
+      // Names the file and says why.
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("File too large"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(readWholeFile(path), "the previous checkpoint");
+  int entries = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    ++entries;
+    EXPECT_EQ(entry.path().filename(), "checkpoint.bin") << "left behind: " << entry.path();
+  }
+  EXPECT_EQ(entries, 1);
+  // With room again, the next write goes through.
+  writeFileAtomically(path, big);
+  EXPECT_EQ(readWholeFile(path), big);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(AtomicFile, AReadOnlyFileSystemIsRefusedEvenForRoot) {
+  // procfs takes no new files, whoever asks.
+  const std::string path = "/proc/quadruped_checkpoint.bin";
+  try {
+    writeFileAtomically(path, "x");
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot create a temporary file for '" + path + "'"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(AtomicFile, MissingFileErrorNamesThePath) {
