@@ -61,14 +61,14 @@ endif()
 # ---------------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
   # a lockstep run with checkpoint, in-process equality and resume; two sims; a refused mirror map;
-  # a learner and a sim killed mid-training
-  foreach(learner_test learner_lockstep learner_two_sims learner_bad_mirror learner_faults)
+  # a learner and a sim killed mid-training; training from a recorded bag
+  foreach(learner_test learner_lockstep learner_two_sims learner_bad_mirror learner_faults learner_from_bag)
     add_rostest_gtest(test_${learner_test} test/${learner_test}.test test/test_${learner_test}.cpp)
     target_include_directories(test_${learner_test} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(test_${learner_test} ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
     add_dependencies(test_${learner_test} ${catkin_EXPORTED_TARGETS})
     # The nodes under test, built with the test.
-    foreach(dependency learner_node sim_node symmetry_node)
+    foreach(dependency learner_node sim_node symmetry_node train_from_bag)
       if(TARGET ${dependency})
         add_dependencies(test_${learner_test} ${dependency})
       endif()

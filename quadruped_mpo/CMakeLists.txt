@@ -3,7 +3,7 @@ project(quadruped_mpo)
 
 # roscpp and quadruped_msgs only for the learner node (nodes/); the libraries stay ROS-free and
 # neither is exported.
-find_package(catkin REQUIRED COMPONENTS quadruped_common quadruped_symmetry quadruped_sim roscpp quadruped_msgs)
+find_package(catkin REQUIRED COMPONENTS quadruped_common quadruped_symmetry quadruped_sim roscpp rosbag quadruped_msgs)
 find_package(Eigen3 REQUIRED)
 # Eigen spreads its matrix products over threads through OpenMP (Eigen::setNbThreads).
 find_package(OpenMP)
@@ -163,6 +163,14 @@ add_executable(learner_node nodes/learner_node.cpp nodes/learner_params.cpp)
 target_link_libraries(learner_node quadruped_mpo_node_logic quadruped_mpo_experiment ${catkin_LIBRARIES})
 add_dependencies(learner_node ${catkin_EXPORTED_TARGETS})
 install(TARGETS learner_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# Offline training from a recorded bag: the node's step filter over rosbag's reader, no master.
+add_library(quadruped_mpo_bag_feed STATIC nodes/bag_feed.cpp)
+target_link_libraries(quadruped_mpo_bag_feed PUBLIC quadruped_mpo_node_logic quadruped_mpo_agent ${catkin_LIBRARIES})
+add_dependencies(quadruped_mpo_bag_feed ${catkin_EXPORTED_TARGETS})
+add_executable(train_from_bag nodes/train_from_bag.cpp)
+target_link_libraries(train_from_bag quadruped_mpo_bag_feed quadruped_mpo_experiment quadruped_move_mirror)
+install(TARGETS train_from_bag RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_learner_node_logic nodes/test/test_learner_node_logic.cpp)

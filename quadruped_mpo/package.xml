@@ -19,6 +19,7 @@
   <!-- the learner node (nodes/learner_node.cpp) only; the libraries are ROS-free -->
   <build_depend>roscpp</build_depend>
   <exec_depend>roscpp</exec_depend>
+  <depend>rosbag</depend>
   <build_depend>quadruped_msgs</build_depend>
   <exec_depend>quadruped_msgs</exec_depend>
   <test_depend>rosunit</test_depend>

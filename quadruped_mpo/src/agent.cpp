@@ -120,6 +120,14 @@ const Eigen::VectorXf& Agent::observeLocked(const float* observation, int size, 
   return action_;
 }
 
+void Agent::setTakenAction(const float* action, int size) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!in_episode_) throw std::logic_error("Agent::setTakenAction: no episode is running (after a last step or before a first)");
+  const Eigen::Map<const Eigen::VectorXf> taken(action, size);
+  requireFiniteVector(taken, config_.mpo.action_dim, "taken action");
+  action_ = taken;
+}
+
 void Agent::act(bool sample) {
   if (config_.schedule == LearnerSchedule::kLockstep) {
     action_ = learner_.act(observation_, sample);

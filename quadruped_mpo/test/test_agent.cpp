@@ -434,6 +434,36 @@ TEST(Agent, ASaveOnAFullDiskFailsClearlyAndKeepsThePreviousCheckpoint) {
   std::remove(path.c_str());
 }
 
+TEST(Agent, ATakenActionReplacesTheChosenOneInTheStoredTransition) {
+  // n = 1 so that a transition is (s, a, r, s') of one step.
+  AgentConfig config = tinyConfig();
+  config.mpo.n_step = 1;
+  config.evaluation_interval = 0;
+  Agent agent(config);
+  ToyEnv env(3);
+  std::vector<double> obs = env.reset(0);
+  Eigen::VectorXf chosen = agent.observe(obs.data(), kObs, firstStep());
+  const Eigen::Vector2f taken(0.25f, -0.75f);
+  ASSERT_NE(chosen, Eigen::VectorXf(taken));
+  agent.setTakenAction(taken.data(), kAct);
+  // Bad ones change nothing.
+  const Eigen::Vector3f too_long(0.f, 0.f, 0.f);
+  EXPECT_THROW(agent.setTakenAction(too_long.data(), 3), std::invalid_argument);
+  const Eigen::Vector2f nan(std::nanf(""), 0.f);
+  EXPECT_THROW(agent.setTakenAction(nan.data(), kAct), std::invalid_argument);
+  StepInfo info;
+  obs = env.step(taken, &info);
+  agent.observe(obs.data(), kObs, info);
+  ASSERT_EQ(agent.replay().size(), 1);
+  EXPECT_EQ(agent.replay().at(0).action, Eigen::VectorXf(taken));
+  // Not after a last step: no transition would store it.
+  while (!info.last) {
+    obs = env.step(taken, &info);
+    agent.observe(obs.data(), kObs, info);
+  }
+  EXPECT_THROW(agent.setTakenAction(taken.data(), kAct), std::logic_error);
+}
+
 TEST(Agent, BadStepsAreRefusedWithoutChange) {
   Agent agent(tinyConfig());
   std::vector<double> obs(kObs, 0.1);

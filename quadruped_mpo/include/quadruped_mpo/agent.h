@@ -54,6 +54,13 @@ class Agent {
   const Eigen::VectorXf& observe(const float* observation, int size, const StepInfo& info);
   const Eigen::VectorXf& observe(const double* observation, int size, const StepInfo& info);
 
+  // Offline data (a recorded bag): the action the robot actually took after the last observe(),
+  // which the next step's transition stores instead of the one the agent chose. Only inside an
+  // episode (after a first or middle step, not after a last one); throws std::invalid_argument
+  // for a wrong size or a non-finite entry and std::logic_error outside an episode; nothing
+  // changes then.
+  void setTakenAction(const float* action, int size);
+
   // The free-running schedule's gradient step: samples a batch and updates. A learner thread may
   // call it while another thread calls observe(): the state lock is held only to sample the batch
   // and to publish the result; in between observe() acts with a snapshot of the policy taken after
@@ -100,6 +107,8 @@ class Agent {
   // The learner itself (e.g. to publish policy parameters); not locked: the caller must not use it
   // while a learner thread runs.
   const MpoLearner& learner() const { return learner_; }
+  // The replay (tests and tools compare contents); not locked, as learner().
+  const ReplayBuffer& replay() const { return replay_; }
   const std::optional<MpoMirror>& mirror() const { return mirror_; }
 
  private:
