@@ -4,6 +4,7 @@
 // Layout (host byte order, checked): magic "QMPOAGNT", u32 version, u32 byte-order mark, then
 // length-prefixed sections: config fingerprint, counters (i64 each), statistics sums (f64),
 // replay stream state (text), replay blob, learner checkpoint bytes; then the CRC-32 of all before.
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <sstream>
@@ -189,6 +190,29 @@ void Agent::load(const std::string& path) {
   }
   const std::string learner_bytes = r.getString("learner checkpoint");
   if (!r.atEnd()) fail("has trailing bytes after its sections");
+
+  // The CRC says the file is intact, not that it is honest: counters that drive loops (the
+  // lockstep updates due) must agree with each other and with the replay, or a forged file could
+  // make the first step run for ever.
+  for (const std::int64_t value : {c.environment_steps, c.evaluation_steps, c.episodes, c.training_episodes,
+                                   c.evaluation_episodes, c.interrupted_episodes, c.training_since_evaluation,
+                                   c.evaluations_in_block, c.ready_steps, c.scheduled_updates}) {
+    if (value < 0) fail("has a negative counter");
+  }
+  if (c.episodes != c.training_episodes + c.evaluation_episodes) fail("has episode counters that do not add up");
+  // Every training step put one transition into the replay (all flushed between episodes).
+  if (c.environment_steps != replay.totalAdded() || c.ready_steps > c.environment_steps) {
+    fail("has step counters (" + std::to_string(c.environment_steps) + " env steps, " + std::to_string(c.ready_steps) +
+         " ready) that do not match its replay (" + std::to_string(replay.totalAdded()) + " transitions added)");
+  }
+  if (config_.schedule == LearnerSchedule::kLockstep) {
+    const double ratio = config_.learnerStepsPerEnvironmentStep();
+    const auto due = static_cast<std::int64_t>(std::floor(ratio * static_cast<double>(c.ready_steps) + 1e-9));
+    if (c.scheduled_updates != due) {
+      fail("has " + std::to_string(c.scheduled_updates) + " lockstep updates run for " + std::to_string(c.ready_steps) +
+           " ready steps, where the schedule gives " + std::to_string(due));
+    }
+  }
 
   // The learner last: it keeps its state when it refuses, and nothing can fail after it.
   const std::string scratch = learnerScratchPath(path);

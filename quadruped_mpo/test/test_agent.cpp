@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "quadruped_common/atomic_file.h"
+#include "quadruped_common/crc32.h"
 #include "quadruped_common/file_size_limit.h"
 #include "quadruped_mpo/agent.h"
 #include "quadruped_sim/seed_sequence.h"
@@ -462,6 +464,52 @@ TEST(Agent, ATakenActionReplacesTheChosenOneInTheStoredTransition) {
     agent.observe(obs.data(), kObs, info);
   }
   EXPECT_THROW(agent.setTakenAction(taken.data(), kAct), std::logic_error);
+}
+
+TEST(Agent, AForgedCheckpointWithAValidCrcIsRefused) {
+  const AgentConfig config = tinyConfig();
+  const std::string path = scratchPath("honest.bin");
+  ToyEnv env(20);
+  Agent agent(config);
+  runEpisodes(agent, env, 3);
+  agent.save(path);
+  const std::string honest = quadruped_common::readWholeFile(path);
+  // The counters follow the 16-byte header and the length-prefixed config fingerprint.
+  std::uint64_t fingerprint_length = 0;
+  std::memcpy(&fingerprint_length, honest.data() + 16, sizeof(fingerprint_length));
+  const std::size_t counters = 16 + sizeof(std::uint64_t) + fingerprint_length;
+  const auto forge = [&](int counter, std::int64_t value) {
+    std::string bytes = honest;
+    std::memcpy(&bytes[counters + 8 * counter], &value, sizeof(value));
+    const std::size_t body = bytes.size() - sizeof(std::uint32_t);
+    const std::uint32_t crc = quadruped_common::crc32(bytes.data(), body);
+    std::memcpy(&bytes[body], &crc, sizeof(crc));
+    const std::string forged = scratchPath("forged.bin");
+    quadruped_common::writeFileAtomically(forged, bytes);
+    return forged;
+  };
+  // Sanity: rewriting a counter with its own value gives a file that loads.
+  std::int64_t episodes = 0;
+  std::memcpy(&episodes, honest.data() + counters + 8 * 2, sizeof(episodes));
+  ASSERT_EQ(episodes, 3);
+  Agent same(config);
+  same.load(forge(2, episodes));
+  EXPECT_EQ(same.episodes(), 3);
+  // Counters 8 and 9 (ready steps, lockstep updates run): a trillion ready steps would make the
+  // next step run ~2.5e11 updates; updates "not yet run" as many.
+  Agent target(config);
+  for (const auto& [counter, value] : std::vector<std::pair<int, std::int64_t>>{
+           {8, 1000000000000}, {9, 0}, {0, 1000000000000}, {2, -1}, {2, 4}}) {
+    try {
+      target.load(forge(counter, value));
+      ADD_FAILURE() << "counter " << counter << " = " << value << " loaded";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("forged.bin"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(target.episodes(), 0) << "a refused load changed the agent";
+  }
+  std::remove(path.c_str());
+  std::remove(scratchPath("forged.bin").c_str());
 }
 
 TEST(Agent, BadStepsAreRefusedWithoutChange) {
