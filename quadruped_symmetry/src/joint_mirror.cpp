@@ -103,6 +103,18 @@ JointMirror deriveJointMirror(const RobotJoints& robot, const JointMirrorOptions
   // Counterparts by name over every joint (fixed ones place links, so they must mirror too).
   const std::vector<int> counterpart = pairBySide(all_names, options.tokens, robot.source + ": joint");
 
+  // Non-finite geometry (a URDF with "nan" in it) would pass every tolerance test below, since
+  // comparisons with NaN are false: refuse it by name first.
+  for (const JointGeometry& g : joints) {
+    const bool finite = g.origin.allFinite() && g.axis.allFinite() && std::isfinite(g.lower) && std::isfinite(g.upper) &&
+                        std::isfinite(g.effort) && std::isfinite(g.velocity);
+    if (!finite) {
+      throw std::invalid_argument(robot.source + ": joint '" + g.name + "' has a non-finite origin, axis or limit (origin " +
+                                  formatVector(g.origin) + ", axis " + formatVector(g.axis) + ", limits " +
+                                  formatRange(g.lower, g.upper) + ")");
+    }
+  }
+
   // Geometry of every pair; signs of the movable ones.
   std::vector<int> sign(joints.size(), 1);
   for (std::size_t i = 0; i < joints.size(); ++i) {

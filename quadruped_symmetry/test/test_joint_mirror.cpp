@@ -154,6 +154,7 @@ TEST(JointMirror, RefusesAsymmetricRobots) {
   expectError<std::invalid_argument>("central_bad_axis.urdf", {"tail_twist", "(-0.6, 0.8, 0)", "neither"});
   expectError<std::invalid_argument>("asymmetric_tree.urdf", {"knee_left", "knee_right", "parents", "hip_left"});
   expectError<std::invalid_argument>("type_mismatch.urdf", {"hip_left", "hip_right", "continuous", "prismatic"});
+  expectError<std::invalid_argument>("overflowing_origin.urdf", {"overflowing_origin.urdf", "knee_left", "non-finite"});
 }
 
 TEST(JointMirror, FloatingBaseNeedsTheBaseLink) {
