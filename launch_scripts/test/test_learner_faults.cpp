@@ -5,6 +5,8 @@
 //  - SIGKILL of the sim under a running learner, respawned by roslaunch: the learner sees the new
 //    session, ends the episode it was in (an interrupted episode, no transition across the two),
 //    resets the new sim and trains on to its budget.
+//  - Ctrl-C while the sim cannot finish the episode (paused, as when a whole launch stops): the
+//    learner ends the episode where it is and still saves a checkpoint that resumes.
 #include <gtest/gtest.h>
 #include <quadruped_msgs/EnvStep.h>
 #include <std_srvs/Empty.h>
@@ -172,6 +174,45 @@ TEST(LearnerFaults, ASimRestartedUnderTheLearnerStartsANewEpisode) {
   EXPECT_EQ(done.at("interrupted_episodes"), "1");
   EXPECT_EQ(done.at("replay_size"), done.at("environment_steps"));
   expectEpisodesOnce(readCsv(file("learning_curve.csv")));
+}
+
+TEST(LearnerFaults, CtrlCWhileTheSimCannotFinishTheEpisodeStillSaves) {
+  // What Ctrl-C of a whole launch does: the sims stop too, the running episode never ends. A paused
+  // sim plays that part; after ~shutdown_grace the learner ends the episode where it is and saves.
+  ASSERT_TRUE(fileExists(file("done")));
+  const auto before = readKeyValues(file("done"));
+  std::remove(file("done").c_str());
+  const pid_t learner = startLearner({"__name:=learner", "_resume:=auto", "_max_environment_steps:=0",
+                                      "_shutdown_grace:=0.5"});
+  ASSERT_GT(learner, 0);
+  const std::uint64_t start = std::stoull(before.at("environment_steps"));
+  const bool running = spinUntil([&] { return latestSteps() > start + 100; }, 60.0);
+  std_srvs::Empty pause;
+  const bool paused = ros::service::call("/pause", pause);
+  spinFor(0.5);
+  kill(learner, SIGINT);
+  int status = 0;
+  waitpid(learner, &status, 0);
+  ASSERT_TRUE(running) << "the learner did not get going";
+  ASSERT_TRUE(paused) << "the sim's pause service failed";
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "exit status " << status;
+  const auto after = readKeyValues(file("done"));
+  EXPECT_EQ(after.at("checkpoint_saved"), "true");
+  EXPECT_EQ(std::stoll(after.at("interrupted_episodes")), std::stoll(before.at("interrupted_episodes")) + 1);
+  EXPECT_EQ(after.at("replay_size"), after.at("environment_steps"));
+
+  // The checkpoint it saved resumes: a learner started on it publishes its counters and goes on.
+  std_srvs::Empty unpause;
+  ASSERT_TRUE(ros::service::call("/unpause", unpause));
+  std::remove(file("done").c_str());
+  const std::size_t messages_before = g_statistics->all().size();
+  const std::int64_t saved_steps = std::stoll(after.at("environment_steps"));
+  const pid_t resumed = startSmallLearner(saved_steps + 100);
+  ASSERT_GT(resumed, 0);
+  expectFinishes(resumed, 60.0);
+  spinFor(0.3);
+  ASSERT_GT(g_statistics->all().size(), messages_before);
+  EXPECT_EQ(static_cast<std::int64_t>(g_statistics->all()[messages_before].environment_steps), saved_steps);
 }
 
 int main(int argc, char** argv) {

@@ -605,26 +605,27 @@ class LearnerNode {
     if (learner_thread_.joinable()) learner_thread_.join();
   }
 
-  // The end: learner thread stopped, checkpoint (between episodes only), done marker, ros::shutdown.
+  // The end: learner thread stopped, a running episode interrupted, checkpoint, done marker, ros::shutdown.
   void finish(const std::string& reason) {
     if (finished_) return;
     finished_ = true;
     stopLearnerThread();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
     bool saved = false;
-    if (agent_->betweenEpisodes()) {
-      try {
-        save("final");
-        saved = true;
-      } catch (const std::exception& e) {
-        ROS_ERROR("%s: the final checkpoint failed: %s", kNode, e.what());
-      }
-    } else {
-      // The sims stop with us (Ctrl-C reaches the whole launch), so this episode cannot finish, and
-      // the agent saves between episodes only: the last checkpoint stays the one to resume from.
-      ROS_WARN("%s: stopped inside an episode (%ld env steps); the agent checkpoints between episodes only, so %s "
-               "keeps the last periodic checkpoint",
-               kNode, static_cast<long>(agent_->environmentSteps()), checkpoint_path_.c_str());
+    if (!agent_->betweenEpisodes()) {
+      // The sims stop with us (Ctrl-C reaches the whole launch), so this episode cannot finish:
+      // it ends here as an interrupted one, its steps kept as truncated transitions, and the
+      // resumed run starts a new episode (the sim restarts at an episode boundary too).
+      ROS_INFO("%s: stopped inside an episode (%ld env steps); it ends there as an interrupted episode", kNode,
+               static_cast<long>(agent_->environmentSteps()));
+      agent_->interruptEpisode();
+    }
+    try {
+      save("final");
+      saved = true;
+    } catch (const std::exception& e) {
+      ROS_ERROR("%s: the final checkpoint failed: %s; %s keeps the previous one (if any)", kNode, e.what(),
+                checkpoint_path_.c_str());
     }
     const std::int64_t gradient_steps = agent_->gradientSteps() - start_gradient_steps_;
     const std::int64_t steps = agent_->environmentSteps() + agent_->evaluationSteps() - start_steps_;

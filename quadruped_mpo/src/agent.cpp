@@ -120,6 +120,18 @@ const Eigen::VectorXf& Agent::observeLocked(const float* observation, int size, 
   return action_;
 }
 
+void Agent::interruptEpisode() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!in_episode_) return;
+  if (!episode_evaluation_) adder_.truncateEpisode();
+  ++counters_.interrupted_episodes;
+  in_episode_ = false;
+  episode_steps_ = 0;
+  episode_return_ = 0.0;
+  evaluation_states_.clear();
+  action_.setZero();
+}
+
 void Agent::setTakenAction(const float* action, int size) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!in_episode_) throw std::logic_error("Agent::setTakenAction: no episode is running (after a last step or before a first)");

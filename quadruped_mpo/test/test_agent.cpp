@@ -436,6 +436,37 @@ TEST(Agent, ASaveOnAFullDiskFailsClearlyAndKeepsThePreviousCheckpoint) {
   std::remove(path.c_str());
 }
 
+TEST(Agent, AnEpisodeInterruptedForAShutdownKeepsItsStepsAndCanBeSaved) {
+  const AgentConfig config = tinyConfig();
+  ToyEnv env(20);
+  Agent agent(config);
+  runEpisodes(agent, env, 1);
+  // Half an episode, then the sims are gone: the agent must be able to save anyway.
+  std::vector<double> obs = env.reset(1);
+  Eigen::VectorXf action = agent.observe(obs.data(), kObs, firstStep());
+  StepInfo info;
+  for (int t = 0; t < 7; ++t) {
+    obs = env.step(action, &info);
+    action = agent.observe(obs.data(), kObs, info);
+  }
+  ASSERT_FALSE(agent.betweenEpisodes());
+  agent.interruptEpisode();
+  EXPECT_TRUE(agent.betweenEpisodes());
+  EXPECT_EQ(agent.interruptedEpisodes(), 1);
+  EXPECT_EQ(agent.episodes(), 1);  // an interruption is no finished episode
+  EXPECT_EQ(agent.environmentSteps(), 27);
+  EXPECT_EQ(agent.replaySize(), 27);  // the 7 steps flushed as truncated transitions
+  agent.interruptEpisode();           // between episodes: nothing happens
+  EXPECT_EQ(agent.interruptedEpisodes(), 1);
+  const std::string path = scratchPath("interrupted.bin");
+  agent.save(path);
+  Agent resumed(config);
+  resumed.load(path);
+  EXPECT_EQ(resumed.replaySize(), 27);
+  EXPECT_EQ(resumed.interruptedEpisodes(), 1);
+  std::remove(path.c_str());
+}
+
 TEST(Agent, ATakenActionReplacesTheChosenOneInTheStoredTransition) {
   // n = 1 so that a transition is (s, a, r, s') of one step.
   AgentConfig config = tinyConfig();

@@ -83,6 +83,12 @@ class Agent {
   void save(const std::string& path) const;
   void load(const std::string& path);
 
+  // Ends the running episode where it is, as a first step would (an interrupted episode: its
+  // pending steps go to the replay as truncated transitions, no statistics row), so that the
+  // agent is between episodes and can save: a shutdown that stops the sims too. No-op between
+  // episodes. Counts as an interruption; the schedule moves on finished episodes only.
+  void interruptEpisode();
+
   // True when no episode is running (before the first step, and after a last step).
   bool betweenEpisodes() const;
   // Whether the running episode (or, between episodes, the next one) is an evaluation episode.
