@@ -512,6 +512,12 @@ class LearnerNode {
              static_cast<long>(row.gradient_step), number(last_episode_return_).c_str(),
              number(last_evaluation_return_).c_str(), number(row.gradient_steps_per_second).c_str(),
              static_cast<long>(row.replay_size));
+    if (row.skipped_updates > logged_skipped_updates_) {
+      // A non-finite loss or gradient: the learner kept its parameters and skipped that update.
+      ROS_WARN("%s: %ld update(s) skipped for a non-finite loss or gradient (%ld in all); parameters kept", kNode,
+               static_cast<long>(row.skipped_updates - logged_skipped_updates_), static_cast<long>(row.skipped_updates));
+      logged_skipped_updates_ = row.skipped_updates;
+    }
     publishStatistics(row);
   }
 
@@ -664,6 +670,7 @@ class LearnerNode {
   std::string checkpoint_path_;
   bool resumed_ = false;
   std::int64_t next_checkpoint_ = 0;   // env steps at which the next periodic checkpoint is due
+  std::int64_t logged_skipped_updates_ = 0;
   double last_episode_return_ = std::numeric_limits<double>::quiet_NaN();
   double last_evaluation_return_ = std::numeric_limits<double>::quiet_NaN();
   bool started_ = false;   // the constructor got through its waits
