@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "env_step_info.h"
 #include "step_stream.h"
 
 namespace quadruped_mpo_node {
@@ -17,16 +18,6 @@ namespace quadruped_mpo_node {
 namespace {
 
 using StepKey = std::pair<std::uint64_t, std::uint32_t>;  // (episode_id, step_index) an Action answers
-
-quadruped_mpo::StepInfo stepInfo(const quadruped_msgs::EnvStep& msg) {
-  quadruped_mpo::StepInfo info;
-  info.reward = msg.reward;
-  info.discount = msg.discount;
-  info.first = msg.first;
-  info.last = msg.last;
-  info.truncated = msg.truncated;
-  return info;
-}
 
 }  // namespace
 

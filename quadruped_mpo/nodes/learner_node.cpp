@@ -38,6 +38,7 @@
 #include <thread>
 #include <vector>
 
+#include "env_step_info.h"
 #include "learner_params.h"
 #include "mirror_from_message.h"
 #include "quadruped_common/atomic_file.h"
@@ -440,15 +441,9 @@ class LearnerNode {
   // Hands one step of the turn's sim to the agent and publishes the answer.
   void feed(int k, const quadruped_msgs::EnvStep& msg) {
     Sim& sim = *sims_[k];
-    quadruped_mpo::StepInfo info;
-    info.reward = msg.reward;
-    info.discount = msg.discount;
-    info.first = msg.first;
-    info.last = msg.last;
-    info.truncated = msg.truncated;
     const Eigen::VectorXf* action = nullptr;
     try {
-      action = &agent_->observe(msg.observation.data(), static_cast<int>(msg.observation.size()), info);
+      action = &agent_->observe(msg.observation.data(), static_cast<int>(msg.observation.size()), stepInfo(msg));
     } catch (const std::exception& e) {
       // A step the agent refuses (wrong size, NaN, bad flags) changes nothing; the episode is dropped.
       ROS_ERROR("%s: %s: refused step %u of episode %lu: %s; starting a new episode", kNode, sim.name.c_str(),
