@@ -150,7 +150,7 @@ TEST(LearnerFaults, ASimRestartedUnderTheLearnerStartsANewEpisode) {
   // the learner waits in the middle of an episode.
   std_srvs::Empty pause;
   ASSERT_TRUE(ros::service::call("/pause", pause)) << "the sim's pause service failed";
-  spinFor(0.5);
+  spinFor(1.5);  // room for a checkpoint write and the reset after it
   std::string why;
   const int sim_pid = pidOfNode("/sim", &why);
   ASSERT_GT(sim_pid, 0) << why;
@@ -189,7 +189,7 @@ TEST(LearnerFaults, CtrlCWhileTheSimCannotFinishTheEpisodeStillSaves) {
   const bool running = spinUntil([&] { return latestSteps() > start + 100; }, 60.0);
   std_srvs::Empty pause;
   const bool paused = ros::service::call("/pause", pause);
-  spinFor(0.5);
+  spinFor(1.5);  // room for a checkpoint write and the reset after it
   kill(learner, SIGINT);
   int status = 0;
   waitpid(learner, &status, 0);

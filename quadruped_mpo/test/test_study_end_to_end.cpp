@@ -28,6 +28,7 @@ const std::string kTrainMove = QUADRUPED_MPO_TRAIN_MOVE;
 const std::string kGaitSymmetry = QUADRUPED_MPO_GAIT_SYMMETRY;
 const std::string kRunStudy = QUADRUPED_MPO_SCRIPTS "/run_study.py";
 const std::string kPlotStudy = QUADRUPED_MPO_SCRIPTS "/plot_study.py";
+const std::string kGaitStudy = QUADRUPED_MPO_SCRIPTS "/gait_study.py";
 const std::string kPython = QUADRUPED_MPO_PYTHON;
 
 std::string shellQuote(const std::string& s) {
@@ -221,6 +222,22 @@ TEST_F(StudyEndToEnd, TheSmallGridRunsPlotsAndResumesWithoutRedoingFinishedRuns)
     EXPECT_LE(value, 2.0) << key;
   }
   EXPECT_NE(gait.find("pairs: 8"), std::string::npos) << gait;
+
+  // The gait of every final policy of the grid, one table row per task, batch and condition.
+  ASSERT_EQ(run(kPython + " " + shellQuote(kGaitStudy) + " " + shellQuote(study) + " --episodes 1 --gait-symmetry " +
+                    shellQuote(kGaitSymmetry),
+                dir_ + "/gait_study.log"),
+            0)
+      << quadruped_common::readWholeFile(dir_ + "/gait_study.log");
+  std::istringstream table(quadruped_common::readWholeFile(study + "/gait_symmetry.md"));
+  int rows = 0;
+  for (std::string line; std::getline(table, line);) {
+    if (line.rfind("| walk |", 0) == 0 || line.rfind("| run |", 0) == 0) {
+      ++rows;
+      EXPECT_NE(line.find("| 2 |"), std::string::npos) << "two seeds per cell: " << line;
+    }
+  }
+  EXPECT_EQ(rows, 8);
 }
 
 TEST_F(StudyEndToEnd, TrainMoveRefusesBadArgumentsNamingThem) {

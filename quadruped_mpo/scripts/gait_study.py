@@ -1,0 +1,122 @@
+#!/usr/bin/env python3
+"""Gait symmetry of a study's final policies: gait_symmetry on every finished run of a
+run_study.py directory, summarised per task, batch and condition.
+
+    gait_study.py STUDY_DIR [--episodes N] [--gait-symmetry PATH]
+
+Writes STUDY_DIR/gait_symmetry.md (mean and standard deviation over seeds of the policy mirror
+error, the two torque symmetry indices and the evaluation returns; per-run values below) and
+STUDY_DIR/<run>/gait_symmetry.txt (gait_symmetry's own output, kept so a rerun skips the run).
+"""
+
+import argparse
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+
+RUN_NAME = re.compile(r"^(walk|run)_(normal|augmented)_b(\d+)_s(\d+)$")
+METRICS = ("policy_mirror_error", "torque_symmetry_index_instantaneous", "torque_symmetry_index_robinson")
+
+
+def find_gait_symmetry(explicit):
+    if explicit:
+        return explicit
+    here = os.path.dirname(os.path.abspath(sys.argv[0]))
+    candidate = os.path.join(here, "gait_symmetry")
+    if os.access(candidate, os.X_OK):
+        return candidate
+    found = shutil.which("gait_symmetry")
+    if found:
+        return found
+    sys.exit("gait_study: no gait_symmetry executable (give --gait-symmetry PATH)")
+
+
+def parse(text):
+    """gait_symmetry's 'key: value' lines; the returns line as a list."""
+    values = {}
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        if key in METRICS:
+            values[key] = float(value)
+        elif key == "episodes":
+            values["returns"] = [float(r) for r in value.split("returns:")[1].split()]
+    missing = [m for m in METRICS + ("returns",) if m not in values]
+    if missing:
+        raise ValueError("gait_symmetry printed no %s" % ", ".join(missing))
+    return values
+
+
+def measure(tool, run_dir, episodes):
+    out_path = os.path.join(run_dir, "gait_symmetry.txt")
+    if os.path.exists(out_path):
+        with open(out_path) as f:
+            text = f.read()
+        try:
+            return parse(text)
+        except ValueError:
+            pass  # an earlier, broken try: measure again
+    result = subprocess.run([tool, "--run-dir", run_dir, "--episodes", str(episodes)],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
+    if result.returncode != 0:
+        raise RuntimeError("gait_symmetry failed on %s:\n%s" % (run_dir, result.stdout))
+    values = parse(result.stdout)
+    with open(out_path, "w") as f:
+        f.write(result.stdout)
+    return values
+
+
+def spread(values):
+    mean = statistics.mean(values)
+    sd = statistics.stdev(values) if len(values) > 1 else 0.0
+    return "%.3f ± %.3f" % (mean, sd)
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("study_dir")
+    parser.add_argument("--episodes", type=int, default=10, help="evaluation episodes per policy (10)")
+    parser.add_argument("--gait-symmetry", help="path of the gait_symmetry executable")
+    args = parser.parse_args(argv)
+    tool = find_gait_symmetry(args.gait_symmetry)
+
+    # Every finished run (a done marker), grouped by task, batch and condition.
+    groups = {}
+    for name in sorted(os.listdir(args.study_dir)):
+        match = RUN_NAME.match(name)
+        run_dir = os.path.join(args.study_dir, name)
+        if not match or not os.path.exists(os.path.join(run_dir, "done")):
+            continue
+        task, condition, batch, seed = match.group(1), match.group(2), int(match.group(3)), int(match.group(4))
+        values = measure(tool, run_dir, args.episodes)
+        groups.setdefault((task, batch, condition), []).append((seed, values))
+        print("gait_study: %s: mirror error %.3f, SI %.3f / %.3f" % (
+            name, values[METRICS[0]], values[METRICS[1]], values[METRICS[2]]))
+    if not groups:
+        sys.exit("gait_study: no finished runs in %s" % args.study_dir)
+
+    lines = ["# Gait symmetry of the final policies", "",
+             "gait_symmetry on each run's final checkpoint: %d evaluation episodes of the mean policy "
+             "from the same start states for every run. Mirror error = E||mu(M s) - M mu(s)|| over the "
+             "visited states; SI inst. = instantaneous left/right torque symmetry index, SI Robinson = "
+             "phase-free one (both in [0, 2], 0 symmetric); mean ± standard deviation over seeds." % args.episodes,
+             "", "| task | batch | condition | seeds | mirror error | SI inst. | SI Robinson | mean return | best episode |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for (task, batch, condition) in sorted(groups, key=lambda k: (k[0] != "walk", k[1], k[2] != "normal")):
+        runs = groups[(task, batch, condition)]
+        returns = [statistics.mean(v["returns"]) for _, v in runs]
+        best = max(max(v["returns"]) for _, v in runs)
+        lines.append("| %s | %d | %s | %d | %s | %s | %s | %.1f ± %.1f | %.1f |" % (
+            task, batch, condition, len(runs), spread([v[METRICS[0]] for _, v in runs]),
+            spread([v[METRICS[1]] for _, v in runs]), spread([v[METRICS[2]] for _, v in runs]),
+            statistics.mean(returns), statistics.stdev(returns) if len(returns) > 1 else 0.0, best))
+    out = os.path.join(args.study_dir, "gait_symmetry.md")
+    with open(out, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("gait_study: wrote %s" % out)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
