@@ -3,9 +3,11 @@
 // publishes the Action (same episode_id and step_index) to that sim; the agent stores the n-step
 // transitions and runs the gradient steps: in lockstep a fixed number per environment step before
 // the action goes out (same seed, same curve as the in-process runner train_move), or free-running
-// on a learner thread beside paced sims. Every episode starts with a reset of its sim with the seed
-// the agent gives (Agent::nextEpisodeSeed, as in-process), so both paths see the same episodes.
-// The Agent feeds one n-step adder, so several sims take the agent's episodes in turn, round robin.
+// on a learner thread beside paced sims. Every episode starts with a reset of its sim; sim 0's
+// with the seed the agent gives (Agent::nextEpisodeSeed, as in-process), so with one sim both paths
+// see the same episodes.
+// Several sims run their episodes at once, each as one of the agent's actors (its own n-step
+// adder into the one replay); sim 0 runs the agent's seed sequence and the evaluation episodes.
 //
 // Topics (relative to the node's namespace): <sim>/step (in), <sim>/action (out), <sim>/reset
 // (service) per entry of ~sim_namespaces; mirror_map (in, latched, from the symmetry node);
@@ -114,6 +116,10 @@ struct LearnerNodeConfig {
       throw std::invalid_argument("parameter ~" + name + " = " + value + " " + why);
     };
     if (sim_namespaces.empty()) bad("sim_namespaces", "[]", "is empty: name at least one sim ('' is this namespace)");
+    if (sim_namespaces.size() > static_cast<std::size_t>(quadruped_mpo::Agent::kMaxActors)) {
+      bad("sim_namespaces", std::to_string(sim_namespaces.size()) + " sims",
+          "is more than the agent's " + std::to_string(quadruped_mpo::Agent::kMaxActors) + " actors");
+    }
     for (std::size_t i = 0; i < sim_namespaces.size(); ++i) {
       for (std::size_t j = 0; j < i; ++j) {
         if (sim_namespaces[i] == sim_namespaces[j]) bad("sim_namespaces", "'" + sim_namespaces[i] + "'", "is listed twice");
@@ -211,7 +217,8 @@ class LearnerNode {
     if (config_.learning && agent_->config().schedule == quadruped_mpo::LearnerSchedule::kFreeRunning) {
       learner_thread_ = std::thread([this] { learnerLoop(); });
     }
-    startNextEpisode(static_cast<int>(sims_.size()) - 1);
+    // Every sim runs its own episodes at once, each one of the agent's actors.
+    for (std::size_t k = 0; k < sims_.size(); ++k) startEpisode(static_cast<int>(k));
   }
 
   ~LearnerNode() { stopLearnerThread(); }
@@ -230,7 +237,8 @@ class LearnerNode {
     ros::Publisher action_pub;
     ros::Subscriber step_sub;
     ros::ServiceClient reset;
-    bool heard = false;  // a step arrived: the subscription is connected
+    bool heard = false;   // a step arrived: the subscription is connected
+    bool active = false;  // its last reset worked: its steps go to the agent
     StepStream stream;
     // The last answer sent and whether the sim has not stepped since (a lockstep handshake that
     // could hang on a lost message): resent after ~answer_timeout, the sim reset after twice that.
@@ -371,30 +379,23 @@ class LearnerNode {
            (config_.max_gradient_steps > 0 && agent_->gradientSteps() >= config_.max_gradient_steps);
   }
 
-  // Gives the agent's next episode to the first sim after `after`, round robin, whose reset works;
-  // with none, the shutdown tick tries again.
-  void startNextEpisode(int after) {
-    const int n = static_cast<int>(sims_.size());
-    for (int i = 1; i <= n; ++i) {
-      if (startEpisode((after + i) % n)) return;
-    }
-    owner_ = -1;
-    retry_after_ = after;
-  }
-
-  // Starts the agent's next episode on sim k: a reset with the seed the agent gives it (the
-  // in-process runner resets with the same), whose first step goes to the agent at once.
+  // Starts sim k's next episode with a reset whose first step goes to the agent (actor k) at once.
+  // Sim 0 resets with the seed the agent gives (the in-process runner resets with the same, and
+  // sim 0 runs the evaluation episodes); the others with their own sim's seed sequence. A failed
+  // reset (the sim is gone) is tried again by the shutdown tick.
   bool startEpisode(int k) {
     Sim& sim = *sims_[k];
-    owner_ = k;
     quadruped_msgs::Reset srv;
-    srv.request.use_seed = true;
-    srv.request.seed = agent_->nextEpisodeSeed();
+    srv.request.use_seed = k == 0;
+    if (k == 0) srv.request.seed = agent_->nextEpisodeSeed();
+    sim.awaiting = false;
     if (!sim.reset.call(srv)) {
-      ROS_ERROR_THROTTLE(5.0, "%s: the reset service %s failed (is the sim running?); trying the next sim", kNode,
+      ROS_ERROR_THROTTLE(5.0, "%s: the reset service %s failed (is the sim running?); trying again", kNode,
                          sim.reset.getService().c_str());
+      sim.active = false;
       return false;
     }
+    sim.active = true;
     // What the sim published before this reset (its own first episode, a leftover) is stale now.
     sim.stream.skipBefore(srv.response.step.session, srv.response.step.episode_id);
     handleStep(k, srv.response.step);
@@ -407,12 +408,11 @@ class LearnerNode {
     handleStep(k, msg);
   }
 
-  // Every step of the sim whose turn it is, from its topic or a reset's answer, once. The Agent
-  // runs one episode at a time (one n-step adder), so the other sims wait: a lockstep sim for its
-  // answer, a paced one runs unheard until its turn resets it.
+  // Every step of a sim whose episodes the learner runs, from its topic or a reset's answer, once.
+  // Before the learner's first reset of it (and while its reset fails) a sim is not listened to.
   void handleStep(int k, const quadruped_msgs::EnvStep& msg) {
-    if (k != owner_) return;
     Sim& sim = *sims_[k];
+    if (!sim.active) return;
     const StepVerdict verdict = sim.stream.accept(msg.session, msg.episode_id, msg.step_index, msg.first, msg.last);
     if (verdict == StepVerdict::kStale) return;
     sim.awaiting = false;
@@ -422,7 +422,7 @@ class LearnerNode {
       ROS_WARN("%s: %s restarted (a new session); the agent's episode ends there and a new one starts (%lu restarts "
                "so far)",
                kNode, sim.name.c_str(), static_cast<unsigned long>(sim.stream.restarts()));
-      startNextEpisode(k);
+      startEpisode(k);
       return;
     }
     if (verdict == StepVerdict::kBroken) {
@@ -432,23 +432,23 @@ class LearnerNode {
                "that episode ends there (%lu so far)",
                kNode, sim.name.c_str(), msg.step_index, static_cast<unsigned long>(msg.episode_id),
                static_cast<unsigned long>(sim.stream.brokenEpisodes()));
-      startNextEpisode(k);
+      startEpisode(k);
       return;
     }
     feed(k, msg);
   }
 
-  // Hands one step of the turn's sim to the agent and publishes the answer.
+  // Hands one step of sim k to the agent (its actor k) and publishes the answer.
   void feed(int k, const quadruped_msgs::EnvStep& msg) {
     Sim& sim = *sims_[k];
     const Eigen::VectorXf* action = nullptr;
     try {
-      action = &agent_->observe(msg.observation.data(), static_cast<int>(msg.observation.size()), stepInfo(msg));
+      action = &agent_->observe(k, msg.observation.data(), static_cast<int>(msg.observation.size()), stepInfo(msg));
     } catch (const std::exception& e) {
       // A step the agent refuses (wrong size, NaN, bad flags) changes nothing; the episode is dropped.
       ROS_ERROR("%s: %s: refused step %u of episode %lu: %s; starting a new episode", kNode, sim.name.c_str(),
                 msg.step_index, static_cast<unsigned long>(msg.episode_id), e.what());
-      startNextEpisode(k);
+      startEpisode(k);
       return;
     }
     if (!msg.last) {
@@ -467,7 +467,7 @@ class LearnerNode {
     episodeEnded(k);
   }
 
-  // After a last step: rows out, then stop, checkpoint, and the next episodes.
+  // After a last step of sim k: rows out, then stop, checkpoint, and its next episode.
   void episodeEnded(int k) {
     quadruped_mpo::StatisticsRow row;
     while (agent_->popRow(&row)) writeRow(row);
@@ -479,7 +479,12 @@ class LearnerNode {
       finish("shutdown requested");
       return;
     }
+    bool restart_others = false;
     if (agent_->environmentSteps() >= next_checkpoint_) {
+      // The agent saves between episodes only: the other sims' episodes end here (their steps so
+      // far kept as truncated transitions) and start again after the save.
+      restart_others = !agent_->betweenEpisodes();
+      agent_->interruptEpisode();
       // A full disk or an unwritable directory must not end hours of training: the write is
       // atomic, so the previous checkpoint is still whole, and the next period tries again.
       try {
@@ -491,7 +496,10 @@ class LearnerNode {
       }
       next_checkpoint_ = nextCheckpointAfter(agent_->environmentSteps());
     }
-    startNextEpisode(k);
+    startEpisode(k);
+    for (std::size_t j = 0; restart_others && j < sims_.size(); ++j) {
+      if (static_cast<int>(j) != k && sims_[j]->active) startEpisode(static_cast<int>(j));
+    }
   }
 
   // A row: CSV, progress line, statistics message.
@@ -561,12 +569,17 @@ class LearnerNode {
       }
       if (finished_) return;
     }
-    if (owner_ < 0) {
-      startNextEpisode(retry_after_);
+    for (std::size_t k = 0; k < sims_.size(); ++k) checkSim(static_cast<int>(k));
+  }
+
+  // A sim whose reset failed: try again. A lost answer (or step): send it again once; then start
+  // a new episode there.
+  void checkSim(int k) {
+    Sim& sim = *sims_[k];
+    if (!sim.active) {
+      startEpisode(k);
       return;
     }
-    // A lost answer (or step): send it again once; then give the agent a new episode.
-    Sim& sim = *sims_[owner_];
     if (!sim.awaiting || config_.answer_timeout <= 0) return;
     if ((ros::WallTime::now() - sim.answered_at).toSec() < config_.answer_timeout) return;
     if (!sim.resent) {
@@ -579,7 +592,7 @@ class LearnerNode {
     } else {
       ROS_WARN("%s: still no step from %s; starting a new episode", kNode, sim.name.c_str());
       sim.awaiting = false;
-      startNextEpisode(owner_);
+      startEpisode(k);
     }
   }
 
@@ -659,8 +672,6 @@ class LearnerNode {
   quadruped_mpo::AgentConfig agent_config_;
   std::unique_ptr<quadruped_mpo::Agent> agent_;
   std::vector<std::unique_ptr<Sim>> sims_;
-  int owner_ = -1;        // the sim running the agent's episode; -1: none (its reset failed)
-  int retry_after_ = -1;  // where the next try continues the round robin
   std::unique_ptr<quadruped_common::CsvWriter> curve_;
   std::string checkpoint_path_;
   bool resumed_ = false;

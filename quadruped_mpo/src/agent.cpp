@@ -44,26 +44,54 @@ Agent::Agent(const AgentConfig& config, std::optional<MpoMirror> mirror)
       mirror_(std::move(mirror)),
       learner_(config_.mpo, mirror_),
       replay_(config_.mpo.observation_dim, config_.mpo.action_dim, replayConfig(config_.mpo)),
-      adder_(&replay_, nStepConfig(config_.mpo)),
+      n_step_config_(nStepConfig(config_.mpo)),
       replay_rng_(seededEngine(config_.mpo.seed, 3)),
-      action_(Eigen::VectorXf::Zero(config_.mpo.action_dim)),
       row_time_(std::chrono::steady_clock::now()),
       actor_policy_(learner_.policy()),
-      actor_rng_(seededEngine(config_.mpo.seed, 4)) {}
+      actor_rng_(seededEngine(config_.mpo.seed, 4)) {
+  actorLocked(0);
+}
+
+Agent::ActorEpisode& Agent::actorLocked(int actor) {
+  if (actor < 0 || actor >= kMaxActors) {
+    throw std::invalid_argument("Agent: actor " + std::to_string(actor) + " is outside [0, " +
+                                std::to_string(kMaxActors) + ")");
+  }
+  while (static_cast<int>(actors_.size()) <= actor) {
+    actors_.push_back(std::make_unique<ActorEpisode>(&replay_, n_step_config_, config_.mpo.action_dim));
+  }
+  return *actors_[static_cast<std::size_t>(actor)];
+}
+
+void Agent::resetActorsLocked() {
+  actors_.clear();
+  actorLocked(0);
+}
+
+bool Agent::anyRunningLocked() const {
+  for (const auto& episode : actors_) {
+    if (episode->running) return true;
+  }
+  return false;
+}
 
 const Eigen::VectorXf& Agent::observe(const float* observation, int size, const StepInfo& info) {
+  return observe(0, observation, size, info);
+}
+
+const Eigen::VectorXf& Agent::observe(int actor, const float* observation, int size, const StepInfo& info) {
   std::lock_guard<std::mutex> lock(mutex_);
-  return observeLocked(observation, size, info);
+  return observeLocked(actor, observation, size, info);
 }
 
 const Eigen::VectorXf& Agent::observe(const double* observation, int size, const StepInfo& info) {
   // float32 as the ROS EnvStep carries it, so both paths feed the learner the same numbers.
   std::vector<float> converted(observation, observation + std::max(size, 0));
   std::lock_guard<std::mutex> lock(mutex_);
-  return observeLocked(converted.data(), size, info);
+  return observeLocked(0, converted.data(), size, info);
 }
 
-void Agent::validateStep(const float* observation, int size, const StepInfo& info) const {
+void Agent::validateStep(const ActorEpisode& episode, const float* observation, int size, const StepInfo& info) const {
   // Sizes and values first: a refused step must change nothing.
   if (size != config_.mpo.observation_dim) {
     rejectStep("observation has " + std::to_string(size) + " entries, expected " +
@@ -79,7 +107,7 @@ void Agent::validateStep(const float* observation, int size, const StepInfo& inf
     if (info.last) rejectStep("a step cannot be both first and last");
     return;
   }
-  if (!in_episode_) throw std::logic_error("Agent::observe: a non-first step arrived outside an episode");
+  if (!episode.running) throw std::logic_error("Agent::observe: a non-first step arrived outside an episode");
   if (!std::isfinite(info.reward)) rejectStep("reward is " + std::to_string(info.reward) + ", not finite");
   if (!(info.discount >= 0.0 && info.discount <= 1.0)) {
     rejectStep("discount is " + std::to_string(info.discount) + ", outside [0, 1]");
@@ -89,20 +117,21 @@ void Agent::validateStep(const float* observation, int size, const StepInfo& inf
   if (info.discount == 0.0 && !info.last) rejectStep("discount 0 on a step that is not last (a termination ends the episode)");
 }
 
-const Eigen::VectorXf& Agent::observeLocked(const float* observation, int size, const StepInfo& info) {
-  validateStep(observation, size, info);
-  observation_ = Eigen::Map<const Eigen::VectorXf>(observation, size);
+const Eigen::VectorXf& Agent::observeLocked(int actor, const float* observation, int size, const StepInfo& info) {
+  ActorEpisode& episode = actorLocked(actor);
+  validateStep(episode, observation, size, info);
+  episode.observation = Eigen::Map<const Eigen::VectorXf>(observation, size);
 
   if (info.first) {
-    beginEpisode(observation_);
+    beginEpisode(actor, episode);
   } else {
     // The step completes a transition: into the replay (training) or only into the return (evaluation).
-    ++episode_steps_;
-    episode_return_ += info.reward;
-    if (episode_evaluation_) {
+    ++episode.steps;
+    episode.return_sum += info.reward;
+    if (episode.evaluation) {
       ++counters_.evaluation_steps;
     } else {
-      adder_.add(action_, info.reward, info.discount, observation_, info.last, info.truncated);
+      episode.adder.add(episode.action, info.reward, info.discount, episode.observation, info.last, info.truncated);
       ++counters_.environment_steps;
       if (replay_.ready()) ++counters_.ready_steps;
       if (config_.schedule == LearnerSchedule::kLockstep) runDueUpdates();
@@ -111,59 +140,71 @@ const Eigen::VectorXf& Agent::observeLocked(const float* observation, int size, 
 
   // After a last step there is nothing to act on: zeros answer the lockstep handshake.
   if (info.last) {
-    finishEpisode();
-    action_.setZero();
-    return action_;
+    finishEpisode(episode);
+    episode.action.setZero();
+    return episode.action;
   }
-  if (episode_evaluation_) evaluation_states_.insert(evaluation_states_.end(), observation, observation + size);
-  act(/*sample=*/!episode_evaluation_);
-  return action_;
+  if (episode.evaluation) {
+    episode.evaluation_states.insert(episode.evaluation_states.end(), observation, observation + size);
+  }
+  act(episode, /*sample=*/!episode.evaluation);
+  return episode.action;
 }
 
 void Agent::interruptEpisode() {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!in_episode_) return;
-  if (!episode_evaluation_) adder_.truncateEpisode();
-  ++counters_.interrupted_episodes;
-  in_episode_ = false;
-  episode_steps_ = 0;
-  episode_return_ = 0.0;
-  evaluation_states_.clear();
-  action_.setZero();
+  for (auto& episode : actors_) interruptLocked(*episode);
 }
 
-void Agent::setTakenAction(const float* action, int size) {
+void Agent::interruptLocked(ActorEpisode& episode) {
+  if (!episode.running) return;
+  if (!episode.evaluation) episode.adder.truncateEpisode();
+  ++counters_.interrupted_episodes;
+  episode.running = false;
+  episode.steps = 0;
+  episode.return_sum = 0.0;
+  episode.evaluation_states.clear();
+  episode.action.setZero();
+}
+
+void Agent::setTakenAction(const float* action, int size) { setTakenAction(0, action, size); }
+
+void Agent::setTakenAction(int actor, const float* action, int size) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!in_episode_) throw std::logic_error("Agent::setTakenAction: no episode is running (after a last step or before a first)");
+  ActorEpisode& episode = actorLocked(actor);
+  if (!episode.running) {
+    throw std::logic_error("Agent::setTakenAction: no episode is running (after a last step or before a first)");
+  }
   const Eigen::Map<const Eigen::VectorXf> taken(action, size);
   requireFiniteVector(taken, config_.mpo.action_dim, "taken action");
-  action_ = taken;
+  episode.action = taken;
 }
 
-void Agent::act(bool sample) {
+void Agent::act(ActorEpisode& episode, bool sample) {
   if (config_.schedule == LearnerSchedule::kLockstep) {
-    action_ = learner_.act(observation_, sample);
+    episode.action = learner_.act(episode.observation, sample);
     return;
   }
-  actor_policy_.forward(actor_ws_, observation_);
-  action_ = actor_ws_.mean.col(0);
+  actor_policy_.forward(actor_ws_, episode.observation);
+  episode.action = actor_ws_.mean.col(0);
   if (sample) {
     Eigen::MatrixXf noise(config_.mpo.action_dim, 1);
     fillStandardNormal(noise, actor_rng_);
-    action_ += actor_ws_.stddev.col(0).cwiseProduct(noise.col(0));
+    episode.action += actor_ws_.stddev.col(0).cwiseProduct(noise.col(0));
   }
 }
 
-void Agent::beginEpisode(const Eigen::VectorXf& observation) {
+void Agent::beginEpisode(int actor, ActorEpisode& episode) {
   // A first step inside an episode: the sim restarted; the adder flushes what it holds.
-  if (in_episode_) ++counters_.interrupted_episodes;
-  // (An interruption never changes the kind: only finished episodes move the schedule.)
-  episode_evaluation_ = nextEpisodeEvaluates();
-  if (!episode_evaluation_) adder_.observeFirst(observation);
-  in_episode_ = true;
-  episode_steps_ = 0;
-  episode_return_ = 0.0;
-  evaluation_states_.clear();
+  if (episode.running) ++counters_.interrupted_episodes;
+  // (An interruption never changes the kind: only finished episodes move the schedule.) Only
+  // actor 0 evaluates: one evaluation stream from the fixed start states, whatever else runs.
+  episode.evaluation = actor == 0 && nextEpisodeEvaluates();
+  if (!episode.evaluation) episode.adder.observeFirst(episode.observation);
+  episode.running = true;
+  episode.steps = 0;
+  episode.return_sum = 0.0;
+  episode.evaluation_states.clear();
 }
 
 void Agent::runDueUpdates() {
@@ -210,10 +251,10 @@ void Agent::publishUpdate(const MpoStatistics& stats) {
   }
 }
 
-void Agent::finishEpisode() {
-  in_episode_ = false;
+void Agent::finishEpisode(ActorEpisode& episode) {
+  episode.running = false;
   ++counters_.episodes;
-  if (episode_evaluation_) {
+  if (episode.evaluation) {
     ++counters_.evaluation_episodes;
     // The block of evaluation episodes ends after evaluation_episodes of them.
     if (++counters_.evaluations_in_block >= config_.evaluation_episodes) {
@@ -227,15 +268,16 @@ void Agent::finishEpisode() {
 
   StatisticsRow row = countersRow();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  row.evaluation = episode_evaluation_;
-  row.episode_steps = episode_steps_;
-  row.episode_return = episode_evaluation_ ? nan : episode_return_;
-  row.evaluation_return = episode_evaluation_ ? episode_return_ : nan;
+  row.evaluation = episode.evaluation;
+  row.episode_steps = episode.steps;
+  row.episode_return = episode.evaluation ? nan : episode.return_sum;
+  row.evaluation_return = episode.evaluation ? episode.return_sum : nan;
   accumulator_.take(&row);
   // An evaluation row measures the mirror error of the acting policy on the states its episode visited.
-  if (episode_evaluation_) {
-    const int states = static_cast<int>(evaluation_states_.size()) / config_.mpo.observation_dim;
-    const Eigen::Map<const Eigen::MatrixXf> visited(evaluation_states_.data(), config_.mpo.observation_dim, states);
+  if (episode.evaluation) {
+    const int states = static_cast<int>(episode.evaluation_states.size()) / config_.mpo.observation_dim;
+    const Eigen::Map<const Eigen::MatrixXf> visited(episode.evaluation_states.data(), config_.mpo.observation_dim,
+                                                    states);
     if (!mirror_ || states == 0) {
       row.policy_mirror_error = nan;
     } else if (config_.schedule == LearnerSchedule::kLockstep) {
@@ -276,8 +318,9 @@ StatisticsRow Agent::currentStatistics() const {
   std::lock_guard<std::mutex> lock(mutex_);
   StatisticsRow row = countersRow();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  row.evaluation = in_episode_ && episode_evaluation_;
-  row.episode_steps = episode_steps_;
+  const ActorEpisode& first_actor = *actors_.front();
+  row.evaluation = first_actor.running && first_actor.evaluation;
+  row.episode_steps = first_actor.steps;
   row.episode_return = nan;
   row.evaluation_return = nan;
   StatisticsAccumulator copy = accumulator_;
@@ -290,12 +333,13 @@ StatisticsRow Agent::currentStatistics() const {
 
 bool Agent::betweenEpisodes() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return !in_episode_;
+  return !anyRunningLocked();
 }
 
 bool Agent::evaluating() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return in_episode_ ? episode_evaluation_ : nextEpisodeEvaluates();
+  const ActorEpisode& first_actor = *actors_.front();
+  return first_actor.running ? first_actor.evaluation : nextEpisodeEvaluates();
 }
 
 std::uint64_t Agent::nextEpisodeSeed() const {

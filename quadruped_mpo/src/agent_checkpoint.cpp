@@ -105,7 +105,7 @@ std::string learnerScratchPath(const std::string& path) { return path + ".learne
 void Agent::save(const std::string& path) const {
   std::lock_guard<std::mutex> learner_lock(learner_mutex_);
   std::lock_guard<std::mutex> lock(mutex_);
-  if (in_episode_) {
+  if (anyRunningLocked()) {
     throw std::logic_error("Agent::save('" + path + "'): an episode is running; save between episodes");
   }
   // The learner's own checkpoint, read back as bytes.
@@ -226,17 +226,11 @@ void Agent::load(const std::string& path) {
   std::remove(scratch.c_str());
 
   replay_ = std::move(replay);
-  adder_ = NStepAdder(&replay_, adder_.config());
+  resetActorsLocked();
   replay_rng_ = rng;
   counters_ = c;
   accumulator_ = accumulator;
   rows_.clear();
-  in_episode_ = false;
-  episode_evaluation_ = false;
-  episode_steps_ = 0;
-  episode_return_ = 0.0;
-  evaluation_states_.clear();
-  action_.setZero();
   row_time_ = std::chrono::steady_clock::now();
   learner_steps_ = learner_.steps();
   skipped_updates_ = learner_.skippedUpdates();

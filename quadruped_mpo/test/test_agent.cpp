@@ -467,6 +467,67 @@ TEST(Agent, AnEpisodeInterruptedForAShutdownKeepsItsStepsAndCanBeSaved) {
   std::remove(path.c_str());
 }
 
+TEST(Agent, TwoActorsRunEpisodesAtOnceWithoutMixingTheirTransitions) {
+  // n = 1: each stored transition is one actor's (s, a, s') of one step.
+  AgentConfig config = tinyConfig();
+  config.mpo.n_step = 1;
+  config.evaluation_interval = 2;
+  Agent agent(config);
+  ToyEnv envs[2] = {ToyEnv(10), ToyEnv(7)};  // different lengths: their episodes overlap out of phase
+  std::vector<double> obs[2];
+  Eigen::VectorXf action[2];
+  StepInfo info[2];
+  bool evaluating[2] = {false, false};
+  std::vector<std::pair<Eigen::VectorXf, Eigen::VectorXf>> expected;  // (s, s') of training steps
+  int episodes_started[2] = {0, 0};
+  const auto start = [&](int k) {
+    obs[k] = envs[k].reset(10 * k + episodes_started[k]++);
+    info[k] = firstStep();
+    action[k] = agent.observe(k, std::vector<float>(obs[k].begin(), obs[k].end()).data(), kObs, info[k]);
+  };
+  start(0);
+  start(1);
+  evaluating[0] = agent.evaluating();
+  int finished = 0;
+  while (finished < 12) {
+    for (int k = 0; k < 2; ++k) {
+      const std::vector<double> before = obs[k];
+      obs[k] = envs[k].step(action[k], &info[k]);
+      const std::vector<float> now(obs[k].begin(), obs[k].end());
+      action[k] = agent.observe(k, now.data(), kObs, info[k]);
+      if (!(k == 0 && evaluating[0])) {
+        expected.emplace_back(Eigen::Map<const Eigen::VectorXd>(before.data(), kObs).cast<float>(),
+                              Eigen::Map<const Eigen::VectorXf>(now.data(), kObs));
+      }
+      if (info[k].last) {
+        ++finished;
+        // The save waits for every actor to be between episodes.
+        if (k == 0) EXPECT_THROW(agent.save(scratchPath("two_actors.bin")), std::logic_error);
+        start(k);
+        if (k == 0) evaluating[0] = agent.evaluating();
+      }
+    }
+  }
+  // Every stored transition is one actor's own step, and every training step is stored once.
+  ASSERT_EQ(agent.replaySize(), static_cast<std::int64_t>(expected.size()));
+  for (std::int64_t i = 0; i < agent.replaySize(); ++i) {
+    const Transition t = agent.replay().at(i);
+    bool found = false;
+    for (const auto& [s0, s1] : expected) found = found || (t.observation == s0 && t.next_observation == s1);
+    EXPECT_TRUE(found) << "transition " << i << " joins two actors' steps";
+  }
+  EXPECT_GT(agent.evaluationEpisodes(), 0);  // actor 0 evaluated ...
+  EXPECT_EQ(agent.interruptedEpisodes(), 0);
+  const std::vector<float> any(kObs, 0.0f);
+  EXPECT_THROW(agent.observe(Agent::kMaxActors, any.data(), kObs, firstStep()), std::invalid_argument);
+  // ... and a shutdown cuts both running episodes, then saves.
+  agent.interruptEpisode();
+  EXPECT_EQ(agent.interruptedEpisodes(), 2);
+  EXPECT_TRUE(agent.betweenEpisodes());
+  agent.save(scratchPath("two_actors.bin"));
+  std::remove(scratchPath("two_actors.bin").c_str());
+}
+
 TEST(Agent, ATakenActionReplacesTheChosenOneInTheStoredTransition) {
   // n = 1 so that a transition is (s, a, r, s') of one step.
   AgentConfig config = tinyConfig();

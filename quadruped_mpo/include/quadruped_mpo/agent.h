@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <random>
@@ -53,6 +54,13 @@ class Agent {
   // (its pending steps flushed to the replay, no statistics row).
   const Eigen::VectorXf& observe(const float* observation, int size, const StepInfo& info);
   const Eigen::VectorXf& observe(const double* observation, int size, const StepInfo& info);
+  // The same for one of several actors (the learner node's sims) that run their episodes at the
+  // same time, each with its own n-step adder into the one replay: actor in [0, kMaxActors),
+  // created on first use; the calls above are actor 0's. Only actor 0 runs evaluation episodes
+  // (and takes nextEpisodeSeed()); the others always train. std::invalid_argument for an actor
+  // out of range.
+  static constexpr int kMaxActors = 64;
+  const Eigen::VectorXf& observe(int actor, const float* observation, int size, const StepInfo& info);
 
   // Offline data (a recorded bag): the action the robot actually took after the last observe(),
   // which the next step's transition stores instead of the one the agent chose. Only inside an
@@ -60,6 +68,7 @@ class Agent {
   // for a wrong size or a non-finite entry and std::logic_error outside an episode; nothing
   // changes then.
   void setTakenAction(const float* action, int size);
+  void setTakenAction(int actor, const float* action, int size);
 
   // The free-running schedule's gradient step: samples a batch and updates. A learner thread may
   // call it while another thread calls observe(): the state lock is held only to sample the batch
@@ -83,15 +92,16 @@ class Agent {
   void save(const std::string& path) const;
   void load(const std::string& path);
 
-  // Ends the running episode where it is, as a first step would (an interrupted episode: its
-  // pending steps go to the replay as truncated transitions, no statistics row), so that the
-  // agent is between episodes and can save: a shutdown that stops the sims too. No-op between
-  // episodes. Counts as an interruption; the schedule moves on finished episodes only.
+  // Ends every actor's running episode where it is, as a first step would (an interrupted
+  // episode: its pending steps go to the replay as truncated transitions, no statistics row), so
+  // that the agent is between episodes and can save: a shutdown that stops the sims too, or a
+  // checkpoint while several sims run. No-op between episodes. Counts one interruption per
+  // episode cut; the schedule moves on finished episodes only.
   void interruptEpisode();
 
-  // True when no episode is running (before the first step, and after a last step).
+  // True when no actor's episode is running (before the first step, and after a last step).
   bool betweenEpisodes() const;
-  // Whether the running episode (or, between episodes, the next one) is an evaluation episode.
+  // Whether actor 0's running episode (or, between its episodes, its next one) is an evaluation episode.
   bool evaluating() const;
   // The reset seed for the next episode (between episodes; quadruped_sim::episodeSeed of the
   // config's seed): a training episode gets episode id episodes(), as the sim node's own sequence
@@ -132,17 +142,37 @@ class Agent {
     std::int64_t scheduled_updates = 0;          // lockstep updates run for those steps
   };
 
-  const Eigen::VectorXf& observeLocked(const float* observation, int size, const StepInfo& info);
-  void validateStep(const float* observation, int size, const StepInfo& info) const;
-  void beginEpisode(const Eigen::VectorXf& observation);
+  // One actor's running episode (actor 0 is the only one in-process and the one that evaluates).
+  struct ActorEpisode {
+    ActorEpisode(ReplayBuffer* replay, const NStepConfig& n_step, int action_dim)
+        : adder(replay, n_step), action(Eigen::VectorXf::Zero(action_dim)) {}
+    NStepAdder adder;                     // its n-step transitions into the shared replay
+    bool running = false;
+    bool evaluation = false;
+    int steps = 0;
+    double return_sum = 0.0;
+    std::vector<float> evaluation_states;  // observations of an evaluation episode, column-major (mirror error)
+    Eigen::VectorXf observation;           // the step's observation in float32
+    Eigen::VectorXf action;                // the action returned by its last observe()
+  };
+
+  // The actor's episode, created on first use; std::invalid_argument out of [0, kMaxActors).
+  ActorEpisode& actorLocked(int actor);
+  // Forgets every actor's episode (after a load).
+  void resetActorsLocked();
+  bool anyRunningLocked() const;
+  const Eigen::VectorXf& observeLocked(int actor, const float* observation, int size, const StepInfo& info);
+  void validateStep(const ActorEpisode& episode, const float* observation, int size, const StepInfo& info) const;
+  void beginEpisode(int actor, ActorEpisode& episode);
   bool nextEpisodeEvaluates() const;
-  void finishEpisode();
+  void finishEpisode(ActorEpisode& episode);
+  void interruptLocked(ActorEpisode& episode);
   // Lockstep: the gradient steps due after this training step.
   void runDueUpdates();
   bool learnerStepLocked();
-  // The action at observation_: the learner's (lockstep: its acting stream, reproducible) or the
-  // snapshot actor's (free-running: never waits for an update).
-  void act(bool sample);
+  // The action at the episode's observation: the learner's (lockstep: its acting stream,
+  // reproducible) or the snapshot actor's (free-running: never waits for an update).
+  void act(ActorEpisode& episode, bool sample);
   // After an update, under the state lock: the counters rows report and the free actor's policy.
   void publishUpdate(const MpoStatistics& stats);
   StatisticsRow countersRow() const;
@@ -152,21 +182,16 @@ class Agent {
   std::optional<MpoMirror> mirror_;
   MpoLearner learner_;
   ReplayBuffer replay_;
-  NStepAdder adder_;
+  NStepConfig n_step_config_;
   std::mt19937_64 replay_rng_;
   TransitionBatch batch_;
   Counters counters_;
   StatisticsAccumulator accumulator_;
   std::deque<StatisticsRow> rows_;
 
-  // The running episode.
-  bool in_episode_ = false;
-  bool episode_evaluation_ = false;
-  int episode_steps_ = 0;
-  double episode_return_ = 0.0;
-  std::vector<float> evaluation_states_;  // observations of an evaluation episode, column-major (mirror error)
-  Eigen::VectorXf observation_;        // the step's observation in float32
-  Eigen::VectorXf action_;             // the action returned by the last observe()
+  // The actors' running episodes (unique_ptr: an adder points at the replay, and a reference
+  // handed out must survive another actor's creation).
+  std::vector<std::unique_ptr<ActorEpisode>> actors_;
 
   // Wall time and gradient step of the previous row (gradient steps per second; not checkpointed).
   std::chrono::steady_clock::time_point row_time_;
