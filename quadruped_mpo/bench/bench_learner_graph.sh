@@ -3,7 +3,8 @@
 # roslaunch on a private master port; each run ends on its own and the learner's done marker gives
 # its rates (over the time after its start-up waits):
 #   1. lockstep, learning off (~learning false): environment steps per second through the graph
-#      (step message -> policy -> action message -> MuJoCo step, per step);
+#      (step message -> policy -> action message -> MuJoCo step, per step); 1b. the same with two
+#      sims feeding the learner at once;
 #   2. lockstep, learning on: environment and gradient steps per second (the gradient steps run
 #      between step and action, samples_per_insert / batch per env step once the replay is ready);
 #   3. free-running: the learner thread's gradient steps per second while the sim runs paced at
@@ -44,6 +45,10 @@ echo "bench_learner_graph: $steps env steps per run, networks $policy / $critic,
 
 run off max_environment_steps:="$steps" learning:=false
 printf '1. lockstep, learning off:  %8.1f env steps/s through the graph\n' "$(field "$work/off" environment_steps_per_second)"
+
+# The same with two sims feeding the learner at once (each one of the agent's actors).
+run off2 max_environment_steps:="$steps" learning:=false num_sims:=2
+printf '1b. the same, two sims:     %8.1f env steps/s through the graph\n' "$(field "$work/off2" environment_steps_per_second)"
 
 run lockstep max_environment_steps:="$steps"
 printf '2. lockstep, learning on:   %8.1f env steps/s, %7.2f gradient steps/s (%s gradient steps)\n' \
