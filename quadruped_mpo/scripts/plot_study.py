@@ -152,7 +152,8 @@ def summary(panels, metric, marks_arg, threshold_arg):
              "[0, the panel's common last gradient step], divided by that range (the mean return over "
              "training). Threshold: %s; steps = first gradient step at which the mean curve reaches it."
              % (metric, ("%g" % threshold_arg) if threshold_arg is not None
-                else "half the highest mean return either condition reaches in the panel"), ""]
+                else "half-way from the panel's starting mean return (its first evaluation, before learning) "
+                     "to the highest mean return either condition reaches"), ""]
     tasks, batches = panel_layout(panels)
     for task in tasks:
         for batch in batches:
@@ -167,7 +168,10 @@ def summary(panels, metric, marks_arg, threshold_arg):
             grid = np.linspace(0, end, 400)
             means = {c: mean_curve(rs, grid)[0] for c, rs in runs.items() if rs}
             peak = max(np.nanmax(m) for m in means.values() if np.any(~np.isnan(m)))
-            threshold = threshold_arg if threshold_arg is not None else 0.5 * peak
+            # Where the untrained policies stand (the first evaluation): a threshold of half the
+            # peak alone is met before any learning when the start is already above it.
+            start = min(m[~np.isnan(m)][0] for m in means.values() if np.any(~np.isnan(m)))
+            threshold = threshold_arg if threshold_arg is not None else start + 0.5 * (peak - start)
             lines += ["## %s, batch %d" % (task, batch), "",
                       "| condition | seeds | " + " | ".join("return at %d steps" % m for m in marks) +
                       " | AUC | steps to %.1f |" % threshold,
