@@ -29,6 +29,21 @@ constexpr int kTemperature = 0;
 constexpr int kPenaltyTemperature = 1;
 constexpr int kAlphaMean = 2;  // then action_dim alpha_mean, then action_dim alpha_stddev
 
+// Runs body(chunk, thread) for every chunk in [0, chunks) on a team of threads, one chunk at a
+// time. Dynamic scheduling: on a busy machine a thread that is not running leaves its chunks to
+// the others.
+template <typename Body>
+void forEachChunk(int chunks, int team, const Body& body) {
+#pragma omp parallel for num_threads(team) schedule(dynamic, 1)
+  for (int c = 0; c < chunks; ++c) {
+    int thread = 0;
+#ifdef _OPENMP
+    thread = omp_get_thread_num();
+#endif
+    body(c, thread);
+  }
+}
+
 // Names the first non-finite entry of m, or its wrong shape.
 void requireFinite(const char* where, const char* what, const Eigen::Ref<const Eigen::MatrixXf>& m,
                    Eigen::Index rows, Eigen::Index cols) {
@@ -121,19 +136,14 @@ void MpoLearner::evaluateTargetPolicy() {
   const int chunks = static_cast<int>((cols + kPolicyChunkColumns - 1) / kPolicyChunkColumns);
   const int team = threads();
   if (static_cast<int>(ws_.target_policy.size()) < team) ws_.target_policy.resize(team);
-#pragma omp parallel for num_threads(team) schedule(dynamic, 1)
-  for (int c = 0; c < chunks; ++c) {
-    int thread = 0;
-#ifdef _OPENMP
-    thread = omp_get_thread_num();
-#endif
+  forEachChunk(chunks, team, [&](int c, int thread) {
     const Eigen::Index first = static_cast<Eigen::Index>(c) * kPolicyChunkColumns;
     const Eigen::Index count = std::min<Eigen::Index>(kPolicyChunkColumns, cols - first);
     GaussianPolicy<float>::Workspace& w = ws_.target_policy[thread];
     state_.target_policy.forward(w, ws_.policy_states.middleCols(first, count));
     ws_.target_mean.middleCols(first, count) = w.mean;
     ws_.target_stddev.middleCols(first, count) = w.stddev;
-  }
+  });
 }
 
 void MpoLearner::evaluateTargetCritic(const Eigen::MatrixXf& next_observation) {
@@ -144,20 +154,14 @@ void MpoLearner::evaluateTargetCritic(const Eigen::MatrixXf& next_observation) {
   const int team = threads();
   if (static_cast<int>(ws_.target_critic.size()) < team) ws_.target_critic.resize(team);
   // Each chunk is one product per layer on one thread: the result is the same for any thread count.
-  // Dynamic scheduling: on a busy machine a thread that is not running leaves its chunks to the other.
-#pragma omp parallel for num_threads(team) schedule(dynamic, 1)
-  for (int c = 0; c < chunks; ++c) {
-    int thread = 0;
-#ifdef _OPENMP
-    thread = omp_get_thread_num();
-#endif
+  forEachChunk(chunks, team, [&](int c, int thread) {
     const int first = c * chunk, count = std::min(chunk, batch - first);
     const Eigen::MatrixXf& q = state_.target_critic.forwardSampled(
         ws_.target_critic[thread], next_observation.middleCols(first, count),
         ws_.sampled_actions.middleCols(static_cast<Eigen::Index>(first) * n, static_cast<Eigen::Index>(count) * n), n);
     // q is 1 x count*N, state-major: exactly the N x count block of q_samples.
     std::copy(q.data(), q.data() + q.size(), ws_.q_samples.data() + static_cast<Eigen::Index>(first) * n);
-  }
+  });
 }
 
 void MpoLearner::fitCritic(const TransitionBatch& batch, MpoStatistics& stats) {
