@@ -383,7 +383,7 @@ class LearnerNode {
   // Sim 0 resets with the seed the agent gives (the in-process runner resets with the same, and
   // sim 0 runs the evaluation episodes); the others with their own sim's seed sequence. A failed
   // reset (the sim is gone) is tried again by the shutdown tick.
-  bool startEpisode(int k) {
+  void startEpisode(int k) {
     Sim& sim = *sims_[k];
     quadruped_msgs::Reset srv;
     srv.request.use_seed = k == 0;
@@ -393,13 +393,12 @@ class LearnerNode {
       ROS_ERROR_THROTTLE(5.0, "%s: the reset service %s failed (is the sim running?); trying again", kNode,
                          sim.reset.getService().c_str());
       sim.active = false;
-      return false;
+      return;
     }
     sim.active = true;
     // What the sim published before this reset (its own first episode, a leftover) is stale now.
     sim.stream.skipBefore(srv.response.step.session, srv.response.step.episode_id);
     handleStep(k, srv.response.step);
-    return true;
   }
 
   void onStep(int k, const quadruped_msgs::EnvStep& msg) {
@@ -417,8 +416,8 @@ class LearnerNode {
     if (verdict == StepVerdict::kStale) return;
     sim.awaiting = false;
     if (verdict == StepVerdict::kRestarted) {
-      // A new sim process: the episode it was running is gone (the agent's reset below flushes it
-      // as a truncation), and the new process is reset with the agent's next seed.
+      // A new sim process: the episode it was running is gone (the reset below starts a new one,
+      // whose first step flushes the agent's episode as a truncation).
       ROS_WARN("%s: %s restarted (a new session); the agent's episode ends there and a new one starts (%lu restarts "
                "so far)",
                kNode, sim.name.c_str(), static_cast<unsigned long>(sim.stream.restarts()));
@@ -591,7 +590,6 @@ class LearnerNode {
       sim.answered_at = ros::WallTime::now();
     } else {
       ROS_WARN("%s: still no step from %s; starting a new episode", kNode, sim.name.c_str());
-      sim.awaiting = false;
       startEpisode(k);
     }
   }

@@ -195,8 +195,8 @@ void Agent::act(ActorEpisode& episode, bool sample) {
 }
 
 void Agent::beginEpisode(int actor, ActorEpisode& episode) {
-  // A first step inside an episode: the sim restarted; the adder flushes what it holds.
-  if (episode.running) ++counters_.interrupted_episodes;
+  // A first step inside an episode: the sim restarted; the episode is cut where it is.
+  interruptLocked(episode);
   // (An interruption never changes the kind: only finished episodes move the schedule.) Only
   // actor 0 evaluates: one evaluation stream from the fixed start states, whatever else runs.
   episode.evaluation = actor == 0 && nextEpisodeEvaluates();
