@@ -28,6 +28,7 @@ catkin_package(
 set(quadruped_move_env_sources)
 foreach(source
     src/task.cpp
+    src/action_mapping.cpp
     src/model_paths.cpp
     src/move_reward.cpp
     src/random_orientation.cpp

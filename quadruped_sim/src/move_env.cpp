@@ -159,11 +159,11 @@ void MoveEnv::step(TimeStep* out, const double* action, int size) {
     }
   }
 
-  // Clip to the control ranges.
+  // Onto the control ranges: clipped (raw) or mapped from [-1, 1] (canonical).
   for (int i = 0; i < size; ++i) {
     const double lo = model_->actuator_ctrlrange[2 * i];
     const double hi = model_->actuator_ctrlrange[2 * i + 1];
-    data_->ctrl[i] = model_->actuator_ctrllimited[i] ? std::min(std::max(action[i], lo), hi) : action[i];
+    data_->ctrl[i] = model_->actuator_ctrllimited[i] ? actionToControl(config_.action_space, action[i], lo, hi) : action[i];
   }
 
   // Advance as the control suite does: the previous call (or mj_forward) already ran the position and

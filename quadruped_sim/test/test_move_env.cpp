@@ -362,6 +362,37 @@ TEST(MoveEnvStep, ActionsAreClippedToTheControlRanges) {
   for (int i = 0; i < MoveEnv::kActionSize; ++i) EXPECT_EQ(wild.data()->ctrl[i], at_limit[i]);
 }
 
+TEST(MoveEnvStep, CanonicalActionsSpanEachActuatorsRangeFromMinusOneToOne) {
+  MoveEnvConfig config;
+  config.action_space = ActionSpace::kCanonical;
+  MoveEnv env(config);
+  env.reset(11);
+  const std::vector<ActuatorInfo>& actuators = env.actuators();
+  // -1, 1, 0 and beyond the box: the range's ends, its midpoint, and clipping at the ends.
+  for (const double a : {-1.0, 1.0, 0.0, 3.0, -7.0, 0.5}) {
+    env.step(std::vector<double>(MoveEnv::kActionSize, a));
+    for (int i = 0; i < MoveEnv::kActionSize; ++i) {
+      const double lo = actuators[i].ctrl_min, hi = actuators[i].ctrl_max;
+      const double clipped = std::min(1.0, std::max(-1.0, a));
+      EXPECT_NEAR(env.data()->ctrl[i], lo + (clipped + 1.0) / 2.0 * (hi - lo), 1e-12) << actuators[i].name << " a=" << a;
+    }
+  }
+  // The lift actuators' [-1, 1.1] and the extend actuators' [-0.8, 0.8] are covered end to end.
+  env.step(std::vector<double>(MoveEnv::kActionSize, 1.0));
+  for (int i = 0; i < MoveEnv::kActionSize; ++i) EXPECT_DOUBLE_EQ(env.data()->ctrl[i], actuators[i].ctrl_max);
+}
+
+TEST(MoveEnvStep, AnUnknownActionSpaceIsRefusedByName) {
+  EXPECT_EQ(parseActionSpace("canonical"), ActionSpace::kCanonical);
+  EXPECT_EQ(parseActionSpace("raw"), ActionSpace::kRaw);
+  try {
+    parseActionSpace("normalised");
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'normalised'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MoveEnvStep, RefusesBadActionsAndKeepsWorking) {
   MoveEnv env(MoveEnvConfig{});
   env.reset(2);

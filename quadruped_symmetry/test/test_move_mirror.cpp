@@ -4,6 +4,8 @@
 // extend keep their sign; polar vectors flip y, axial vectors flip x and z, upright stays.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -114,6 +116,31 @@ TEST_F(MoveMirror, ActionAndJointMirrorsAreTheReferenceRule) {
     const std::string& name = mirror_->joint_names[i];
     EXPECT_EQ(mirror_->joint_names[mirror_->joints.perm()[i]], swapLeg(name)) << name;
     EXPECT_EQ(mirror_->joints.sign()[i], referenceSign(name)) << name;
+  }
+}
+
+TEST_F(MoveMirror, CanonicalActionsCommuteWithTheMirror) {
+  // The learner mirrors actions in the canonical space: the controls of M_a a must be the mirror of
+  // the controls of a, for every actuator (a sign-flipped one needs a range symmetric to its
+  // partner's, which deriveMoveMirror checks).
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> uniform(-1.5, 1.5);
+  const std::vector<quadruped_sim::ActuatorInfo>& actuators = env_->actuators();
+  const int n = static_cast<int>(actuators.size());
+  auto controls = [&](const Eigen::VectorXd& a) {
+    Eigen::VectorXd c(n);
+    for (int i = 0; i < n; ++i) {
+      c(i) = quadruped_sim::actionToControl(quadruped_sim::ActionSpace::kCanonical, a(i), actuators[i].ctrl_min,
+                                            actuators[i].ctrl_max);
+    }
+    return c;
+  };
+  for (int trial = 0; trial < 100; ++trial) {
+    Eigen::VectorXd a(n);
+    for (int i = 0; i < n; ++i) a(i) = uniform(rng);
+    const Eigen::VectorXd mirrored_then_mapped = controls(mirror_->action.apply(a));
+    const Eigen::VectorXd mapped_then_mirrored = mirror_->action.apply(controls(a));
+    EXPECT_LT((mirrored_then_mapped - mapped_then_mirrored).cwiseAbs().maxCoeff(), 1e-12) << "trial " << trial;
   }
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "quadruped_sim/action_mapping.h"
 #include "quadruped_sim/observation_index.h"
 #include "quadruped_sim/observation_layout.h"
 
@@ -28,6 +29,9 @@ struct MoveEnvConfig {
                            // MoveEnv::config() reports the path it loaded
   int episode_steps = 1000;
   int physics_steps_per_control = 4;
+  // How actions reach the actuators (action_mapping.h). Canonical: the learner's [-1, 1] spans
+  // every actuator's range, as the critic input and the action penalty assume.
+  ActionSpace action_space = ActionSpace::kRaw;
 
   // Throws std::invalid_argument naming the field and its value when episode_steps or
   // physics_steps_per_control is below 1.
@@ -81,7 +85,7 @@ class MoveEnv {
   // Starts an episode: uniformly random orientation from seed, lifted in 1 cm steps until free.
   TimeStep reset(uint64_t seed);
 
-  // Clips action to the control ranges and advances 4 physics steps of 5 ms. Throws
+  // Maps action onto the control ranges (config().action_space) and advances 4 physics steps of 5 ms. Throws
   // std::invalid_argument naming the problem for a wrong size or a NaN/infinite entry; the
   // simulation is then unchanged. A diverging simulation ends the episode (end_reason kDiverged)
   // with the last finite observation; it never returns NaN.
