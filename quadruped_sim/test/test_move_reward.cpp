@@ -1,6 +1,8 @@
 // The Move reward at its boundaries: upright * move, with the control suite's linear tolerance.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "quadruped_sim/move_env.h"
 #include "quadruped_sim/move_reward.h"
 
@@ -11,6 +13,21 @@ TEST(MoveReward, UprightTermIsLinearFromUpsideDownToUpright) {
   EXPECT_DOUBLE_EQ(uprightReward(1.0), 1.0);
   EXPECT_DOUBLE_EQ(uprightReward(0.0), 0.5);
   EXPECT_DOUBLE_EQ(uprightReward(-1.0), 0.0);
+}
+
+TEST(MoveReward, StaysInZeroOneForUprightsAnUlpOutsideTheRangeAndForNaN) {
+  // MuJoCo's torso z axis can be an ulp longer than 1 (the fuzzer's finding bf9f59d2).
+  const double below = std::nextafter(-1.0, -2.0), above = std::nextafter(1.0, 2.0);
+  EXPECT_EQ(uprightReward(below), 0.0);
+  EXPECT_EQ(uprightReward(above), 1.0);
+  EXPECT_EQ(uprightReward(std::nan("")), 0.0);
+  EXPECT_EQ(forwardReward(std::nan(""), 0.5), 0.0);
+  for (double u : {below, -1.0, 0.0, 1.0, above, std::nan("")}) {
+    for (double v : {-1e300, -5.0, 0.0, 0.25, 7.0, std::nan("")}) {
+      const double r = moveReward(u, v, 0.5);
+      EXPECT_TRUE(r >= 0.0 && r <= 1.0) << "u " << u << " v " << v << " reward " << r;
+    }
+  }
 }
 
 TEST(MoveReward, ForwardTermAtItsBoundariesForBothTasks) {

@@ -3,6 +3,9 @@
 
 namespace quadruped_sim {
 
+// Each term, and so the reward, is in [0, 1] for any input: a value outside the term's domain is
+// clamped to it, NaN earns 0. (A diverged step earns 0 too: MoveEnv::step.)
+
 // (1 + torso_upright) / 2: 1 upright, 0.5 on its side, 0 upside down.
 double uprightReward(double torso_upright);
 
