@@ -32,6 +32,7 @@ set(quadruped_mpo_core_sources
     src/critic.cpp
     src/adam.cpp
     src/random_normal.cpp
+    src/exploration_noise.cpp
     src/mpo_losses.cpp
     src/mirror_augmentation.cpp
     src/mpo_learner.cpp
@@ -134,6 +135,9 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(test_agent test/test_agent.cpp)
     target_link_libraries(test_agent quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
   endif()
+  # The agent on the real Move environment: its upright index, a diverged episode's transitions.
+  catkin_add_gtest(test_agent_on_move_env test/test_agent_on_move_env.cpp)
+  target_link_libraries(test_agent_on_move_env quadruped_mpo_experiment ${GTEST_MAIN_LIBRARIES})
   # The small study end to end through the programs (grid, CSVs, figures, resume); about 30 s.
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_study_end_to_end.cpp)
     catkin_add_gtest(test_study_end_to_end test/test_study_end_to_end.cpp TIMEOUT 300)

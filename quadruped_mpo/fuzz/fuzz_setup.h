@@ -36,6 +36,8 @@ inline AgentConfig fuzzAgentConfig() {
   c.mpo.seed = 3;
   c.learner_steps_per_env_step = 0.5;
   c.evaluation_interval = 2;
+  c.evaluation_episodes = 1;
+  c.upright_index = 3;  // the toy observation's last entry stands in for torso_upright
   return c;
 }
 

@@ -58,7 +58,8 @@ Agent::ActorEpisode& Agent::actorLocked(int actor) {
                                 std::to_string(kMaxActors) + ")");
   }
   while (static_cast<int>(actors_.size()) <= actor) {
-    actors_.push_back(std::make_unique<ActorEpisode>(&replay_, n_step_config_, config_.mpo.action_dim));
+    actors_.push_back(std::make_unique<ActorEpisode>(&replay_, n_step_config_, config_.mpo.action_dim,
+                                                     config_.exploration_correlation));
   }
   return *actors_[static_cast<std::size_t>(actor)];
 }
@@ -182,16 +183,12 @@ void Agent::setTakenAction(int actor, const float* action, int size) {
 
 void Agent::act(ActorEpisode& episode, bool sample) {
   if (config_.schedule == LearnerSchedule::kLockstep) {
-    episode.action = learner_.act(episode.observation, sample);
+    episode.action = sample ? learner_.act(episode.observation, &episode.noise) : learner_.act(episode.observation, false);
     return;
   }
   actor_policy_.forward(actor_ws_, episode.observation);
   episode.action = actor_ws_.mean.col(0);
-  if (sample) {
-    Eigen::MatrixXf noise(config_.mpo.action_dim, 1);
-    fillStandardNormal(noise, actor_rng_);
-    episode.action += actor_ws_.stddev.col(0).cwiseProduct(noise.col(0));
-  }
+  if (sample) episode.action += actor_ws_.stddev.col(0).cwiseProduct(episode.noise.next(actor_rng_));
 }
 
 void Agent::beginEpisode(int actor, ActorEpisode& episode) {
@@ -204,7 +201,14 @@ void Agent::beginEpisode(int actor, ActorEpisode& episode) {
   episode.running = true;
   episode.steps = 0;
   episode.return_sum = 0.0;
+  episode.start_upright = uprightOf(episode.observation);
+  episode.noise.restart();
   episode.evaluation_states.clear();
+}
+
+double Agent::uprightOf(const Eigen::VectorXf& observation) const {
+  return config_.upright_index < 0 ? std::numeric_limits<double>::quiet_NaN()
+                                   : static_cast<double>(observation(config_.upright_index));
 }
 
 void Agent::runDueUpdates() {
@@ -254,19 +258,25 @@ void Agent::publishUpdate(const MpoStatistics& stats) {
 void Agent::finishEpisode(ActorEpisode& episode) {
   episode.running = false;
   ++counters_.episodes;
+  StatisticsRow row = countersRow();
+  row.start_upright = episode.start_upright;
+  row.end_upright = uprightOf(episode.observation);
   if (episode.evaluation) {
     ++counters_.evaluation_episodes;
-    // The block of evaluation episodes ends after evaluation_episodes of them.
+    evaluation_block_.add(episode.return_sum, row.start_upright, row.end_upright);
+    // The block of evaluation episodes ends after evaluation_episodes of them; its last row says
+    // how the block went.
     if (++counters_.evaluations_in_block >= config_.evaluation_episodes) {
       counters_.evaluations_in_block = 0;
       counters_.training_since_evaluation = 0;
+      evaluation_block_.take(&row);
     }
   } else {
     ++counters_.training_episodes;
     ++counters_.training_since_evaluation;
   }
+  row.episode = counters_.episodes;
 
-  StatisticsRow row = countersRow();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   row.evaluation = episode.evaluation;
   row.episode_steps = episode.steps;
@@ -344,10 +354,12 @@ bool Agent::evaluating() const {
 
 std::uint64_t Agent::nextEpisodeSeed() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  const std::uint64_t id = nextEpisodeEvaluates()
-                               ? kEvaluationSeedBase + static_cast<std::uint64_t>(counters_.evaluations_in_block)
-                               : static_cast<std::uint64_t>(counters_.episodes);
-  return quadruped_sim::episodeSeed(config_.mpo.seed, id);
+  if (nextEpisodeEvaluates()) return evaluationSeed(static_cast<int>(counters_.evaluations_in_block));
+  return quadruped_sim::episodeSeed(config_.mpo.seed, static_cast<std::uint64_t>(counters_.episodes));
+}
+
+std::uint64_t Agent::evaluationSeed(int j) {
+  return quadruped_sim::episodeSeed(kEvaluationSetSeed, kEvaluationSeedBase + static_cast<std::uint64_t>(j));
 }
 
 bool Agent::nextEpisodeEvaluates() const {

@@ -3,6 +3,7 @@
 //
 // Layout (host byte order, checked): magic "QMPOAGNT", u32 version, u32 byte-order mark, then
 // length-prefixed sections: config fingerprint, counters (i64 each), statistics sums (f64),
+// evaluation block sums (f64),
 // replay stream state (text), replay blob, learner checkpoint bytes; then the CRC-32 of all before.
 #include <cmath>
 #include <cstdio>
@@ -19,7 +20,10 @@ namespace quadruped_mpo {
 namespace {
 
 constexpr char kMagic[8] = {'Q', 'M', 'P', 'O', 'A', 'G', 'N', 'T'};
-constexpr std::uint32_t kVersion = 1;
+// 2: the running evaluation block's sums after the statistics sums. Version 1 files (without
+// them) still load when no evaluation block was running.
+constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kOldestVersion = 1;
 constexpr std::uint32_t kByteOrderMark = 0x01020304u;
 
 // Appends plain values and length-prefixed byte strings.
@@ -80,6 +84,8 @@ std::string fingerprint(const AgentConfig& config) {
   out << describe(config.mpo) << "learner_steps_per_env_step=" << config.learnerStepsPerEnvironmentStep() << '\n'
       << "evaluation_interval=" << config.evaluation_interval << '\n'
       << "evaluation_episodes=" << config.evaluation_episodes << '\n';
+  // Named only when set, so that checkpoints from before the knob (white noise) still match.
+  if (config.exploration_correlation != 0.0f) out << "exploration_correlation=" << config.exploration_correlation << '\n';
   return out.str();
 }
 
@@ -128,6 +134,9 @@ void Agent::save(const std::string& path) const {
   const std::vector<double> sums = accumulator_.state();
   w.put<std::uint64_t>(sums.size());
   for (double value : sums) w.put(value);
+  const std::vector<double> block = evaluation_block_.state();
+  w.put<std::uint64_t>(block.size());
+  for (double value : block) w.put(value);
   std::ostringstream rng;
   rng << replay_rng_;
   w.putString(rng.str());
@@ -154,7 +163,10 @@ void Agent::load(const std::string& path) {
   Reader r(bytes, body, path);
   r.get<std::uint64_t>("magic");
   const auto version = r.get<std::uint32_t>("version");
-  if (version != kVersion) fail("has version " + std::to_string(version) + ", expected " + std::to_string(kVersion));
+  if (version < kOldestVersion || version > kVersion) {
+    fail("has version " + std::to_string(version) + ", expected " + std::to_string(kOldestVersion) + " to " +
+         std::to_string(kVersion));
+  }
   if (r.get<std::uint32_t>("byte-order mark") != kByteOrderMark) fail("was written with another byte order");
   if (quadruped_common::crc32(bytes.data(), body) != stored_crc) fail("is corrupt (CRC-32 mismatch)");
 
@@ -175,7 +187,20 @@ void Agent::load(const std::string& path) {
   std::vector<double> sums(sum_count);
   for (double& value : sums) value = r.get<double>("statistics sums");
   StatisticsAccumulator accumulator;
-  accumulator.setState(sums);
+  EvaluationBlock evaluation_block;
+  std::vector<double> block = evaluation_block.state();
+  if (version >= 2) {
+    const auto block_count = r.get<std::uint64_t>("evaluation block");
+    if (block_count != block.size()) fail("has " + std::to_string(block_count) + " evaluation block sums");
+    for (double& value : block) value = r.get<double>("evaluation block");
+  }
+  // Every number is checked before it is converted or used: a forged NaN count is refused here.
+  try {
+    accumulator.setState(sums);
+    evaluation_block.setState(block);
+  } catch (const std::invalid_argument& e) {
+    fail(std::string("has bad statistics: ") + e.what());
+  }
   std::mt19937_64 rng;
   std::istringstream rng_text(r.getString("replay stream"));
   rng_text >> rng;
@@ -200,6 +225,10 @@ void Agent::load(const std::string& path) {
     if (value < 0) fail("has a negative counter");
   }
   if (c.episodes != c.training_episodes + c.evaluation_episodes) fail("has episode counters that do not add up");
+  if (evaluation_block.episodes() != c.evaluations_in_block) {
+    fail("has an evaluation block of " + std::to_string(evaluation_block.episodes()) + " episodes where its counters say " +
+         std::to_string(c.evaluations_in_block));
+  }
   // Every training step put one transition into the replay (all flushed between episodes).
   if (c.environment_steps != replay.totalAdded() || c.ready_steps > c.environment_steps) {
     fail("has step counters (" + std::to_string(c.environment_steps) + " env steps, " + std::to_string(c.ready_steps) +
@@ -230,6 +259,7 @@ void Agent::load(const std::string& path) {
   replay_rng_ = rng;
   counters_ = c;
   accumulator_ = accumulator;
+  evaluation_block_ = evaluation_block;
   rows_.clear();
   row_time_ = std::chrono::steady_clock::now();
   learner_steps_ = learner_.steps();

@@ -33,6 +33,16 @@ void AgentConfig::validate() const {
     throw std::invalid_argument("AgentConfig.evaluation_episodes = " + std::to_string(evaluation_episodes) +
                                 " is invalid: must be >= 1");
   }
+  if (!(exploration_correlation >= 0.0f && exploration_correlation < 1.0f)) {
+    std::ostringstream message;
+    message << "AgentConfig.exploration_correlation = " << exploration_correlation << " is invalid: must be in [0, 1)";
+    throw std::invalid_argument(message.str());
+  }
+  if (upright_index < -1 || upright_index >= mpo.observation_dim) {
+    throw std::invalid_argument("AgentConfig.upright_index = " + std::to_string(upright_index) +
+                                " is invalid: must be -1 (none) or an index of the observation (< " +
+                                std::to_string(mpo.observation_dim) + ")");
+  }
 }
 
 double AgentConfig::learnerStepsPerEnvironmentStep() const {
@@ -49,6 +59,8 @@ std::string describe(const AgentConfig& config) {
       << "learner_steps_per_env_step_used=" << config.learnerStepsPerEnvironmentStep() << '\n'
       << "evaluation_interval=" << config.evaluation_interval << '\n'
       << "evaluation_episodes=" << config.evaluation_episodes << '\n'
+      << "upright_index=" << config.upright_index << '\n'
+      << "exploration_correlation=" << config.exploration_correlation << '\n'
       << "schedule=" << toString(config.schedule) << '\n';
   return out.str();
 }

@@ -172,6 +172,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config_in, std::ostream& 
   quadruped_sim::MoveEnvConfig env_config;
   env_config.task = config.task;
   env_config.episode_steps = config.episode_steps;
+  env_config.action_space = config.action_space;
   quadruped_sim::MoveEnv env(env_config);
   Agent agent(config.agent, moveMirror(env));
   const bool resume = config.resume && fileExists(checkpoint_path);
@@ -185,6 +186,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config_in, std::ostream& 
   std::ostringstream description;
   description << "task=" << quadruped_sim::toString(config.task) << "\ncondition=" << toString(config.condition)
               << "\nepisode_steps=" << config.episode_steps
+              << "\naction_space=" << quadruped_sim::toString(config.action_space)
               << "\nenvironment_step_budget=" << config.environment_step_budget
               << "\ngradient_step_budget=" << config.gradient_step_budget << '\n'
               << describe(agent.config());
@@ -226,14 +228,18 @@ ExperimentResult runExperiment(const ExperimentConfig& config_in, std::ostream& 
     while (agent.popRow(&row)) {
       curve.writeRow(statisticsValues(row));
       if (row.evaluation) {
-        result.last_evaluation_return = row.evaluation_return;
+        // The block's mean once it is complete (one row per block carries it).
+        if (!std::isnan(row.evaluation_mean_return)) result.last_evaluation_return = row.evaluation_mean_return;
       } else {
         result.last_episode_return = row.episode_return;
       }
-      if (!config.progress) continue;
+      if (!config.progress || (row.evaluation && std::isnan(row.evaluation_mean_return))) continue;
       progress << "episode " << row.episode << (row.evaluation ? " eval " : " train") << "  env_steps "
                << row.environment_steps << "  grad_steps " << row.gradient_step << "  return "
                << number(result.last_episode_return) << "  eval_return " << number(result.last_evaluation_return)
+               << (row.evaluation ? "  righting " + number(row.righting_rate, 2) + "  upright_return " +
+                                        number(row.upright_return)
+                                  : std::string())
                << "  grad_steps/s " << number(row.gradient_steps_per_second) << "  replay " << row.replay_size
                << '\n'
                << std::flush;

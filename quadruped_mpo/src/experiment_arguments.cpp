@@ -1,5 +1,6 @@
 #include "quadruped_mpo/experiment_arguments.h"
 
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -15,8 +16,8 @@ const char* const kExperimentUsage =
     "  --seed S                     learner and episode seeds (0)\n"
     "  --env-steps N                budget of training environment steps (0: none)\n"
     "  --gradient-steps N           budget of gradient steps (0: none)\n"
-    "  --eval-interval K            evaluation after every K training episodes (10; 0: none)\n"
-    "  --eval-episodes M            evaluation episodes each time (1)\n"
+    "  --eval-interval K            evaluation after every K training episodes (20; 0: none)\n"
+    "  --eval-episodes M            evaluation episodes each time, the first M of one fixed set (20)\n"
     "  --episode-steps N            steps per episode (1000)\n"
     "  --checkpoint-interval E      episodes between checkpoints (20; 0: only at the end)\n"
     "  --resume                     continue from DIR's checkpoint; skip a run marked done\n"
@@ -29,6 +30,12 @@ const char* const kExperimentUsage =
     "  --num-samples N              action samples per state (20)\n"
     "  --target-period N            learner steps between target copies (250)\n"
     "  --learning-rate X            Adam rate of policy and critic (1e-4)\n"
+    "  --epsilon-mean X             M-step mean KL bound (2.5e-3)\n"
+    "  --divide-epsilon-mean 0|1    compare each dimension's KL with epsilon_mean / action_dim (1)\n"
+    "  --init-stddev X              initial policy stddev (0.7)\n"
+    "  --n-step N                   n-step return length (5)\n"
+    "  --exploration-correlation C  AR(1) correlation of the exploration noise, [0, 1) (0: white)\n"
+    "  --action-space canonical|raw policy [-1, 1] mapped onto each actuator's range, or clipped (raw)\n"
     "  --threads T                  Eigen/OpenMP threads of the learner (1)\n"
     "  --quiet                      no progress lines\n";
 
@@ -54,7 +61,19 @@ double parseNumber(const std::string& name, const std::string& text) {
   throw std::invalid_argument(name + " takes a number, not '" + text + "'");
 }
 
-int parseInt(const std::string& name, const std::string& text) { return static_cast<int>(parseInteger(name, text)); }
+int parseInt(const std::string& name, const std::string& text) {
+  const long long value = parseInteger(name, text);
+  if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max()) {
+    throw std::invalid_argument(name + " = " + text + " is out of range");
+  }
+  return static_cast<int>(value);
+}
+
+bool parseFlag(const std::string& name, const std::string& text) {
+  if (text == "1" || text == "true") return true;
+  if (text == "0" || text == "false") return false;
+  throw std::invalid_argument(name + " takes 0|1 (or false|true), not '" + text + "'");
+}
 
 std::vector<int> parseLayers(const std::string& name, const std::string& text) {
   std::vector<int> layers;
@@ -108,7 +127,15 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
     else if (arg == "--target-period") mpo.target_update_period = parseInt(arg, value);
     else if (arg == "--learning-rate") {
       mpo.policy_learning_rate = mpo.critic_learning_rate = static_cast<float>(parseNumber(arg, value));
-    } else if (arg == "--threads") parsed.threads = parseInt(arg, value);
+    } else if (arg == "--epsilon-mean") mpo.epsilon_mean = static_cast<float>(parseNumber(arg, value));
+    else if (arg == "--divide-epsilon-mean") mpo.divide_epsilon_mean_by_action_dim = parseFlag(arg, value);
+    else if (arg == "--init-stddev") mpo.init_stddev = static_cast<float>(parseNumber(arg, value));
+    else if (arg == "--n-step") mpo.n_step = parseInt(arg, value);
+    else if (arg == "--exploration-correlation") {
+      config.agent.exploration_correlation = static_cast<float>(parseNumber(arg, value));
+    }
+    else if (arg == "--action-space") config.action_space = quadruped_sim::parseActionSpace(value.c_str());
+    else if (arg == "--threads") parsed.threads = parseInt(arg, value);
     else throw std::invalid_argument("unknown argument '" + arg + "'");
   }
   if (parsed.threads < 1) throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(parsed.threads));

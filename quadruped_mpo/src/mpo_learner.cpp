@@ -110,6 +110,12 @@ Eigen::VectorXf MpoLearner::act(const Eigen::Ref<const Eigen::VectorXf>& observa
   return action;
 }
 
+Eigen::VectorXf MpoLearner::act(const Eigen::Ref<const Eigen::VectorXf>& observation, ExplorationNoise* noise) {
+  requireFinite("MpoLearner::act", "observation", observation, config_.observation_dim, 1);
+  state_.policy.forward(ws_.act, observation);
+  return ws_.act.mean.col(0) + ws_.act.stddev.col(0).cwiseProduct(noise->next(state_.actor_rng));
+}
+
 void MpoLearner::validateBatch(const TransitionBatch& batch) const {
   const char* where = "MpoLearner::update";
   const Eigen::Index b = batch.observation.cols();

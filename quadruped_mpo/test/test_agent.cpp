@@ -11,6 +11,7 @@
 #include <cstring>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <thread>
 #include <vector>
@@ -41,6 +42,8 @@ AgentConfig tinyConfig() {
   c.mpo.seed = 7;
   c.learner_steps_per_env_step = 0.25;
   c.evaluation_interval = 2;
+  c.evaluation_episodes = 1;
+  c.upright_index = 3;  // ToyEnv's last entry (0.05 * episode id) stands in for torso_upright
   return c;
 }
 
@@ -120,10 +123,9 @@ std::vector<StatisticsRow> popAll(Agent& agent) {
 void expectSameRows(const std::vector<StatisticsRow>& a, const std::vector<StatisticsRow>& b) {
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) {
-    std::vector<double> va = statisticsValues(a[i]), vb = statisticsValues(b[i]);
-    va.pop_back();  // gradient_steps_per_second
-    vb.pop_back();
+    const std::vector<double> va = statisticsValues(a[i]), vb = statisticsValues(b[i]);
     for (size_t k = 0; k < va.size(); ++k) {
+      if (statisticsColumns()[k] == "gradient_steps_per_second") continue;
       if (std::isnan(va[k])) {
         EXPECT_TRUE(std::isnan(vb[k])) << "row " << i << " column " << statisticsColumns()[k];
       } else {
@@ -260,7 +262,116 @@ TEST(Agent, EvaluationsStartFromAFixedSetOfSeedsAndTrainingFollowsTheSimSequence
   EXPECT_EQ(seeds[3], seeds[7]);
   EXPECT_NE(seeds[2], seeds[3]);
   for (int e : {0, 1, 4, 5}) EXPECT_NE(seeds[e], seeds[2]);
-  EXPECT_EQ(seeds[2], quadruped_sim::episodeSeed(config.mpo.seed, Agent::kEvaluationSeedBase));
+  EXPECT_EQ(seeds[2], Agent::evaluationSeed(0));
+  EXPECT_EQ(seeds[3], Agent::evaluationSeed(1));
+}
+
+TEST(Agent, EveryRunEvaluatesFromTheSameStartStatesWhateverItsSeedOrCondition) {
+  // Two runs of other seeds, one of them augmented: their evaluation blocks reset with the same
+  // seeds (the fixed set), their training episodes with their own.
+  auto seedsOf = [](std::uint64_t seed, bool augmented) {
+    AgentConfig config = tinyConfig();
+    config.mpo.seed = seed;
+    config.mpo.augmentation = augmented;
+    config.evaluation_interval = 1;
+    config.evaluation_episodes = 3;
+    Agent agent(config, toyMirror());
+    ToyEnv env(3);
+    std::vector<std::uint64_t> training, evaluation;
+    for (int e = 0; e < 8; ++e) {
+      (agent.evaluating() ? evaluation : training).push_back(agent.nextEpisodeSeed());
+      runEpisodes(agent, env, 1);
+    }
+    return std::make_pair(training, evaluation);
+  };
+  const auto a = seedsOf(7, false), b = seedsOf(1234, true);
+  EXPECT_EQ(a.second, b.second);
+  ASSERT_EQ(a.second.size(), 6u);
+  for (int j = 0; j < 3; ++j) EXPECT_EQ(a.second[j], Agent::evaluationSeed(j));
+  EXPECT_NE(a.first, b.first);
+}
+
+TEST(Agent, AnEvaluationBlockReportsItsMeanReturnRightingRateAndUprightReturn) {
+  // ToyEnv's entry 3 (the stand-in for torso_upright) is 0.05 * episode id and never changes:
+  // starts below 0.5 are back starts that stay there, the others upright starts.
+  AgentConfig config = tinyConfig();
+  config.evaluation_interval = 7;
+  config.evaluation_episodes = 3;
+  Agent agent(config);
+  ToyEnv env(5);
+  auto block = [&](std::vector<double>* returns) {
+    runEpisodes(agent, env, 7);
+    popAll(agent);
+    for (int j = 0; j < 3; ++j) {
+      double sum = 0;
+      runEpisodes(agent, env, 1, [&](const StepInfo& info, const Eigen::VectorXf&) {
+        if (!info.first) sum += info.reward;
+      });
+      returns->push_back(sum);
+    }
+    return popAll(agent);
+  };
+  // Episode ids 7, 8, 9: uprights 0.35, 0.4, 0.45, three back starts, none righted.
+  std::vector<double> returns;
+  std::vector<StatisticsRow> rows = block(&returns);
+  ASSERT_EQ(rows.size(), 3u);
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_TRUE(rows[j].evaluation);
+    EXPECT_NEAR(rows[j].start_upright, 0.05 * (7 + j), 1e-6);
+    EXPECT_NEAR(rows[j].end_upright, 0.05 * (7 + j), 1e-6);
+  }
+  EXPECT_TRUE(std::isnan(rows[0].evaluation_mean_return));  // only the block's last row has them
+  EXPECT_TRUE(std::isnan(rows[1].righting_rate));
+  EXPECT_NEAR(rows[2].evaluation_mean_return, (returns[0] + returns[1] + returns[2]) / 3, 1e-9);
+  EXPECT_EQ(rows[2].righting_rate, 0.0);
+  EXPECT_TRUE(std::isnan(rows[2].upright_return));  // no upright start
+  // Episode ids 17, 18, 19: uprights 0.85, 0.9, 0.95, three upright starts.
+  returns.clear();
+  rows = block(&returns);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_NEAR(rows[2].upright_return, (returns[0] + returns[1] + returns[2]) / 3, 1e-9);
+  EXPECT_NEAR(rows[2].upright_return, rows[2].evaluation_mean_return, 1e-9);
+  EXPECT_TRUE(std::isnan(rows[2].righting_rate));  // no back start
+}
+
+TEST(EvaluationBlock, CountsBackStartsThatEndUprightAndAveragesTheUprightStarts) {
+  EvaluationBlock block;
+  block.add(10.0, -0.9, -0.95);  // back start, stays on its back
+  block.add(800.0, 0.2, 0.97);   // back start (below 0.5), righted
+  block.add(900.0, 0.8, 0.99);   // upright start
+  block.add(300.0, 0.6, 0.1);    // upright start that fell over
+  StatisticsRow row;
+  block.take(&row);
+  EXPECT_DOUBLE_EQ(row.evaluation_mean_return, 2010.0 / 4);
+  EXPECT_DOUBLE_EQ(row.righting_rate, 0.5);
+  EXPECT_DOUBLE_EQ(row.upright_return, 600.0);
+  EXPECT_EQ(block.episodes(), 0);  // take() starts over
+}
+
+TEST(EvaluationBlock, SetStateRefusesCountsThatAreNotCounts) {
+  EvaluationBlock block;
+  block.add(5.0, -1.0, -1.0);
+  const std::vector<double> good = block.state();
+  const double nan = std::nan("");
+  for (const std::vector<double>& bad :
+       {std::vector<double>{nan, 1, 0, 0, 5, 0}, std::vector<double>{1.5, 1, 0, 0, 5, 0},
+        std::vector<double>{-1, 0, 0, 0, 5, 0}, std::vector<double>{1, 1, 2, 0, 5, 0},
+        std::vector<double>{1, 1, 0, 0, nan, 0}, std::vector<double>{1e300, 1, 0, 0, 5, 0},
+        std::vector<double>{1, 1, 0}}) {
+    EXPECT_THROW(block.setState(bad), std::invalid_argument);
+    EXPECT_EQ(block.state(), good);  // nothing changed
+  }
+}
+
+TEST(StatisticsAccumulator, SetStateRefusesANonFiniteCountBeforeConvertingIt) {
+  // The fuzzer's finding a52bdd60: a NaN count reached a float-to-integer conversion (UB).
+  StatisticsAccumulator accumulator;
+  std::vector<double> state = accumulator.state();
+  for (double bad : {std::nan(""), -1.0, 2.5, 1e300, std::numeric_limits<double>::infinity()}) {
+    state[0] = bad;
+    EXPECT_THROW(accumulator.setState(state), std::invalid_argument) << bad;
+  }
+  EXPECT_EQ(accumulator.count(), 0);
 }
 
 TEST(Agent, EvaluationActionsAreThePolicyMeanAndTrainingActionsAreSamples) {
@@ -358,6 +469,29 @@ TEST(Agent, ACheckpointContinuesExactly) {
   for (size_t i = 0; i < actions_original.size(); ++i) EXPECT_EQ(actions_original[i], actions_resumed[i]) << i;
   EXPECT_EQ(resumed.replaySize(), original.replaySize());
   EXPECT_EQ(resumed.gradientSteps(), original.gradientSteps());
+  std::remove(path.c_str());
+}
+
+TEST(Agent, ACheckpointInsideAnEvaluationBlockKeepsTheBlocksStatistics) {
+  AgentConfig config = tinyConfig();
+  config.evaluation_interval = 2;
+  config.evaluation_episodes = 3;
+  const std::string path = scratchPath("mid_block.bin");
+  ToyEnv env(10);
+  // Two training episodes and one of the block's three evaluation episodes, then the save.
+  Agent original(config, toyMirror());
+  runEpisodes(original, env, 3);
+  popAll(original);
+  original.save(path);
+  runEpisodes(original, env, 2);
+  const std::vector<StatisticsRow> rows_original = popAll(original);
+  ASSERT_EQ(rows_original.size(), 2u);
+  ASSERT_FALSE(std::isnan(rows_original[1].evaluation_mean_return));
+
+  Agent resumed(config, toyMirror());
+  resumed.load(path);
+  runEpisodes(resumed, env, 2);
+  expectSameRows(rows_original, popAll(resumed));
   std::remove(path.c_str());
 }
 

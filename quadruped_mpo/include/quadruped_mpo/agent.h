@@ -103,13 +103,17 @@ class Agent {
   bool betweenEpisodes() const;
   // Whether actor 0's running episode (or, between its episodes, its next one) is an evaluation episode.
   bool evaluating() const;
-  // The reset seed for the next episode (between episodes; quadruped_sim::episodeSeed of the
-  // config's seed): a training episode gets episode id episodes(), as the sim node's own sequence
-  // would, an evaluation episode the j-th seed of a fixed set (j = its place in its block, ids from
-  // kEvaluationSeedBase), so every evaluation measures the policy from the same start states. The
-  // in-process runner and the ROS learner node both reset with it.
+  // The reset seed for the next episode (between episodes; quadruped_sim::episodeSeed): a training
+  // episode gets episode id episodes() of the config's seed, as the sim node's own sequence would;
+  // an evaluation episode the j-th seed of one fixed set (j = its place in its block, ids from
+  // kEvaluationSeedBase of kEvaluationSetSeed, whatever the run's seed), so every evaluation of
+  // every run measures its policy from the same start states. The in-process runner and the ROS
+  // learner node both reset with it.
   std::uint64_t nextEpisodeSeed() const;
   static constexpr std::uint64_t kEvaluationSeedBase = std::uint64_t{1} << 62;
+  static constexpr std::uint64_t kEvaluationSetSeed = 20190606;
+  // The reset seed of the j-th start state of the evaluation set.
+  static std::uint64_t evaluationSeed(int j);
 
   const AgentConfig& config() const { return config_; }
   std::int64_t gradientSteps() const;
@@ -144,13 +148,15 @@ class Agent {
 
   // One actor's running episode (actor 0 is the only one in-process and the one that evaluates).
   struct ActorEpisode {
-    ActorEpisode(ReplayBuffer* replay, const NStepConfig& n_step, int action_dim)
-        : adder(replay, n_step), action(Eigen::VectorXf::Zero(action_dim)) {}
+    ActorEpisode(ReplayBuffer* replay, const NStepConfig& n_step, int action_dim, float correlation)
+        : adder(replay, n_step), noise(action_dim, correlation), action(Eigen::VectorXf::Zero(action_dim)) {}
     NStepAdder adder;                     // its n-step transitions into the shared replay
+    ExplorationNoise noise;               // its training episodes' exploration, restarted each episode
     bool running = false;
     bool evaluation = false;
     int steps = 0;
     double return_sum = 0.0;
+    double start_upright = 0.0;            // torso_upright at its first step (NaN without upright_index)
     std::vector<float> evaluation_states;  // observations of an evaluation episode, column-major (mirror error)
     Eigen::VectorXf observation;           // the step's observation in float32
     Eigen::VectorXf action;                // the action returned by its last observe()
@@ -164,6 +170,8 @@ class Agent {
   const Eigen::VectorXf& observeLocked(int actor, const float* observation, int size, const StepInfo& info);
   void validateStep(const ActorEpisode& episode, const float* observation, int size, const StepInfo& info) const;
   void beginEpisode(int actor, ActorEpisode& episode);
+  // observation[upright_index] (NaN without one).
+  double uprightOf(const Eigen::VectorXf& observation) const;
   bool nextEpisodeEvaluates() const;
   void finishEpisode(ActorEpisode& episode);
   void interruptLocked(ActorEpisode& episode);
@@ -187,6 +195,7 @@ class Agent {
   TransitionBatch batch_;
   Counters counters_;
   StatisticsAccumulator accumulator_;
+  EvaluationBlock evaluation_block_;  // the running evaluation block's episodes (checkpointed)
   std::deque<StatisticsRow> rows_;
 
   // The actors' running episodes (unique_ptr: an adder points at the replay, and a reference

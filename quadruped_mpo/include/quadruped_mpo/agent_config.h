@@ -38,10 +38,20 @@ struct AgentConfig {
   // agent, not by the environment, so one environment (the in-process one or the ROS sim) serves
   // both and the two paths see the same stream of episodes and seeds. Several episodes per
   // evaluation average over the random start orientation (a return is ~0 upside down, ~500 upright).
-  int evaluation_interval = 10;
-  int evaluation_episodes = 1;
+  // Every evaluation block runs from the same start states, whatever the run's seed or condition
+  // (Agent::nextEpisodeSeed): the first evaluation_episodes of one fixed set.
+  int evaluation_interval = 20;
+  int evaluation_episodes = 20;
+  // Where the observation holds torso_upright (the world z of the torso's z axis; 47 in the
+  // quadruped's layout, quadruped_sim/observation_layout.h): an evaluation block reports how many
+  // of its back starts end upright from it (training_statistics.h). -1: no righting statistics.
+  int upright_index = 47;
 
   LearnerSchedule schedule = LearnerSchedule::kLockstep;
+
+  // The training episodes' exploration noise (exploration_noise.h): 0 white, as Acme's MPO; c in
+  // (0, 1) an AR(1) noise whose draws stay correlated for about 1 / (1 - c) steps.
+  float exploration_correlation = 0.0f;
 
   // Throws std::invalid_argument naming the first bad field (mpo's included) and its value.
   void validate() const;

@@ -25,6 +25,8 @@ struct ExperimentConfig {
   quadruped_sim::Task task = quadruped_sim::Task::kWalk;
   Condition condition = Condition::kNormal;  // sets agent.mpo.augmentation
   int episode_steps = 1000;                  // 1000 is the control suite's 20 s episode
+  // How the policy's actions reach the actuators (quadruped_sim/action_mapping.h).
+  quadruped_sim::ActionSpace action_space = quadruped_sim::MoveEnvConfig().action_space;
   // Batch size, seed (learner and episode seeds alike), networks, schedule, evaluation interval.
   AgentConfig agent;
 
@@ -64,7 +66,7 @@ struct ExperimentResult {
   std::int64_t environment_steps = 0;
   std::int64_t episodes = 0;
   double last_episode_return = 0;     // NaN when none
-  double last_evaluation_return = 0;  // NaN when none
+  double last_evaluation_return = 0;  // the last evaluation block's mean return; NaN when none
   double wall_seconds = 0;            // of this invocation
   double environment_steps_per_second = 0;  // training and evaluation steps over wall_seconds
   double gradient_steps_per_second = 0;     // this invocation's updates over wall_seconds

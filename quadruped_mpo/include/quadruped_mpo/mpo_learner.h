@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "quadruped_mpo/exploration_noise.h"
 #include "quadruped_mpo/adam.h"
 #include "quadruped_mpo/critic.h"
 #include "quadruped_mpo/gaussian_policy.h"
@@ -57,6 +58,8 @@ class MpoLearner {
   // stream, separate from the learner's) or its mean. Not clipped: the environment clips, the
   // critic clips its input. Throws std::invalid_argument for a wrong size or a non-finite entry.
   Eigen::VectorXf act(const Eigen::Ref<const Eigen::VectorXf>& observation, bool sample);
+  // A sample mean + stddev * noise.next(acting stream): for white noise the same as act(., true).
+  Eigen::VectorXf act(const Eigen::Ref<const Eigen::VectorXf>& observation, ExplorationNoise* noise);
 
   // One gradient step on batch (any size >= 1). Throws std::invalid_argument naming the field
   // and entry for wrong sizes, non-finite values or a discount outside [0, 1]; nothing changes

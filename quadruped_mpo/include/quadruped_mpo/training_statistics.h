@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,14 @@ struct StatisticsRow {
   // evaluation episode (the gait the mean policy actually walks).
   double policy_mirror_error = 0;
   double gradient_steps_per_second = 0;  // over wall time since the previous row; NaN with no updates
+  // torso_upright at the episode's first and last step (NaN without AgentConfig::upright_index).
+  double start_upright = std::numeric_limits<double>::quiet_NaN();
+  double end_upright = std::numeric_limits<double>::quiet_NaN();
+  // The last row of an evaluation block (NaN elsewhere): its episodes' mean return, the share of
+  // its back starts that ended upright, and the mean return of its upright starts (EvaluationBlock).
+  double evaluation_mean_return = std::numeric_limits<double>::quiet_NaN();
+  double righting_rate = std::numeric_limits<double>::quiet_NaN();
+  double upright_return = std::numeric_limits<double>::quiet_NaN();
   std::int64_t replay_size = 0;
   std::int64_t skipped_updates = 0;      // updates the learner refused (non-finite loss) so far
 };
@@ -44,6 +53,36 @@ struct StatisticsRow {
 const std::vector<std::string>& statisticsColumns();
 // row's values in statisticsColumns() order.
 std::vector<double> statisticsValues(const StatisticsRow& row);
+
+// The episodes of one evaluation block and what they say about righting. A back start is one
+// whose torso_upright at reset is below kBackStartUpright: of 200 random starts of the Move task,
+// the 145 that settle on the robot's back under zero controls are those below about 0.5 (8 of the
+// 200 fall on the other side of it). It is righted when torso_upright at the episode's end is above
+// kRightedUpright (within 60 degrees of upright). An upright start is any other start.
+class EvaluationBlock {
+ public:
+  static constexpr double kBackStartUpright = 0.5;
+  static constexpr double kRightedUpright = 0.5;
+
+  void add(double episode_return, double start_upright, double end_upright);
+  // Fills row's block fields (NaN where the block had no such start) and starts over.
+  void take(StatisticsRow* row);
+  std::int64_t episodes() const { return episodes_; }
+
+  // Checkpoints: episodes, back starts, righted back starts, upright starts, return sum, upright
+  // return sum. setState throws std::invalid_argument for a wrong size, a non-finite value, or
+  // counts that are negative, fractional or do not add up; nothing changes then.
+  std::vector<double> state() const;
+  void setState(const std::vector<double>& state);
+
+ private:
+  std::int64_t episodes_ = 0;
+  std::int64_t back_starts_ = 0;
+  std::int64_t righted_ = 0;
+  std::int64_t upright_starts_ = 0;
+  double return_sum_ = 0;
+  double upright_return_sum_ = 0;
+};
 
 // Sums of the learner's statistics since the last take(); a checkpoint keeps them.
 class StatisticsAccumulator {
@@ -55,7 +94,8 @@ class StatisticsAccumulator {
 
   // The sums as doubles, for checkpoints: count, then one sum per mean field.
   std::vector<double> state() const;
-  // Throws std::invalid_argument when the size differs from state()'s.
+  // Throws std::invalid_argument when the size differs from state()'s, or when the count is not a
+  // non-negative integer; nothing changes then.
   void setState(const std::vector<double>& state);
 
  private:
