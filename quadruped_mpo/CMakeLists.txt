@@ -76,7 +76,6 @@ if(CATKIN_ENABLE_TESTING)
       test_mpo_learner
       test_mirror_augmentation
       test_checkpoint
-      test_mpo_config
       test_replay_buffer
       test_n_step_adder
       )
@@ -94,6 +93,7 @@ endif()
 # in-process runner and the ROS learner node both drive it.
 add_library(quadruped_mpo_agent
   src/agent_config.cpp
+  src/presets.cpp
   src/training_statistics.cpp
   src/agent.cpp
   src/agent_checkpoint.cpp
@@ -135,6 +135,9 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(test_agent test/test_agent.cpp)
     target_link_libraries(test_agent quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
   endif()
+  # The learner's config and the named presets (presets.cpp lives beside AgentConfig).
+  catkin_add_gtest(test_mpo_config test/test_mpo_config.cpp)
+  target_link_libraries(test_mpo_config quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
   # The agent on the real Move environment: its upright index, a diverged episode's transitions.
   catkin_add_gtest(test_agent_on_move_env test/test_agent_on_move_env.cpp)
   target_link_libraries(test_agent_on_move_env quadruped_mpo_experiment ${GTEST_MAIN_LIBRARIES})

@@ -1,8 +1,8 @@
 <launch>
   <!-- The MPO learner alone (quadruped_mpo learner_node), for a learner machine of a scale-out
        (the sims run elsewhere under the same master) or under train.launch. Every private
-       parameter of the node has the reference default; the arguments below set the common ones,
-       config:=FILE.yaml any others (e.g. num_samples: 20, epsilon: 0.1, target_update_period: 250). -->
+       parameter of the node has the project's default (or preset:=paper's); the arguments below set
+       the common ones, config:=FILE.yaml any of them (e.g. num_samples: 20, epsilon: 0.1). -->
   <arg name="seed" default="0"/>
   <arg name="condition" default="augmented"/>       <!-- normal | augmented -->
   <arg name="batch" default="256"/>
@@ -13,12 +13,22 @@
   <arg name="output_dir" default="$(env HOME)/.ros/quadruped_train"/>
   <arg name="resume" default=""/>                   <!-- "" | auto | a checkpoint file -->
   <arg name="checkpoint_every_steps" default="10000"/>
-  <arg name="policy_layers" default="256,256,256"/>
-  <arg name="critic_layers" default="512,512,256"/>
-  <arg name="min_replay_size" default="1000"/>
-  <arg name="evaluation_interval" default="10"/>
-  <arg name="evaluation_episodes" default="1"/>     <!-- evaluation episodes each time -->
-  <arg name="learning_rate" default="1e-4"/>        <!-- Adam rate of policy and critic -->
+  <!-- The learner's hyper-parameters: "preset" leaves a field at the preset's value (presets.h;
+       the defaults are in MpoConfig / AgentConfig and the README). -->
+  <arg name="preset" default="default" doc="default (what the walk ablation picked) | paper (the paper's MPO)"/>
+  <arg name="policy_layers" default="preset" doc="policy hidden sizes, e.g. 64,64 (default) or 256,256,256 (paper)"/>
+  <arg name="critic_layers" default="preset" doc="critic hidden sizes, e.g. 128,128 (default) or 512,512,256 (paper)"/>
+  <arg name="learning_rate" default="preset" doc="Adam rate of policy and critic (default 3e-4, paper 1e-4)"/>
+  <arg name="epsilon_mean" default="preset" doc="M-step mean KL bound of each action dimension (default 1e-2, paper 2.5e-3)"/>
+  <arg name="divide_epsilon_mean" default="preset" doc="true: compare each dimension's KL with epsilon_mean / 12 (both presets: false)"/>
+  <arg name="target_update_period" default="preset" doc="learner steps between target copies (default 100, paper 250)"/>
+  <arg name="init_stddev" default="preset" doc="initial policy stddev (0.7)"/>
+  <arg name="n_step" default="preset" doc="n-step return length (5)"/>
+  <arg name="exploration_correlation" default="preset" doc="AR(1) correlation of the exploration noise in [0, 1) (0: white)"/>
+  <arg name="learner_steps_per_env_step" default="preset" doc="gradient steps per env step (0: samples_per_insert / batch = 1/8)"/>
+  <arg name="min_replay_size" default="preset" doc="transitions before learning starts (1000)"/>
+  <arg name="evaluation_interval" default="preset" doc="training episodes between evaluation blocks (20; 0: none)"/>
+  <arg name="evaluation_episodes" default="preset" doc="episodes of a block, the first of one fixed set of start states (20)"/>
   <arg name="learning" default="true"/>
   <arg name="threads" default="1"/>
   <arg name="statistics_period" default="1.0"/>
@@ -39,13 +49,21 @@
     <param name="checkpoint_dir" value="$(arg output_dir)"/>
     <param name="resume" type="str" value="$(arg resume)"/>
     <param name="checkpoint_every_steps" value="$(arg checkpoint_every_steps)"/>
-    <param name="policy_layers" type="str" value="$(arg policy_layers)"/>
-    <param name="critic_layers" type="str" value="$(arg critic_layers)"/>
-    <param name="min_replay_size" value="$(arg min_replay_size)"/>
-    <param name="evaluation_interval" value="$(arg evaluation_interval)"/>
-    <param name="evaluation_episodes" value="$(arg evaluation_episodes)"/>
-    <param name="policy_learning_rate" type="double" value="$(arg learning_rate)"/>
-    <param name="critic_learning_rate" type="double" value="$(arg learning_rate)"/>
+    <param name="preset" value="$(arg preset)"/>
+    <param if="$(eval arg('policy_layers') != 'preset')" name="policy_layers" type="str" value="$(arg policy_layers)"/>
+    <param if="$(eval arg('critic_layers') != 'preset')" name="critic_layers" type="str" value="$(arg critic_layers)"/>
+    <param if="$(eval arg('learning_rate') != 'preset')" name="policy_learning_rate" type="double" value="$(arg learning_rate)"/>
+    <param if="$(eval arg('learning_rate') != 'preset')" name="critic_learning_rate" type="double" value="$(arg learning_rate)"/>
+    <param if="$(eval arg('epsilon_mean') != 'preset')" name="epsilon_mean" type="double" value="$(arg epsilon_mean)"/>
+    <param if="$(eval arg('divide_epsilon_mean') != 'preset')" name="divide_epsilon_mean_by_action_dim" value="$(arg divide_epsilon_mean)"/>
+    <param if="$(eval arg('target_update_period') != 'preset')" name="target_update_period" value="$(arg target_update_period)"/>
+    <param if="$(eval arg('init_stddev') != 'preset')" name="init_stddev" type="double" value="$(arg init_stddev)"/>
+    <param if="$(eval arg('n_step') != 'preset')" name="n_step" value="$(arg n_step)"/>
+    <param if="$(eval arg('exploration_correlation') != 'preset')" name="exploration_correlation" type="double" value="$(arg exploration_correlation)"/>
+    <param if="$(eval arg('learner_steps_per_env_step') != 'preset')" name="learner_steps_per_env_step" type="double" value="$(arg learner_steps_per_env_step)"/>
+    <param if="$(eval arg('min_replay_size') != 'preset')" name="min_replay_size" value="$(arg min_replay_size)"/>
+    <param if="$(eval arg('evaluation_interval') != 'preset')" name="evaluation_interval" value="$(arg evaluation_interval)"/>
+    <param if="$(eval arg('evaluation_episodes') != 'preset')" name="evaluation_episodes" value="$(arg evaluation_episodes)"/>
     <param name="learning" value="$(arg learning)"/>
     <param name="threads" value="$(arg threads)"/>
     <param name="statistics_period" type="double" value="$(arg statistics_period)"/>

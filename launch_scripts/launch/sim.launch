@@ -7,6 +7,7 @@
   <arg name="mode" default="lockstep"/>             <!-- lockstep | paced -->
   <arg name="pace" default="33.333"/>               <!-- paced: steps per second (1000 steps per 30 s) -->
   <arg name="episode_steps" default="1000"/>
+  <arg name="action_space" default="canonical" doc="canonical: actions in [-1, 1] span each actuator's range | raw: clipped to it"/>
   <arg name="publish_rate" default="0"/>            <!-- Hz of joint_states, tf, imu, feet; 0: every step -->
   <arg name="rviz" default="false"/>
   <arg name="driver" default="false"/>              <!-- lockstep_driver answers every step -->
@@ -31,6 +32,7 @@
       <param name="mode" value="$(arg mode)"/>
       <param name="pace" value="$(arg pace)"/>
       <param name="episode_steps" value="$(arg episode_steps)"/>
+      <param name="action_space" value="$(arg action_space)"/>
       <param name="publish_rate" value="$(arg publish_rate)"/>
       <param name="publish_clock" value="$(arg publish_clock)"/>
       <param name="frame_prefix" value="$(arg frame_prefix)"/>

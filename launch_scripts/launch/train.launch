@@ -26,14 +26,24 @@
   <arg name="output_dir" default="$(env HOME)/.ros/quadruped_train"/>  <!-- checkpoint, curve, config, done -->
   <arg name="resume" default=""/>                   <!-- "": afresh; auto: output_dir's checkpoint; or a file -->
   <arg name="checkpoint_every_steps" default="10000"/>
-  <!-- Networks: the reference's 256-256-256 / 512-512-256 learn ~15x slower per step than these. -->
-  <arg name="policy_layers" default="64,64"/>
-  <arg name="critic_layers" default="128,128"/>
-  <arg name="min_replay_size" default="1000"/>
-  <arg name="evaluation_interval" default="4"/>
-  <arg name="evaluation_episodes" default="4"/>     <!-- averaged over start orientations -->
-  <!-- Adam 3e-4 (the reference 1e-4 shows no progress in a run this short), as train.sh's preset. -->
-  <arg name="learning_rate" default="3e-4"/>
+  <!-- The learner's hyper-parameters, as learner.launch documents them: "preset" keeps the
+       preset's value; config:=FILE.yaml sets any learner parameter (the arguments win over it). -->
+  <arg name="preset" default="default" doc="default (what the walk ablation picked) | paper (the paper's MPO)"/>
+  <arg name="config" default="none" doc="YAML file of learner parameters (none: no file)"/>
+  <arg name="action_space" default="canonical" doc="canonical: the policy's [-1, 1] spans each actuator's range | raw: clipped"/>
+  <arg name="policy_layers" default="preset" doc="see learner.launch"/>
+  <arg name="critic_layers" default="preset" doc="see learner.launch"/>
+  <arg name="learning_rate" default="preset" doc="see learner.launch"/>
+  <arg name="epsilon_mean" default="preset" doc="see learner.launch"/>
+  <arg name="divide_epsilon_mean" default="preset" doc="see learner.launch"/>
+  <arg name="target_update_period" default="preset" doc="see learner.launch"/>
+  <arg name="init_stddev" default="preset" doc="see learner.launch"/>
+  <arg name="n_step" default="preset" doc="see learner.launch"/>
+  <arg name="exploration_correlation" default="preset" doc="see learner.launch"/>
+  <arg name="learner_steps_per_env_step" default="preset" doc="see learner.launch"/>
+  <arg name="min_replay_size" default="preset" doc="see learner.launch"/>
+  <arg name="evaluation_interval" default="preset" doc="see learner.launch"/>
+  <arg name="evaluation_episodes" default="preset" doc="see learner.launch"/>
   <arg name="learning" default="true"/>             <!-- false: act and store only (benchmarks) -->
   <arg name="threads" default="1"/>
   <arg name="publish_rate" default="30"/>           <!-- Hz (wall) of the sims' robot topics and tf -->
@@ -55,6 +65,7 @@
     <arg name="mode" value="$(arg sim_mode)"/>
     <arg name="pace" value="$(arg pace)"/>
     <arg name="episode_steps" value="$(arg episode_steps)"/>
+    <arg name="action_space" value="$(arg action_space)"/>
     <arg name="publish_rate" value="$(arg publish_rate)"/>
     <arg name="wait_for_subscribers" value="$(eval 2 if arg('record') else 0)"/>  <!-- learner and recorder -->
   </include>
@@ -66,18 +77,21 @@
     <arg name="task" value="$(arg task)"/> <arg name="seed" value="$(eval int(arg('seed')) + 1)"/>
     <arg name="mode" value="$(arg sim_mode)"/> <arg name="pace" value="$(arg pace)"/>
     <arg name="episode_steps" value="$(arg episode_steps)"/> <arg name="publish_rate" value="$(arg publish_rate)"/>
+    <arg name="action_space" value="$(arg action_space)"/>
   </include>
   <include if="$(eval int(arg('num_sims')) >= 3)" file="$(find quadruped_launch)/launch/sim.launch">
     <arg name="ns" value="sim2"/> <arg name="frame_prefix" value="sim2/"/> <arg name="publish_clock" value="false"/>
     <arg name="task" value="$(arg task)"/> <arg name="seed" value="$(eval int(arg('seed')) + 2)"/>
     <arg name="mode" value="$(arg sim_mode)"/> <arg name="pace" value="$(arg pace)"/>
     <arg name="episode_steps" value="$(arg episode_steps)"/> <arg name="publish_rate" value="$(arg publish_rate)"/>
+    <arg name="action_space" value="$(arg action_space)"/>
   </include>
   <include if="$(eval int(arg('num_sims')) >= 4)" file="$(find quadruped_launch)/launch/sim.launch">
     <arg name="ns" value="sim3"/> <arg name="frame_prefix" value="sim3/"/> <arg name="publish_clock" value="false"/>
     <arg name="task" value="$(arg task)"/> <arg name="seed" value="$(eval int(arg('seed')) + 3)"/>
     <arg name="mode" value="$(arg sim_mode)"/> <arg name="pace" value="$(arg pace)"/>
     <arg name="episode_steps" value="$(arg episode_steps)"/> <arg name="publish_rate" value="$(arg publish_rate)"/>
+    <arg name="action_space" value="$(arg action_space)"/>
   </include>
 
   <!-- The mirror map for the learner; with rviz, the mirrored twin of sim 0 beside it. -->
@@ -97,12 +111,21 @@
     <arg name="output_dir" value="$(arg output_dir)"/>
     <arg name="resume" value="$(arg resume)"/>
     <arg name="checkpoint_every_steps" value="$(arg checkpoint_every_steps)"/>
+    <arg name="preset" value="$(arg preset)"/>
+    <arg name="config" value="$(eval '' if arg('config') == 'none' else arg('config'))"/>
     <arg name="policy_layers" value="$(arg policy_layers)"/>
     <arg name="critic_layers" value="$(arg critic_layers)"/>
+    <arg name="learning_rate" value="$(arg learning_rate)"/>
+    <arg name="epsilon_mean" value="$(arg epsilon_mean)"/>
+    <arg name="divide_epsilon_mean" value="$(arg divide_epsilon_mean)"/>
+    <arg name="target_update_period" value="$(arg target_update_period)"/>
+    <arg name="init_stddev" value="$(arg init_stddev)"/>
+    <arg name="n_step" value="$(arg n_step)"/>
+    <arg name="exploration_correlation" value="$(arg exploration_correlation)"/>
+    <arg name="learner_steps_per_env_step" value="$(arg learner_steps_per_env_step)"/>
     <arg name="min_replay_size" value="$(arg min_replay_size)"/>
     <arg name="evaluation_interval" value="$(arg evaluation_interval)"/>
     <arg name="evaluation_episodes" value="$(arg evaluation_episodes)"/>
-    <arg name="learning_rate" value="$(arg learning_rate)"/>
     <arg name="learning" value="$(arg learning)"/>
     <arg name="threads" value="$(arg threads)"/>
     <arg name="statistics_period" value="$(arg statistics_period)"/>

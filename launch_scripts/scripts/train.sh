@@ -21,26 +21,26 @@ echo "train: walk, augmented, batch 256, seed 0, ${env_steps} environment steps 
 # A fresh run each time (resume:=auto would continue an earlier one instead), through the ROS
 # graph: roslaunch starts a master if none runs, the sim in lockstep, the symmetry node and the
 # learner (the same Agent as the in-process runner train_move: same seed, same curve); the
-# learner ends the launch once the budget is reached, after its checkpoint. The study preset's
-# settings: networks of 64-64 (policy) and 128-128 (critic), whose steps are ~15x cheaper than the
-# reference sizes', and Adam 3e-4 (the reference 1e-4 shows no progress in a short run).
+# learner ends the launch once the budget is reached, after its checkpoint. Every hyper-parameter
+# is the project's default (preset:=default; preset:=paper gives the paper's MPO): networks of
+# 64-64 / 128-128, Adam 3e-4, the mean KL bound 1e-2 per action dimension, target copies every 100
+# steps, canonical actions, and an evaluation block of 20 fixed start states every 20 episodes.
 rm -rf "$results"
 roslaunch quadruped_launch train.launch task:=walk condition:=augmented batch:=256 seed:=0 \
-  max_environment_steps:="$env_steps" evaluation_interval:=4 evaluation_episodes:=4 checkpoint_every_steps:=10000 \
-  policy_layers:=64,64 critic_layers:=128,128 learning_rate:=3e-4 threads:=1 output_dir:="$results"
+  max_environment_steps:="$env_steps" checkpoint_every_steps:=10000 threads:=1 output_dir:="$results"
 if ! grep -q "^reason=the budget was reached" "$results/done" 2>/dev/null; then
   echo "train: the learner did not finish its budget (see the log above and $results/done)" >&2
   exit 1
 fi
 # The in-process runner does the same run without ROS:
 #   rosrun quadruped_mpo train_move --task walk --condition augmented --batch-size 256 --seed 0 \
-#     --env-steps "$env_steps" --eval-interval 4 --eval-episodes 4 --policy-layers 64,64 \
-#     --critic-layers 128,128 --learning-rate 3e-4 --output-dir DIR
+#     --env-steps "$env_steps" --output-dir DIR
 
 # The learning curve as a picture, headless.
 MPLBACKEND=Agg rosrun quadruped_mpo plot_study.py "$results" --output "$results/learning_curve.png"
 
 echo "train: results in $results:"
-echo "  learning_curve.csv  (one row per episode; evaluation rows carry evaluation_return)"
-echo "  learning_curve.png  (returns against gradient steps)"
+echo "  learning_curve.csv  (one row per episode; the last row of each evaluation block carries its
+                       evaluation_mean_return, righting_rate and upright_return)"
+echo "  learning_curve.png  (returns against gradient steps above, the righting rate below)"
 echo "  checkpoint.bin      (agent checkpoint: learner, replay, counters)"

@@ -91,7 +91,11 @@ int main(int argc, char** argv) {
     Eigen::setNbThreads(std::atoi(t.c_str()));
     for (const std::string& b : split(batches)) {
       for (const std::string& mode : split(modes)) {
-        MpoConfig config;  // the reference sizes
+        MpoConfig config;
+        // The reference sizes (the project's defaults are smaller; the comparison with PyTorch's
+        // step is made at these).
+        config.policy_layers = {256, 256, 256};
+        config.critic_layers = {512, 512, 256};
         config.batch_size = std::atoi(b.c_str());
         config.augmentation = mode == "augmented";
         std::mt19937_64 rng(0);

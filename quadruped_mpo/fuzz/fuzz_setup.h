@@ -23,6 +23,11 @@ enum Flags : std::uint8_t { kFixCrc = 1, kFixPayloadLength = 2 };
 // Small enough that a whole agent checkpoint is a few kB (the corpus stays small).
 inline AgentConfig fuzzAgentConfig() {
   AgentConfig c;
+  // The fields whose project defaults changed since the corpus was written, pinned (they are in the
+  // checkpoints' config fingerprints, which the corpus' files must match to be read past them).
+  c.mpo.epsilon_mean = 2.5e-3f;
+  c.mpo.divide_epsilon_mean_by_action_dim = true;
+  c.mpo.policy_learning_rate = c.mpo.critic_learning_rate = 1e-4f;
   c.mpo.observation_dim = 4;
   c.mpo.action_dim = 2;
   c.mpo.policy_layers = {8};

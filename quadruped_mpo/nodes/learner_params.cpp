@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "quadruped_mpo/experiment.h"
+#include "quadruped_mpo/presets.h"
 
 namespace quadruped_mpo_node {
 
@@ -220,7 +221,15 @@ std::vector<std::string> ParamReader::unknown() const {
 }
 
 quadruped_mpo::AgentConfig readAgentConfig(ParamReader* reader) {
+  // ~preset first: the other parameters change its fields (presets.h: default | paper).
+  std::string preset = "default";
+  reader->read("preset", &preset);
   quadruped_mpo::AgentConfig config;
+  try {
+    config = quadruped_mpo::presetConfig(preset);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("parameter ~preset: ") + e.what());
+  }
   forEachAgentField(&config, [&](const char* name, auto* field) { reader->read(name, field); });
   std::string condition = "normal";
   std::string mode = "lockstep";

@@ -57,6 +57,8 @@ void forEachAgentField(quadruped_mpo::AgentConfig* config, Visitor&& visit) {
   visit("learner_steps_per_env_step", &config->learner_steps_per_env_step);
   visit("evaluation_interval", &config->evaluation_interval);
   visit("evaluation_episodes", &config->evaluation_episodes);
+  visit("exploration_correlation", &config->exploration_correlation);
+  visit("upright_index", &config->upright_index);
 }
 
 // Reads a private parameter that holds the default on entry and the value taken on return, and
@@ -93,7 +95,8 @@ class ParamReader {
   std::set<std::string> known_;
 };
 
-// The agent's config from the private parameters of pnh: every field of forEachAgentField, then
+// The agent's config from the private parameters of pnh: ~preset (default | paper) gives the values
+// the others start from, then every field of forEachAgentField, then
 // ~condition (normal | augmented: mpo.augmentation) and ~mode (lockstep | free: the schedule).
 // Validated: std::invalid_argument names the first bad parameter and its value.
 quadruped_mpo::AgentConfig readAgentConfig(ParamReader* reader);

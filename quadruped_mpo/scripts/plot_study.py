@@ -9,11 +9,14 @@ config.txt) gives, in STUDY_DIR:
   returns.png        the paper's figure: a 2x2 grid (walk, run) x (batch 256, 512), return against
                      gradient steps, normal blue and augmented pink, thin lines per seed, thick mean;
   mirror_error.png   the policy mirror error E||mu(M s) - M mu(s)|| over training, same layout;
+  righting.png       the righting rate of each evaluation block (the share of its back starts that
+                     end upright), same layout (curves written before it was logged have none);
   summary.md         per panel and condition: mean and spread of the return at fixed gradient-step
                      marks, the normalised area under the curve, and the gradient steps the mean
                      curve needs to reach a return threshold, with the ratio augmented / normal.
 A single run (a directory holding learning_curve.csv, or the CSV itself) gives learning_curve.png
-beside it (or --output): episode and evaluation returns against gradient steps.
+beside it (or --output): episode and evaluation returns (and the upright starts' return) above,
+the righting rate below, against gradient steps (--x environment_steps: against env steps).
 """
 
 import argparse
@@ -57,12 +60,30 @@ def read_config(path):
     return config
 
 
-def points(curve, metric):
+def righting(curve, x_column="gradient_step"):
+    """(x, righting rate) of the evaluation blocks; empty for curves without the column."""
+    if "righting_rate" not in curve:
+        return np.array([]), np.array([])
+    y = curve["righting_rate"]
+    keep = ~np.isnan(y)
+    return curve[x_column][keep], y[keep]
+
+
+def upright_return(curve, x_column="gradient_step"):
+    """(x, mean return of the upright starts) of the evaluation blocks; empty without the column."""
+    if "upright_return" not in curve:
+        return np.array([]), np.array([])
+    y = curve["upright_return"]
+    keep = ~np.isnan(y)
+    return curve[x_column][keep], y[keep]
+
+
+def points(curve, metric, x_column="gradient_step"):
     """(gradient steps, returns) of the chosen rows: evaluation rows (the episodes of one evaluation,
     at one gradient step, averaged), or training episodes."""
     y = curve["evaluation_return"] if metric == "evaluation" else curve["episode_return"]
     keep = ~np.isnan(y)
-    x, y = curve["gradient_step"][keep], y[keep]
+    x, y = curve[x_column][keep], y[keep]
     if metric != "evaluation" or len(x) == 0:
         return x, y
     steps = np.unique(x)
@@ -201,19 +222,27 @@ def summary(panels, metric, marks_arg, threshold_arg):
     return "\n".join(lines) + "\n"
 
 
-def plot_single(csv_path, output):
+def plot_single(csv_path, output, x_column="gradient_step"):
     curve = read_curve(csv_path)
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    x, y = points(curve, "episode")
+    fig, (ax, ax_right) = plt.subplots(2, 1, figsize=(7, 6.5), sharex=True, gridspec_kw={"height_ratios": [2.2, 1]})
+    x, y = points(curve, "episode", x_column)
     ax.plot(x, y, ".", color="#777777", markersize=4, label="training episodes")
-    x, y = points(curve, "evaluation")
+    x, y = points(curve, "evaluation", x_column)
     if len(x):
         ax.plot(x, y, "-o", color=COLORS["augmented"], linewidth=2, markersize=4, label="evaluation (mean policy)")
-    ax.set_xlabel("gradient steps")
+    x, y = upright_return(curve, x_column)
+    if len(x):
+        ax.plot(x, y, "--", color=COLORS["normal"], linewidth=1.2, label="evaluation, upright starts")
     ax.set_ylabel("episode return")
     ax.set_title(os.path.basename(os.path.dirname(os.path.abspath(csv_path))))
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)
+    x, y = righting(curve, x_column)
+    ax_right.plot(x, y, "-o", color="#2a9d5c", linewidth=1.5, markersize=3)
+    ax_right.set_ylim(-0.05, 1.05)
+    ax_right.set_ylabel("righting rate")
+    ax_right.set_xlabel(x_column.replace("_", " ").replace("step", "steps").replace("stepss", "steps"))
+    ax_right.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(output, dpi=110)
     plt.close(fig)
@@ -227,12 +256,15 @@ def main(argv):
     parser.add_argument("--threshold", type=float, help="return threshold of the summary")
     parser.add_argument("--marks", help="gradient-step marks of the summary, comma separated")
     parser.add_argument("--output", help="single run: the PNG to write")
+    parser.add_argument("--x", choices=("gradient_step", "environment_steps"), default="gradient_step",
+                        help="single run: the horizontal axis")
     args = parser.parse_args(argv)
 
     path = args.path
     single = path if os.path.isfile(path) else os.path.join(path, CURVE)
     if os.path.isfile(single):
-        plot_single(single, args.output or os.path.join(os.path.dirname(os.path.abspath(single)), "learning_curve.png"))
+        plot_single(single, args.output or os.path.join(os.path.dirname(os.path.abspath(single)), "learning_curve.png"),
+                    args.x)
         return 0
     if not os.path.isdir(path):
         print("plot_study: %s is neither a directory nor a CSV file" % path, file=sys.stderr)
@@ -256,13 +288,15 @@ def main(argv):
 
     draw_grid(panels, mirror_series, "policy mirror error", os.path.join(path, "mirror_error.png"),
               "Policy mirror error E||mu(M s) - M mu(s)|| on replay batches")
+    draw_grid(panels, righting, "righting rate", os.path.join(path, "righting.png"),
+              "Righting rate: the share of the evaluation set's back starts that end upright")
     text = summary(panels, metric, args.marks, args.threshold)
     with open(os.path.join(path, "summary.md.tmp"), "w") as f:
         f.write(text)
     os.replace(os.path.join(path, "summary.md.tmp"), os.path.join(path, "summary.md"))
     print(text)
-    print("plot_study: wrote %s, %s and %s" % tuple(os.path.join(path, n) for n in ("returns.png", "mirror_error.png",
-                                                                                   "summary.md")))
+    print("plot_study: wrote %s, %s, %s and %s" % tuple(os.path.join(path, n) for n in (
+        "returns.png", "mirror_error.png", "righting.png", "summary.md")))
     return 0
 
 

@@ -5,11 +5,14 @@
 #include <stdexcept>
 
 #include "quadruped_common/atomic_file.h"
+#include "quadruped_mpo/presets.h"
 
 namespace quadruped_mpo {
 
 const char* const kExperimentUsage =
     "usage: train_move --output-dir DIR (--env-steps N | --gradient-steps N) [options]\n"
+    "  --preset default|paper       the settings the other options start from (default: the\n"
+    "                               project's; paper: the paper's MPO, presets.h)\n"
     "  --task walk|run              Move task (walk)\n"
     "  --condition normal|augmented plain MPO or MPO with mirrored data (normal)\n"
     "  --batch-size N               learner batch (256)\n"
@@ -25,17 +28,17 @@ const char* const kExperimentUsage =
     "  --samples-per-insert X       replay ratio (32)\n"
     "  --min-replay N               transitions before learning starts (1000)\n"
     "  --replay-size N              replay capacity (1000000)\n"
-    "  --policy-layers A,B,...      policy hidden sizes (256,256,256)\n"
-    "  --critic-layers A,B,...      critic hidden sizes (512,512,256)\n"
+    "  --policy-layers A,B,...      policy hidden sizes (64,64)\n"
+    "  --critic-layers A,B,...      critic hidden sizes (128,128)\n"
     "  --num-samples N              action samples per state (20)\n"
-    "  --target-period N            learner steps between target copies (250)\n"
-    "  --learning-rate X            Adam rate of policy and critic (1e-4)\n"
-    "  --epsilon-mean X             M-step mean KL bound (2.5e-3)\n"
-    "  --divide-epsilon-mean 0|1    compare each dimension's KL with epsilon_mean / action_dim (1)\n"
+    "  --target-period N            learner steps between target copies (100)\n"
+    "  --learning-rate X            Adam rate of policy and critic (3e-4)\n"
+    "  --epsilon-mean X             M-step mean KL bound per action dimension (1e-2)\n"
+    "  --divide-epsilon-mean 0|1    compare each dimension's KL with epsilon_mean / action_dim (0)\n"
     "  --init-stddev X              initial policy stddev (0.7)\n"
     "  --n-step N                   n-step return length (5)\n"
     "  --exploration-correlation C  AR(1) correlation of the exploration noise, [0, 1) (0: white)\n"
-    "  --action-space canonical|raw policy [-1, 1] mapped onto each actuator's range, or clipped (raw)\n"
+    "  --action-space canonical|raw policy [-1, 1] mapped onto each actuator's range (canonical), or clipped (raw)\n"
     "  --threads T                  Eigen/OpenMP threads of the learner (1)\n"
     "  --quiet                      no progress lines\n";
 
@@ -88,6 +91,10 @@ std::vector<int> parseLayers(const std::string& name, const std::string& text) {
 ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arguments) {
   ExperimentArguments parsed;
   ExperimentConfig& config = parsed.config;
+  // The preset first, wherever it stands: the other options change its fields.
+  for (std::size_t i = 0; i + 1 < arguments.size(); ++i) {
+    if (arguments[i] == "--preset") config.agent = presetConfig(arguments[i + 1]);
+  }
   MpoConfig& mpo = config.agent.mpo;
   // Every option takes one value except the flags --resume, --quiet and --help.
   for (std::size_t i = 0; i < arguments.size(); ++i) {
@@ -106,6 +113,7 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
     }
     if (i + 1 >= arguments.size()) throw std::invalid_argument("'" + arg + "' needs a value or is unknown");
     const std::string& value = arguments[++i];
+    if (arg == "--preset") continue;  // applied above
     if (arg == "--task") config.task = quadruped_sim::parseTask(value);
     else if (arg == "--condition") config.condition = parseCondition(value);
     else if (arg == "--batch-size") mpo.batch_size = parseInt(arg, value);

@@ -8,25 +8,37 @@
 #include <vector>
 
 #include "quadruped_mpo/mpo_config.h"
+#include "quadruped_mpo/presets.h"
 
 namespace quadruped_mpo {
 namespace {
 
-TEST(MpoConfig, DefaultsAreTheReferenceOnes) {
-  const MpoConfig c;
+TEST(MpoConfig, DefaultsAreTheChosenOnesAndThePaperPresetTheReference) {
+  // The project's defaults: where the walk ablation (README) departs from the reference.
+  const MpoConfig d;
+  EXPECT_NO_THROW(d.validate());
+  EXPECT_EQ(d.policy_layers, (std::vector<int>{64, 64}));
+  EXPECT_EQ(d.critic_layers, (std::vector<int>{128, 128}));
+  EXPECT_FLOAT_EQ(d.epsilonMeanPerDimension(), 1e-2f);
+  EXPECT_FLOAT_EQ(d.policy_learning_rate, 3e-4f);
+  EXPECT_FLOAT_EQ(d.critic_learning_rate, 3e-4f);
+  EXPECT_EQ(d.target_update_period, 100);
+  // The paper's MPO: Acme's control-suite defaults with the paper's target period.
+  const MpoConfig c = presetConfig("paper").mpo;
   EXPECT_NO_THROW(c.validate());
   EXPECT_EQ(c.policy_layers, (std::vector<int>{256, 256, 256}));
   EXPECT_EQ(c.critic_layers, (std::vector<int>{512, 512, 256}));
   EXPECT_EQ(c.num_samples, 20);
   EXPECT_FLOAT_EQ(c.epsilon, 0.1f);
   EXPECT_FLOAT_EQ(c.epsilon_mean, 2.5e-3f);
-  EXPECT_FLOAT_EQ(c.epsilonMeanPerDimension(), 2.5e-3f / 12);
+  EXPECT_FLOAT_EQ(c.epsilonMeanPerDimension(), 2.5e-3f);  // compared with each dimension's KL as it is
   EXPECT_FLOAT_EQ(c.epsilon_stddev, 1e-6f);
   EXPECT_FLOAT_EQ(c.epsilon_penalty, 1e-3f);
   EXPECT_FLOAT_EQ(c.init_log_temperature, 10.0f);
   EXPECT_FLOAT_EQ(c.init_log_alpha_mean, 10.0f);
   EXPECT_FLOAT_EQ(c.init_log_alpha_stddev, 1000.0f);
   EXPECT_FLOAT_EQ(c.policy_learning_rate, 1e-4f);
+  EXPECT_FLOAT_EQ(c.critic_learning_rate, 1e-4f);
   EXPECT_FLOAT_EQ(c.dual_learning_rate, 1e-2f);
   EXPECT_FLOAT_EQ(c.max_gradient_norm, 40.0f);
   EXPECT_EQ(c.target_update_period, 250);
@@ -37,6 +49,14 @@ TEST(MpoConfig, DefaultsAreTheReferenceOnes) {
   EXPECT_EQ(c.min_replay_size, 1000);
   EXPECT_DOUBLE_EQ(c.learnerStepsPerEnvironmentStep(), 1.0 / 8);
   EXPECT_FALSE(c.augmentation);
+  // Only the fields the project changed differ; an unknown preset is refused by name.
+  EXPECT_EQ(presetConfig("default").mpo.policy_layers, d.policy_layers);
+  try {
+    presetConfig("fast");
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'fast'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(MpoConfig, EachBadFieldIsNamedWithItsValue) {

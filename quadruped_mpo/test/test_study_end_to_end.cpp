@@ -5,6 +5,8 @@
 // Paths of the programs come from the build (compile definitions).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <stdlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -67,8 +69,17 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
-// A CSV line without its last field (gradient_steps_per_second: wall-clock, not reproducible).
-std::string withoutLastField(const std::string& line) { return line.substr(0, line.rfind(',')); }
+// A CSV line without its gradient_steps_per_second field (wall-clock, not reproducible).
+std::string withoutRate(const std::string& line) {
+  const std::vector<std::string>& columns = quadruped_mpo::statisticsColumns();
+  const auto rate = std::find(columns.begin(), columns.end(), "gradient_steps_per_second") - columns.begin();
+  std::istringstream fields(line);
+  std::string kept, field;
+  for (long i = 0; std::getline(fields, field, ','); ++i) {
+    if (i != rate) kept += (kept.empty() ? "" : ",") + field;
+  }
+  return kept;
+}
 
 std::string header() {
   std::string h;
@@ -126,12 +137,14 @@ TEST_F(StudyEndToEnd, TheSmallGridRunsPlotsAndResumesWithoutRedoingFinishedRuns)
     EXPECT_EQ(rows[0], header());
     int evaluations = 0;
     for (size_t i = 1; i < rows.size(); ++i) {
-      EXPECT_EQ(std::count(rows[i].begin(), rows[i].end(), ','), 12) << name << " row " << i;
+      const auto columns = quadruped_mpo::statisticsColumns().size();
+      EXPECT_EQ(static_cast<std::size_t>(std::count(rows[i].begin(), rows[i].end(), ',')), columns - 1)
+          << name << " row " << i;
       // episode column = row number; evaluation rows have no episode return.
       std::istringstream fields(rows[i]);
       std::vector<std::string> f;
       for (std::string v; std::getline(fields, v, ',');) f.push_back(v);
-      ASSERT_EQ(f.size(), 13u);
+      ASSERT_EQ(f.size(), columns);
       EXPECT_EQ(std::stoi(f[2]), static_cast<int>(i)) << name;
       if (f[3] == "nan") {
         ++evaluations;
@@ -142,7 +155,7 @@ TEST_F(StudyEndToEnd, TheSmallGridRunsPlotsAndResumesWithoutRedoingFinishedRuns)
     // The last row: every training step counted, learning happened.
     EXPECT_NE(rows.back().find(",600,16,"), std::string::npos) << rows.back();
   }
-  for (const char* file : {"returns.png", "mirror_error.png", "summary.md"}) {
+  for (const char* file : {"returns.png", "mirror_error.png", "righting.png", "summary.md"}) {
     EXPECT_GT(sizeOf(study + "/" + file), 1000) << file;
   }
   EXPECT_NE(quadruped_common::readWholeFile(study + "/study.json").find("walk_normal_b256_s0"), std::string::npos);
@@ -200,7 +213,7 @@ TEST_F(StudyEndToEnd, TheSmallGridRunsPlotsAndResumesWithoutRedoingFinishedRuns)
   const std::vector<std::string> resumed = lines(quadruped_common::readWholeFile(victim + "/learning_curve.csv"));
   ASSERT_EQ(resumed.size(), ref_rows.size());
   for (size_t i = 0; i < resumed.size(); ++i) {
-    EXPECT_EQ(withoutLastField(resumed[i]), withoutLastField(ref_rows[i])) << "row " << i;
+    EXPECT_EQ(withoutRate(resumed[i]), withoutRate(ref_rows[i])) << "row " << i;
   }
   EXPECT_NE(quadruped_common::readWholeFile(victim + "/train.log").find("resumed at episode 8"), std::string::npos);
 

@@ -38,6 +38,7 @@ struct SimNodeConfig {
   std::string model;                 // MJCF; empty: defaultModelPath()
   std::string urdf;                  // URDF for robot_description; empty: defaultUrdfPath()
   std::string mode = "lockstep";     // lockstep | paced
+  std::string action_space = toString(MoveEnvConfig().action_space);  // canonical | raw (action_mapping.h)
   double pace = 1000.0 / 30.0;       // paced: environment steps per second (the paper's data-limited regime)
   int episode_steps = 1000;
   double publish_rate = 0.0;         // Hz (wall) of the robot topics and tf; 0: every step
@@ -53,6 +54,11 @@ struct SimNodeConfig {
     };
     parseTask(task);
     parseSimMode(mode);
+    try {
+      parseActionSpace(action_space.c_str());
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("parameter ~action_space: " + std::string(e.what()));
+    }
     if (seed < 0) bad("seed", std::to_string(seed), "is negative");
     if (!(std::isfinite(pace) && pace > 0.0)) bad("pace", std::to_string(pace), "is not a positive rate");
     if (episode_steps <= 0) bad("episode_steps", std::to_string(episode_steps), "is not positive");
@@ -85,6 +91,7 @@ class SimNode {
     env_config.task = parseTask(config_.task);
     env_config.model_path = config_.model;
     env_config.episode_steps = config_.episode_steps;
+    env_config.action_space = parseActionSpace(config_.action_space.c_str());
     env_ = std::make_unique<MoveEnv>(env_config);
     mode_ = parseSimMode(config_.mode);
     gate_ = std::make_unique<ActionGate>(mode_, MoveEnv::kActionSize);
@@ -126,6 +133,7 @@ class SimNode {
     config_.urdf = defaultUrdfPath();
     loggedParam(pnh, "sim_node", "urdf", &config_.urdf);
     loggedParam(pnh, "sim_node", "mode", &config_.mode);
+    loggedParam(pnh, "sim_node", "action_space", &config_.action_space);
     loggedParam(pnh, "sim_node", "pace", &config_.pace);
     loggedParam(pnh, "sim_node", "episode_steps", &config_.episode_steps);
     loggedParam(pnh, "sim_node", "publish_rate", &config_.publish_rate);

@@ -273,9 +273,16 @@ TEST(MoveEnvStep, ObservationMatchesTheModelByName) {
   for (int i = 0; i <= kUpright; ++i) EXPECT_EQ(o.observation[i], t.observation[i]) << i;
 }
 
+MoveEnvConfig rawActions() {
+  MoveEnvConfig config;
+  config.action_space = ActionSpace::kRaw;
+  return config;
+}
+
 TEST(MoveEnvStep, IsFourPlainMuJoCoStepsPerAction) {
-  // The env's step2 / steps / step1 order must advance the state exactly as ctrl + 4 x mj_step does.
-  MoveEnv env(MoveEnvConfig{});
+  // The env's step2 / steps / step1 order must advance the state exactly as ctrl + 4 x mj_step does
+  // (raw actions: the control is the clipped action itself).
+  MoveEnv env(rawActions());
   env.reset(12);
   char error[1000] = "";
   mjModel* m = mj_loadXML(env.config().model_path.c_str(), nullptr, error, sizeof(error));
@@ -343,9 +350,9 @@ TEST(MoveEnvStep, StandingUprightEarnsAboutHalf) {
   EXPECT_GT(env.data()->qpos[2], 0.3);
 }
 
-TEST(MoveEnvStep, ActionsAreClippedToTheControlRanges) {
-  MoveEnv wild(MoveEnvConfig{});
-  MoveEnv clipped(MoveEnvConfig{});
+TEST(MoveEnvStep, RawActionsAreClippedToTheControlRanges) {
+  MoveEnv wild(rawActions());
+  MoveEnv clipped(rawActions());
   wild.reset(11);
   clipped.reset(11);
   std::vector<double> big(MoveEnv::kActionSize), at_limit(MoveEnv::kActionSize);
@@ -383,6 +390,7 @@ TEST(MoveEnvStep, CanonicalActionsSpanEachActuatorsRangeFromMinusOneToOne) {
 }
 
 TEST(MoveEnvStep, AnUnknownActionSpaceIsRefusedByName) {
+  EXPECT_EQ(MoveEnvConfig().action_space, ActionSpace::kCanonical);  // the default, as Acme learns
   EXPECT_EQ(parseActionSpace("canonical"), ActionSpace::kCanonical);
   EXPECT_EQ(parseActionSpace("raw"), ActionSpace::kRaw);
   try {

@@ -1,5 +1,7 @@
-// Every hyper-parameter of the MPO learner with its reference default (shared/reference/mpo.md,
-// i.e. DeepMind Acme's MPO for the control suite, with the paper's target period of 250).
+// Every hyper-parameter of the MPO learner with the project's default: DeepMind Acme's MPO for the
+// control suite (shared/reference/mpo.md) except where the ablation on walk picked otherwise
+// (README, "Learning the whole task"): networks, learning rate, mean KL bound, target period.
+// The paper's own settings are the preset "paper" (presets.h).
 #pragma once
 
 #include <cstdint>
@@ -14,8 +16,9 @@ struct MpoConfig {
   int action_dim = 12;
 
   // Networks: first layer Linear -> LayerNorm -> tanh, the others Linear -> ELU.
-  std::vector<int> policy_layers{256, 256, 256};
-  std::vector<int> critic_layers{512, 512, 256};
+  // 64-64 / 128-128: a step ~15x cheaper than the reference 256-256-256 / 512-512-256.
+  std::vector<int> policy_layers{64, 64};
+  std::vector<int> critic_layers{128, 128};
   // Hidden weights: uniform variance scaling, variance init_scale / fan_out (Acme's LayerNormMLP).
   float init_scale = 0.333f;
   // Output weights: uniform variance scaling, variance output_init_scale / fan_in (Acme's heads).
@@ -27,10 +30,12 @@ struct MpoConfig {
   // E-step and M-step.
   int num_samples = 20;            // N actions per state from the target policy
   float epsilon = 0.1f;            // E-step KL bound
-  float epsilon_mean = 2.5e-3f;    // M-step mean KL bound (whole action)
+  // M-step mean KL bound of each action dimension (Acme's control-suite JAX baseline's 1e-2; its
+  // agent default is 2.5e-3, the preset "paper").
+  float epsilon_mean = 1e-2f;
   // Per-dimension constraints compare each dimension's KL with epsilon_mean / action_dim when
-  // true (the reference's "divide by the action dimension"), with epsilon_mean itself otherwise.
-  bool divide_epsilon_mean_by_action_dim = true;
+  // true, with epsilon_mean itself otherwise (as Acme's code does).
+  bool divide_epsilon_mean_by_action_dim = false;
   float epsilon_stddev = 1e-6f;    // M-step stddev KL bound (per dimension)
   bool action_penalization = true;
   float epsilon_penalty = 1e-3f;   // bound of the action-penalisation E-step
@@ -41,14 +46,14 @@ struct MpoConfig {
   float dual_floor = -18.0f;       // raw duals are clamped from below after each step
 
   // Optimisation.
-  float policy_learning_rate = 1e-4f;
-  float critic_learning_rate = 1e-4f;
+  float policy_learning_rate = 3e-4f;  // Acme: 1e-4
+  float critic_learning_rate = 3e-4f;
   float dual_learning_rate = 1e-2f;
   float adam_beta1 = 0.9f;
   float adam_beta2 = 0.999f;
   float adam_epsilon = 1e-8f;
   float max_gradient_norm = 40.0f;   // global norm, policy and critic separately
-  int target_update_period = 250;    // learner steps between hard target copies (the paper)
+  int target_update_period = 100;    // learner steps between hard target copies (Acme; the paper 250)
   int batch_size = 256;
 
   // Data: what the replay and the actor loop use (the learner reads the discount from the batch).

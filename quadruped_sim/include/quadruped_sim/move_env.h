@@ -31,7 +31,7 @@ struct MoveEnvConfig {
   int physics_steps_per_control = 4;
   // How actions reach the actuators (action_mapping.h). Canonical: the learner's [-1, 1] spans
   // every actuator's range, as the critic input and the action penalty assume.
-  ActionSpace action_space = ActionSpace::kRaw;
+  ActionSpace action_space = ActionSpace::kCanonical;
 
   // Throws std::invalid_argument naming the field and its value when episode_steps or
   // physics_steps_per_control is below 1.
