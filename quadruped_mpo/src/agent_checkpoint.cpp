@@ -236,7 +236,10 @@ void Agent::load(const std::string& path) {
   }
   if (config_.schedule == LearnerSchedule::kLockstep) {
     const double ratio = config_.learnerStepsPerEnvironmentStep();
-    const auto due = static_cast<std::int64_t>(std::floor(ratio * static_cast<double>(c.ready_steps) + 1e-9));
+    // Checked before it is converted: a forged step count times the ratio may exceed any integer.
+    const double due_steps = std::floor(ratio * static_cast<double>(c.ready_steps) + 1e-9);
+    if (!(due_steps < 9.0e18)) fail("has " + std::to_string(c.ready_steps) + " ready steps, more than a run can hold");
+    const auto due = static_cast<std::int64_t>(due_steps);
     if (c.scheduled_updates != due) {
       fail("has " + std::to_string(c.scheduled_updates) + " lockstep updates run for " + std::to_string(c.ready_steps) +
            " ready steps, where the schedule gives " + std::to_string(due));

@@ -19,10 +19,18 @@ const char* toString(LearnerSchedule schedule) {
 void AgentConfig::validate() const {
   mpo.validate();
   // The ratio: 0 (the mpo default) or a finite positive number of gradient steps per env step.
-  if (!(std::isfinite(learner_steps_per_env_step) && learner_steps_per_env_step >= 0)) {
+  // Bounded: the count of updates due is this ratio times a step count, converted to an integer.
+  if (!(std::isfinite(learner_steps_per_env_step) && learner_steps_per_env_step >= 0 &&
+        learner_steps_per_env_step <= kMaxLearnerStepsPerEnvStep)) {
     std::ostringstream message;
     message << "AgentConfig.learner_steps_per_env_step = " << learner_steps_per_env_step
-            << " is invalid: must be finite and >= 0 (0: samples_per_insert / batch_size)";
+            << " is invalid: must be in [0, " << kMaxLearnerStepsPerEnvStep << "] (0: samples_per_insert / batch_size)";
+    throw std::invalid_argument(message.str());
+  }
+  if (learnerStepsPerEnvironmentStep() > kMaxLearnerStepsPerEnvStep) {
+    std::ostringstream message;
+    message << "MpoConfig.samples_per_insert = " << mpo.samples_per_insert << " is invalid: with batch_size "
+            << mpo.batch_size << " it asks for more than " << kMaxLearnerStepsPerEnvStep << " gradient steps per env step";
     throw std::invalid_argument(message.str());
   }
   if (evaluation_interval < 0) {

@@ -363,6 +363,28 @@ TEST(EvaluationBlock, SetStateRefusesCountsThatAreNotCounts) {
   }
 }
 
+TEST(AgentConfig, ARatioSoLargeItsUpdateCountCouldOverflowIsRefusedByName) {
+  AgentConfig config = tinyConfig();
+  config.learner_steps_per_env_step = 1e300;
+  try {
+    config.validate();
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("learner_steps_per_env_step"), std::string::npos) << e.what();
+  }
+  config.learner_steps_per_env_step = 0;
+  config.mpo.samples_per_insert = 1e30f;
+  try {
+    config.validate();
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("samples_per_insert"), std::string::npos) << e.what();
+  }
+  config.exploration_correlation = 1.0f;
+  config.mpo.samples_per_insert = 32;
+  EXPECT_THROW(config.validate(), std::invalid_argument);  // white to almost constant: [0, 1)
+}
+
 TEST(StatisticsAccumulator, SetStateRefusesANonFiniteCountBeforeConvertingIt) {
   // The fuzzer's finding a52bdd60: a NaN count reached a float-to-integer conversion (UB).
   StatisticsAccumulator accumulator;

@@ -219,7 +219,11 @@ class SimNode {
 
   // Publishes the bundled step, /clock and (at publish_rate) the robot topics.
   void publish(const TimeStep& step, bool force_robot) {
-    const ros::Time stamp = ros::Time().fromSec(clock_->stamp(env_->data()->time));
+    // A diverged step's mjData is not the episode's (MuJoCo resets a bad state, its time to 0, and
+    // SimClock refuses a stamp that goes back): it keeps the last stamp, and the robot topics the
+    // last pose they drew.
+    const bool diverged = step.end_reason == EndReason::kDiverged;
+    const ros::Time stamp = ros::Time().fromSec(diverged ? clock_->last() : clock_->stamp(env_->data()->time));
     toEnvStepMsg(step, episode_id_, seed_, stamp, &last_msg_);
     last_msg_.session = session_;
     gate_->published(last_msg_.episode_id, last_msg_.step_index);
@@ -230,6 +234,7 @@ class SimNode {
       clock_pub_.publish(clock);
     }
     const ros::WallTime now = ros::WallTime::now();
+    if (diverged) return;
     if (force_robot || config_.publish_rate <= 0.0 || (now - last_robot_publish_).toSec() >= 1.0 / config_.publish_rate) {
       last_robot_publish_ = now;
       robot_->publish(env_->data(), stamp);

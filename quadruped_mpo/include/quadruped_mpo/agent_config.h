@@ -32,6 +32,7 @@ struct AgentConfig {
   // free-running); a fixed ratio reproduces that regime deterministically: the learner never sees
   // more data per gradient step than the ratio allows, whatever the machine's speed.
   double learner_steps_per_env_step = 0.0;
+  static constexpr double kMaxLearnerStepsPerEnvStep = 1000.0;
 
   // evaluation_episodes evaluation episodes (mean action, no inserts, no learning) after every
   // evaluation_interval training episodes; interval 0: never. Episodes are told apart by the
