@@ -6,7 +6,9 @@ label (the mean over its seeds, thin lines per seed), and a markdown table at ch
 
 Each RUN_DIR holds a train_move (or learner node) learning_curve.csv written with the fixed
 evaluation set (its blocks' evaluation_mean_return, righting_rate and upright_return columns).
-Writes DIR/returns.png, DIR/righting.png and DIR/table.md (also printed).
+Writes DIR/returns.png, DIR/righting.png, DIR/back_starts.png (the back starts' mean return and
+mean torso_upright at their end, per block: how far off its back the policy gets) and DIR/table.md
+(also printed).
 """
 
 import argparse
@@ -23,6 +25,8 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plot_study import CURVE, read_curve  # noqa: E402
 
+# EvaluationBlock::kBackStartUpright (training_statistics.h).
+BACK_START_UPRIGHT = 0.5
 COLUMNS = (("evaluation_mean_return", "evaluation return"), ("righting_rate", "righting rate"),
            ("upright_return", "upright-start return"))
 
@@ -34,6 +38,28 @@ def blocks(curve, column):
     y = curve[column]
     keep = ~np.isnan(curve["evaluation_mean_return"])
     return curve["environment_steps"][keep], y[keep]
+
+
+def back_starts(curve, block_size):
+    """(environment steps, mean return, mean end upright) of each block's back starts."""
+    evaluation = ~np.isnan(curve["evaluation_return"])
+    start, end = curve["start_upright"][evaluation], curve["end_upright"][evaluation]
+    returns, steps = curve["evaluation_return"][evaluation], curve["environment_steps"][evaluation]
+    xs, rs, us = [], [], []
+    for i in range(0, len(returns) - block_size + 1, block_size):
+        back = start[i:i + block_size] < BACK_START_UPRIGHT
+        if back.any():
+            xs.append(steps[i + block_size - 1])
+            rs.append(returns[i:i + block_size][back].mean())
+            us.append(end[i:i + block_size][back].mean())
+    return np.array(xs), np.array(rs), np.array(us)
+
+
+def block_size(curve):
+    """Episodes per evaluation block: evaluation rows up to the first that closes a block."""
+    closing = np.nonzero(~np.isnan(curve["evaluation_mean_return"]))[0]
+    evaluation = np.nonzero(~np.isnan(curve["evaluation_return"]))[0]
+    return int(np.sum(evaluation <= closing[0])) if len(closing) else 0
 
 
 def at(x, y, mark):
@@ -84,6 +110,24 @@ def main(argv):
         fig.savefig(os.path.join(args.output, "returns.png" if column == "evaluation_mean_return" else "righting.png"),
                     dpi=110)
         plt.close(fig)
+
+    fig, (ax_return, ax_upright) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
+    for k, (label, curves) in enumerate(groups):
+        color = colors[k % len(colors)]
+        for j, c in enumerate(curves):
+            x, r, u = back_starts(c, block_size(c))
+            ax_return.plot(x, r, color=color, linewidth=1.2, label=label if j == 0 else None)
+            ax_upright.plot(x, u, color=color, linewidth=1.2)
+    ax_return.set_ylabel("back starts' return")
+    ax_upright.set_ylabel("their torso_upright at the end")
+    ax_upright.axhline(0.5, color="#999999", linewidth=0.8, linestyle="--")
+    ax_upright.set_xlabel("environment steps")
+    for ax in (ax_return, ax_upright):
+        ax.grid(alpha=0.3)
+    ax_return.legend(loc="best", fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.output, "back_starts.png"), dpi=110)
+    plt.close(fig)
 
     header = "| run | seeds | " + " | ".join("%s at %dk" % (n, m / 1000) for m in marks for _, n in COLUMNS) + " |"
     lines = [header, "|---|---|" + "---|" * (len(marks) * len(COLUMNS))]
