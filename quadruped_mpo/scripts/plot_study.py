@@ -60,22 +60,19 @@ def read_config(path):
     return config
 
 
+def block_series(curve, column, x_column="gradient_step"):
+    """(x, column) of the rows that close an evaluation block; empty for curves without the column
+    (written before the fixed evaluation set)."""
+    if column not in curve:
+        return np.array([]), np.array([])
+    y = curve[column]
+    keep = ~np.isnan(y)
+    return curve[x_column][keep], y[keep]
+
+
 def righting(curve, x_column="gradient_step"):
-    """(x, righting rate) of the evaluation blocks; empty for curves without the column."""
-    if "righting_rate" not in curve:
-        return np.array([]), np.array([])
-    y = curve["righting_rate"]
-    keep = ~np.isnan(y)
-    return curve[x_column][keep], y[keep]
-
-
-def upright_return(curve, x_column="gradient_step"):
-    """(x, mean return of the upright starts) of the evaluation blocks; empty without the column."""
-    if "upright_return" not in curve:
-        return np.array([]), np.array([])
-    y = curve["upright_return"]
-    keep = ~np.isnan(y)
-    return curve[x_column][keep], y[keep]
+    """(x, righting rate) of the evaluation blocks."""
+    return block_series(curve, "righting_rate", x_column)
 
 
 def points(curve, metric, x_column="gradient_step"):
@@ -230,7 +227,7 @@ def plot_single(csv_path, output, x_column="gradient_step"):
     x, y = points(curve, "evaluation", x_column)
     if len(x):
         ax.plot(x, y, "-o", color=COLORS["augmented"], linewidth=2, markersize=4, label="evaluation (mean policy)")
-    x, y = upright_return(curve, x_column)
+    x, y = block_series(curve, "upright_return", x_column)
     if len(x):
         ax.plot(x, y, "--", color=COLORS["normal"], linewidth=1.2, label="evaluation, upright starts")
     ax.set_ylabel("episode return")
