@@ -2,6 +2,8 @@
 
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
+
+#include <map>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Geometry>
@@ -97,6 +99,48 @@ const char* toString(JointType type) {
   return "unknown";
 }
 
+// Refuses joints that would make the links a graph with a loop (a link that is its own ancestor,
+// or the child of two joints), naming the joint and its line. urdfdom refuses such a file too,
+// but only after linking the links into a cycle of shared pointers, which it then leaks (the
+// fuzzer's finding bf62bf5f: a joint whose child is the root).
+namespace {
+void requireTree(const tinyxml2::XMLElement& robot, const std::string& source) {
+  std::map<std::string, std::string> parent_of, joint_of;
+  for (const tinyxml2::XMLElement* joint = robot.FirstChildElement("joint"); joint != nullptr;
+       joint = joint->NextSiblingElement("joint")) {
+    const tinyxml2::XMLElement* parent = joint->FirstChildElement("parent");
+    const tinyxml2::XMLElement* child = joint->FirstChildElement("child");
+    const char* parent_name = parent ? parent->Attribute("link") : nullptr;
+    const char* child_name = child ? child->Attribute("link") : nullptr;
+    if (parent_name == nullptr || child_name == nullptr) continue;  // urdfdom names what is missing
+    const char* name = joint->Attribute("name");
+    const std::string joint_name = name ? name : "";
+    const std::string where = " (line " + std::to_string(joint->GetLineNum()) + ")";
+    const auto [it, inserted] = parent_of.emplace(child_name, parent_name);
+    if (!inserted) {
+      throw std::runtime_error(source + " is not a valid URDF: link '" + child_name + "' is the child of joint '" +
+                               joint_of[child_name] + "' and of joint '" + joint_name + "'" + where);
+    }
+    joint_of[child_name] = joint_name;
+  }
+  // Each link's chain of parents ends at a root within as many steps as there are joints.
+  for (const auto& [link, first_parent] : parent_of) {
+    std::string at = first_parent;
+    for (std::size_t steps = 0; parent_of.count(at); ++steps) {
+      if (at == link || steps > parent_of.size()) {
+        throw std::runtime_error(source + " is not a valid URDF: the joints form a loop through link '" + link +
+                                 "' (joint '" + joint_of[link] + "')");
+      }
+      at = parent_of[at];
+    }
+    if (at == link) {
+      throw std::runtime_error(source + " is not a valid URDF: the joints form a loop through link '" + link +
+                               "' (joint '" + joint_of[link] + "')");
+    }
+  }
+}
+}  // namespace
+
 RobotJoints loadUrdfString(const std::string& xml, const std::string& base_link, const std::string& source) {
   // Well-formed XML whose root is <robot>, checked first for errors that say where.
   tinyxml2::XMLDocument doc;
@@ -109,6 +153,7 @@ RobotJoints loadUrdfString(const std::string& xml, const std::string& base_link,
     throw std::runtime_error(source + " is not a URDF: the root element is <" +
                              std::string(root ? root->Name() : "none") + ">, not <robot>");
   }
+  requireTree(*root, source);
   // urdfdom's own checks (links, joints, one root), with its messages.
   urdf::ModelInterfaceSharedPtr model;
   std::string parser_log;

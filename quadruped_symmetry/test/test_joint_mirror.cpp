@@ -140,6 +140,9 @@ TEST(JointMirror, RefusesFilesThatAreNotUrdf) {
   expectError<std::runtime_error>("not_a_robot.urdf", {"not_a_robot.urdf", "<sdf>", "not <robot>"});
   expectError<std::runtime_error>("invalid_robot.urdf", {"invalid_robot.urdf", "not a valid URDF", "nowhere"});
   EXPECT_THROW(deriveJointMirror(loadUrdfString("", "", "empty parameter")), std::runtime_error);
+  // Joints that are not a tree are refused before urdfdom links them into a cycle (and leaks it).
+  expectError<std::runtime_error>("joint_loop.urdf", {"joint_loop.urdf", "loop", "thigh_left"});
+  expectError<std::runtime_error>("two_parents.urdf", {"two_parents.urdf", "thigh_left", "hip_left", "hip_right", "line"});
 }
 
 TEST(JointMirror, RefusesAsymmetricRobots) {
