@@ -116,26 +116,24 @@ void requireTree(const tinyxml2::XMLElement& robot, const std::string& source) {
     const char* name = joint->Attribute("name");
     const std::string joint_name = name ? name : "";
     const std::string where = " (line " + std::to_string(joint->GetLineNum()) + ")";
-    const auto [it, inserted] = parent_of.emplace(child_name, parent_name);
-    if (!inserted) {
+    if (!parent_of.emplace(child_name, parent_name).second) {
       throw std::runtime_error(source + " is not a valid URDF: link '" + child_name + "' is the child of joint '" +
                                joint_of[child_name] + "' and of joint '" + joint_name + "'" + where);
     }
     joint_of[child_name] = joint_name;
   }
-  // Each link's chain of parents ends at a root within as many steps as there are joints.
+  // Each link's chain of parents ends at a root without coming back to it, within as many steps
+  // as there are joints (a loop above the link is caught by the step count).
   for (const auto& [link, first_parent] : parent_of) {
     std::string at = first_parent;
-    for (std::size_t steps = 0; parent_of.count(at); ++steps) {
+    for (std::size_t steps = 0; ; ++steps) {
       if (at == link || steps > parent_of.size()) {
         throw std::runtime_error(source + " is not a valid URDF: the joints form a loop through link '" + link +
                                  "' (joint '" + joint_of[link] + "')");
       }
-      at = parent_of[at];
-    }
-    if (at == link) {
-      throw std::runtime_error(source + " is not a valid URDF: the joints form a loop through link '" + link +
-                               "' (joint '" + joint_of[link] + "')");
+      const auto up = parent_of.find(at);
+      if (up == parent_of.end()) break;
+      at = up->second;
     }
   }
 }
