@@ -3,6 +3,16 @@
 
     rosrun quadruped_mpo run_study.py --preset study --output-dir results/study [--jobs 2]
     rosrun quadruped_mpo run_study.py --preset small --output-dir /tmp/small
+    rosrun quadruped_mpo run_study.py --preset study --output-dir /shared/study --backend slurm \
+        --partition cpu --time 2:00:00 [--account A] [--sbatch=--qos=low] [--wait] [--dry-run]
+
+--backend local (the default) runs the runs as processes here, --jobs at a time. --backend slurm
+submits the grid as one Slurm job array (sbatch), one array task per run, each task one core
+running the same train_move command as the local backend; the sbatch options are passed through
+(--jobs, when given, caps how many tasks run at once). --dry-run prints the batch script instead of
+submitting it; --wait holds until the array has ended (polling squeue) and then plots as the local
+backend does. OUTPUT_DIR, train_move and this script must be on a file system that every node
+sees under the same path.
 
 Runs go to OUTPUT_DIR/<task>_<condition>_b<batch>_s<seed>/ (learning_curve.csv, checkpoint.bin,
 config.txt, train.log and, when finished, done). Every run is started with --resume, so running
@@ -10,12 +20,15 @@ the same command again after an interruption skips the finished runs (train_move
 for a run whose done marker meets the budget) and continues the others from their last checkpoint.
 Each run is deterministic for its seed. At the end plot_study.py draws the figures and the summary
 (--no-plot to skip). Exit status 0 when every run finished, 1 otherwise, 2 for bad arguments.
+With --backend slurm and no --wait: 0 once the array is submitted (draw the figures with
+plot_study.py OUTPUT_DIR when it has ended).
 """
 
 import argparse
 import concurrent.futures
 import json
 import os
+import shlex
 import shutil
 import subprocess
 import sys
@@ -73,7 +86,9 @@ def parse_args(argv):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--preset", choices=sorted(PRESETS), default="small")
     parser.add_argument("--output-dir", required=True)
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel runs (one per core)")
+    parser.add_argument("--backend", default="local", help="local (processes here, the default) | slurm (one job array)")
+    parser.add_argument("--jobs", type=int, help="parallel runs (local: default one per core; slurm: array tasks at "
+                        "once, default no cap)")
     parser.add_argument("--tasks", help="comma list of walk,run")
     parser.add_argument("--batches", help="comma list of batch sizes")
     parser.add_argument("--conditions", help="comma list of normal,augmented")
@@ -93,12 +108,40 @@ def parse_args(argv):
     parser.add_argument("--plot-study", help="path of plot_study.py")
     parser.add_argument("--no-plot", action="store_true")
     parser.add_argument("--extra", default="", help="more train_move arguments, one string")
+    slurm = parser.add_argument_group("slurm backend (passed to sbatch)")
+    slurm.add_argument("--partition", help="sbatch --partition")
+    slurm.add_argument("--time", help="sbatch --time of each array task, e.g. 2:00:00")
+    slurm.add_argument("--cpus-per-task", type=int, help="sbatch --cpus-per-task (default 1: train_move uses one thread)")
+    slurm.add_argument("--mem", help="sbatch --mem of each array task, e.g. 2G")
+    slurm.add_argument("--account", help="sbatch --account")
+    slurm.add_argument("--job-name", default="quadruped_study", help="sbatch --job-name (default %(default)s)")
+    slurm.add_argument("--sbatch", action="append", default=[], metavar="OPTION",
+                       help="one more sbatch option, repeatable: --sbatch=--qos=low --sbatch=--constraint=avx2")
+    slurm.add_argument("--sbatch-program", default="sbatch", help="the sbatch to call (default: sbatch on PATH)")
+    slurm.add_argument("--dry-run", action="store_true", help="print the batch script; submit nothing")
+    slurm.add_argument("--wait", action="store_true", help="wait until the array has ended (polling squeue), then plot")
     args = parser.parse_args(argv)
+    if args.backend not in ("local", "slurm"):
+        parser.error("unknown backend %r in --backend (local or slurm)" % args.backend)
+    if args.backend == "local":
+        given = [name for name, value in (("--partition", args.partition), ("--time", args.time),
+                                          ("--cpus-per-task", args.cpus_per_task), ("--mem", args.mem),
+                                          ("--account", args.account), ("--sbatch", args.sbatch),
+                                          ("--dry-run", args.dry_run), ("--wait", args.wait)) if value]
+        if given:
+            parser.error("%s %s only for --backend slurm" % (", ".join(given), "is" if len(given) == 1 else "are"))
+    if args.cpus_per_task is not None and args.cpus_per_task < 1:
+        parser.error("--cpus-per-task must be >= 1, got %d" % args.cpus_per_task)
+    for option in args.sbatch:
+        if not option.startswith("-"):
+            parser.error("--sbatch %r is not an sbatch option (write --sbatch=--name=value)" % option)
+    if args.jobs is None and args.backend == "local":
+        args.jobs = os.cpu_count() or 1
     # Preset values fill what was not given.
     for key, value in PRESETS[args.preset].items():
         if getattr(args, key) is None:
             setattr(args, key, value)
-    if args.jobs < 1:
+    if args.jobs is not None and args.jobs < 1:
         parser.error("--jobs must be >= 1, got %d" % args.jobs)
     for task in split(args.tasks):
         if task not in ("walk", "run"):
@@ -152,28 +195,151 @@ def summary_line(output):
     return output.strip().splitlines()[-1] if output.strip() else "(no output)"
 
 
-def main(argv):
-    args = parse_args(argv)
-    train_move = find_executable("train_move", args.train_move)
-    os.makedirs(args.output_dir, exist_ok=True)
-    grid = [(t, c, b, s) for t in split(args.tasks) for b in split(args.batches, int)
-            for c in split(args.conditions) for s in split(args.seeds, int)]
-    # The grid and its budgets, for the record (and the plot's title).
-    manifest = {key: getattr(args, key) for key in PRESETS["study"]}
-    manifest.update(preset=args.preset, runs=[run_name(*g) for g in grid], extra=args.extra)
-    with open(os.path.join(args.output_dir, "study.json.tmp"), "w") as f:
-        json.dump(manifest, f, indent=1)
-    os.replace(os.path.join(args.output_dir, "study.json.tmp"), os.path.join(args.output_dir, "study.json"))
+def sbatch_line(option):
+    """One #SBATCH line; a value with spaces is double-quoted (sbatch strips the quotes)."""
+    if "\n" in option or '"' in option:
+        sys.exit("run_study: sbatch option %r: newlines and double quotes cannot go into a batch script" % option)
+    name, sep, value = option.partition("=")
+    if sep and any(c.isspace() for c in value):
+        return '#SBATCH %s="%s"' % (name, value)
+    if not sep and any(c.isspace() for c in option):
+        sys.exit("run_study: sbatch option %r has a space: write it --name=value" % option)
+    return "#SBATCH " + option
 
+
+def batch_script(args, grid, commands):
+    """The job array: task i runs the grid's run i (the same train_move command as the local
+    backend, with --resume), its output appended to the run's train.log."""
+    output_dir = os.path.abspath(args.output_dir)
+    options = ["--job-name=%s" % args.job_name,
+               "--array=0-%d%s" % (len(grid) - 1, "" if args.jobs is None else "%%%d" % args.jobs),
+               "--ntasks=1", "--cpus-per-task=%d" % (args.cpus_per_task or 1),
+               "--output=%s/slurm/%%A_%%a.out" % output_dir,
+               # A requeued (preempted, failed node) task starts this script again: the run resumes.
+               "--requeue", "--open-mode=append"]
+    for name in ("partition", "time", "mem", "account"):
+        if getattr(args, name):
+            options.append("--%s=%s" % (name, getattr(args, name)))
+    options += args.sbatch
+    lines = ["#!/bin/bash",
+             "# run_study.py --backend slurm: %d runs of the %s preset in %s, one array task per run." % (
+                 len(grid), args.preset, output_dir),
+             "# Every path here must be the same on every node (a shared file system)."]
+    lines += [sbatch_line(option) for option in options]
+    lines += ["set -euo pipefail",
+              "export OMP_NUM_THREADS=1",
+              'case "${SLURM_ARRAY_TASK_ID:?run_study: this is a Slurm array job script: submit it with sbatch}" in']
+    for index, (g, cmd) in enumerate(zip(grid, commands)):
+        run_dir = os.path.join(output_dir, run_name(*g))
+        lines.append("  %d) run_dir=%s; cmd=(%s) ;;" % (index, shlex.quote(run_dir), " ".join(shlex.quote(c) for c in cmd)))
+    lines += ['  *) echo "run_study: no run $SLURM_ARRAY_TASK_ID in this array (0-%d)" >&2; exit 2 ;;' % (len(grid) - 1),
+              "esac",
+              'if [ ! -x "${cmd[0]}" ]; then',
+              '  echo "run_study: ${cmd[0]} is not an executable on $(hostname): train_move must be on a file system'
+              ' every node sees, under the same path" >&2',
+              "  exit 2",
+              "fi",
+              'mkdir -p "$run_dir"',
+              'printf \'$ %s   # slurm job %s_%s on %s, restart %s\\n\' "${cmd[*]}" "${SLURM_ARRAY_JOB_ID:-?}" '
+              '"$SLURM_ARRAY_TASK_ID" "$(hostname)" "${SLURM_RESTART_COUNT:-0}" >> "$run_dir/train.log"',
+              'exec "${cmd[@]}" >> "$run_dir/train.log" 2>&1',
+              ""]
+    return "\n".join(lines)
+
+
+def last_output(run_dir):
+    """The train.log of a run, from its last invocation on."""
+    try:
+        with open(os.path.join(run_dir, "train.log")) as log:
+            text = log.read()
+    except OSError:
+        return ""
+    at = text.rfind("\n$ ")
+    return text[at + 1:] if at >= 0 else text
+
+
+def wait_for_array(args, sbatch, job):
+    """Polls squeue (beside sbatch) every 2 s until no task of the array is pending or running."""
+    squeue = os.path.join(os.path.dirname(sbatch), "squeue")
+    if not os.access(squeue, os.X_OK):
+        squeue = shutil.which("squeue") or squeue
+    errors = 0
+    while True:
+        proc = subprocess.run([squeue, "--noheader", "--array", "--jobs", job, "--format=%i %T"],
+                              capture_output=True, text=True, check=False)
+        if proc.returncode == 0 and not proc.stdout.strip():
+            return
+        if proc.returncode != 0:
+            if "Invalid job id" in proc.stderr:  # ended and already purged by slurmctld
+                return
+            errors += 1
+            if errors >= 30:
+                sys.exit("run_study: squeue keeps failing while waiting for job %s: %s" % (job, proc.stderr.strip()))
+        else:
+            errors = 0
+        time.sleep(2)
+
+
+def submit_slurm(args, grid, commands):
+    """Submits (or with --dry-run prints) the array. Returns the number of runs not finished
+    (with --wait), 0 after a plain submission, or None for a dry run."""
+    script = batch_script(args, grid, commands)
+    if args.dry_run:
+        sys.stdout.write(script)
+        return None
+    sbatch = shutil.which(args.sbatch_program)
+    if sbatch is None:
+        print("run_study: --backend slurm needs sbatch (Slurm's client; Debian package slurm-client): %r not found%s"
+              % (args.sbatch_program, " on PATH" if os.sep not in args.sbatch_program else ""), file=sys.stderr)
+        sys.exit(2)
+    slurm_dir = os.path.join(os.path.abspath(args.output_dir), "slurm")
+    os.makedirs(slurm_dir, exist_ok=True)
+    path = os.path.join(slurm_dir, "study.sbatch")
+    with open(path + ".tmp", "w") as f:
+        f.write(script)
+    os.replace(path + ".tmp", path)
+    cmd = [sbatch, "--parsable", path]
+    print("run_study: %d runs (%s preset) as one Slurm job array: %s" % (len(grid), args.preset, " ".join(cmd)), flush=True)
+    start = time.time()
+    proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    # --parsable prints "jobid[;cluster]".
+    job = proc.stdout.strip().split(";")[0]
+    if proc.returncode != 0 or not job.isdigit():
+        sys.exit("run_study: sbatch failed (rc=%d): %s" % (proc.returncode,
+                                                           (proc.stderr + proc.stdout).strip() or "no output"))
+    print("run_study: submitted job array %s; each task logs to its run's train.log and to %s/%s_<task>.out"
+          % (job, slurm_dir, job), flush=True)
+    if args.wait:
+        wait_for_array(args, sbatch, job)
+    if not args.wait:
+        print("run_study: watch it with `squeue -j %s`; when it has ended, `plot_study.py %s` draws the figures "
+              "(submitting again resumes unfinished runs and skips finished ones)" % (job, args.output_dir), flush=True)
+        return 0
+    failed = 0
+    for done, g in enumerate(grid, 1):
+        run_dir = os.path.join(args.output_dir, run_name(*g))
+        output = last_output(run_dir)
+        finished = os.path.exists(os.path.join(run_dir, "done"))
+        failed += not finished
+        status = "skipped (done)" if "is done already" in output else ("ok" if finished else "FAILED")
+        print("[%d/%d] %s: %s: %s" % (done, len(grid), run_name(*g), status, summary_line(output)), flush=True)
+    print("run_study: job array %s ended: %d of %d runs finished in %.0f s%s" % (
+        job, len(grid) - failed, len(grid), time.time() - start, "" if not failed else ", %d FAILED" % failed),
+        flush=True)
+    return failed
+
+
+def run_local(args, grid, commands):
+    """Runs the grid here, --jobs at a time. Returns the number of failed runs."""
     print("run_study: %d runs (%s preset), %d at a time, in %s" % (len(grid), args.preset, args.jobs, args.output_dir),
           flush=True)
     failed = 0
     start = time.time()
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
         futures = {}
-        for g in grid:
+        for g, cmd in zip(grid, commands):
             run_dir = os.path.join(args.output_dir, run_name(*g))
-            futures[pool.submit(run_one, command(args, train_move, *g, run_dir), run_dir)] = g
+            futures[pool.submit(run_one, cmd, run_dir)] = g
         for done, future in enumerate(concurrent.futures.as_completed(futures), 1):
             g = futures[future]
             rc, output, seconds = future.result()
@@ -183,6 +349,37 @@ def main(argv):
                   flush=True)
     print("run_study: %d of %d runs finished in %.0f s%s" % (len(grid) - failed, len(grid), time.time() - start,
                                                             "" if not failed else ", %d FAILED" % failed), flush=True)
+    return failed
+
+
+def main(argv):
+    args = parse_args(argv)
+    train_move = os.path.abspath(find_executable("train_move", args.train_move))
+    grid = [(t, c, b, s) for t in split(args.tasks) for b in split(args.batches, int)
+            for c in split(args.conditions) for s in split(args.seeds, int)]
+    if not grid:
+        sys.exit("run_study: the grid is empty (--tasks %r, --batches %r, --conditions %r, --seeds %r)"
+                 % (args.tasks, args.batches, args.conditions, args.seeds))
+    output_dir = os.path.abspath(args.output_dir) if args.backend == "slurm" else args.output_dir
+    commands = [command(args, train_move, *g, os.path.join(output_dir, run_name(*g))) for g in grid]
+    if args.backend == "slurm" and args.dry_run:
+        submit_slurm(args, grid, commands)
+        return 0
+
+    os.makedirs(args.output_dir, exist_ok=True)
+    # The grid and its budgets, for the record (and the plot's title).
+    manifest = {key: getattr(args, key) for key in PRESETS["study"]}
+    manifest.update(preset=args.preset, runs=[run_name(*g) for g in grid], extra=args.extra, backend=args.backend)
+    with open(os.path.join(args.output_dir, "study.json.tmp"), "w") as f:
+        json.dump(manifest, f, indent=1)
+    os.replace(os.path.join(args.output_dir, "study.json.tmp"), os.path.join(args.output_dir, "study.json"))
+
+    if args.backend == "slurm":
+        failed = submit_slurm(args, grid, commands)
+        if not args.wait:
+            return 0
+    else:
+        failed = run_local(args, grid, commands)
 
     if not args.no_plot and failed == 0:
         plot = args.plot_study or os.path.join(os.path.dirname(os.path.abspath(__file__)), "plot_study.py")
