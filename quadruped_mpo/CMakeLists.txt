@@ -186,3 +186,19 @@ endif()
 
 # libFuzzer targets (-DQUADRUPED_FUZZ=ON, launch_scripts/scripts/fuzz.sh) and the gtest replaying their corpus.
 include(fuzz/fuzz.cmake)
+
+# ---------------------------------------------------------------------------------------------
+# The study on a real Slurm (issue 15): run_study.py --backend slurm against a one-node cluster
+# that the test starts itself (munged, slurmctld, slurmd on private ports; skipped, saying why,
+# where the Slurm packages are missing); the local and Slurm curves equal, a cancelled task
+# resumed. About 50 s. Links no library of this package: it drives the programs.
+# ---------------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_study_slurm.cpp)
+  catkin_add_gtest(test_study_slurm test/test_study_slurm.cpp TIMEOUT 300)
+  target_link_libraries(test_study_slurm ${GTEST_MAIN_LIBRARIES})
+  add_dependencies(test_study_slurm train_move)
+  target_compile_definitions(test_study_slurm PRIVATE
+    QUADRUPED_MPO_TRAIN_MOVE="$<TARGET_FILE:train_move>"
+    QUADRUPED_MPO_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
+    QUADRUPED_MPO_PYTHON="${PYTHON_EXECUTABLE}")
+endif()
