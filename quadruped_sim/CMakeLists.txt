@@ -5,8 +5,9 @@ project(quadruped_sim)
 # Dependencies
 # ---------------------------------------------------------------------------------------------
 # The components are the ROS nodes' (section "ROS nodes" at the end); the library uses none.
+# quadruped_common: the episode seeds the learner uses too (seeds.h).
 find_package(catkin REQUIRED COMPONENTS
-  geometry_msgs quadruped_msgs roscpp rosgraph_msgs sensor_msgs std_srvs tf2_ros)
+  quadruped_common geometry_msgs quadruped_msgs roscpp rosgraph_msgs sensor_msgs std_srvs tf2_ros)
 # MuJoCo 2.2 (Debian's libmujoco-dev) provides the imported target mujoco::mujoco; catkin_package
 # exports plain variables, so they are filled from the target.
 # (GLVND: the OpenGL that MuJoCo's config looks for, chosen here to keep CMake quiet about it.)
@@ -18,6 +19,7 @@ set(mujoco_LIBRARIES mujoco::mujoco)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES quadruped_move_env quadruped_sim_node_logic
+  CATKIN_DEPENDS quadruped_common
   DEPENDS mujoco
 )
 
@@ -106,6 +108,7 @@ add_library(quadruped_sim_node_logic
 target_include_directories(quadruped_sim_node_logic PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_features(quadruped_sim_node_logic PUBLIC cxx_std_17)
+target_link_libraries(quadruped_sim_node_logic PUBLIC quadruped_common)
 
 # sim_node puts the environment on the ROS graph; lockstep_driver answers its steps (recording, demos).
 add_executable(sim_node

@@ -15,6 +15,7 @@
 
   <!-- Environment library -->
   <depend>mujoco</depend>
+  <depend>quadruped_common</depend>
 
   <!-- ROS nodes: sim_node, lockstep_driver, bench_lockstep_ros. Build and exec only: no installed
        header includes them, so they are not exported (CATKIN_DEPENDS) to users of the libraries. -->

@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
     const quadruped_symmetry::SagittalMirror mirror = quadruped_symmetry::deriveMoveMirror(env);
     const quadruped_mpo::MpoMirror mpo_mirror{mirror.observation, mirror.action};
     quadruped_mpo::Agent agent(config.agent, mpo_mirror);
-    agent.load(run_dir + "/" + quadruped_mpo::ExperimentFiles::kCheckpoint);
+    agent.load(run_dir + "/" + quadruped_mpo::RunFiles::kCheckpoint);
     const quadruped_mpo::GaussianPolicy<float>& policy = agent.learner().policy();
     const std::vector<Pair> pairs = hingePairs(env.model(), mirror);
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "quadruped_mpo/random_normal.h"
-#include "quadruped_sim/seed_sequence.h"
+#include "quadruped_common/seeds.h"
 
 namespace quadruped_mpo {
 
@@ -28,13 +28,6 @@ NStepConfig nStepConfig(const MpoConfig& mpo) {
   return config;
 }
 
-// Streams of the run's seed, mixed as the learner mixes its own (it uses 1 and 2): 3 samples the
-// replay, 4 the free-running actor's actions.
-std::mt19937_64 seededEngine(std::uint64_t seed, std::uint32_t stream) {
-  std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), stream};
-  return std::mt19937_64(sequence);
-}
-
 [[noreturn]] void rejectStep(const std::string& what) { throw std::invalid_argument("Agent::observe: " + what); }
 
 }  // namespace
@@ -45,10 +38,10 @@ Agent::Agent(const AgentConfig& config, std::optional<MpoMirror> mirror)
       learner_(config_.mpo, mirror_),
       replay_(config_.mpo.observation_dim, config_.mpo.action_dim, replayConfig(config_.mpo)),
       n_step_config_(nStepConfig(config_.mpo)),
-      replay_rng_(seededEngine(config_.mpo.seed, 3)),
+      replay_rng_(quadruped_common::seededEngine(config_.mpo.seed, 3)),
       row_time_(std::chrono::steady_clock::now()),
       actor_policy_(learner_.policy()),
-      actor_rng_(seededEngine(config_.mpo.seed, 4)) {
+      actor_rng_(quadruped_common::seededEngine(config_.mpo.seed, 4)) {
   actorLocked(0);
 }
 
@@ -109,13 +102,8 @@ void Agent::validateStep(const ActorEpisode& episode, const float* observation, 
     return;
   }
   if (!episode.running) throw std::logic_error("Agent::observe: a non-first step arrived outside an episode");
-  if (!std::isfinite(info.reward)) rejectStep("reward is " + std::to_string(info.reward) + ", not finite");
-  if (!(info.discount >= 0.0 && info.discount <= 1.0)) {
-    rejectStep("discount is " + std::to_string(info.discount) + ", outside [0, 1]");
-  }
-  if (info.truncated && !info.last) rejectStep("truncated is set on a step that is not last");
-  if (info.truncated && info.discount == 0.0) rejectStep("a truncation with discount 0 (a truncation bootstraps)");
-  if (info.discount == 0.0 && !info.last) rejectStep("discount 0 on a step that is not last (a termination ends the episode)");
+  const std::string violation = stepRuleViolation(info.reward, info.discount, info.last, info.truncated);
+  if (!violation.empty()) rejectStep(violation);
 }
 
 const Eigen::VectorXf& Agent::observeLocked(int actor, const float* observation, int size, const StepInfo& info) {
@@ -355,11 +343,11 @@ bool Agent::evaluating() const {
 std::uint64_t Agent::nextEpisodeSeed() const {
   std::lock_guard<std::mutex> lock(mutex_);
   if (nextEpisodeEvaluates()) return evaluationSeed(static_cast<int>(counters_.evaluations_in_block));
-  return quadruped_sim::episodeSeed(config_.mpo.seed, static_cast<std::uint64_t>(counters_.episodes));
+  return quadruped_common::episodeSeed(config_.mpo.seed, static_cast<std::uint64_t>(counters_.episodes));
 }
 
 std::uint64_t Agent::evaluationSeed(int j) {
-  return quadruped_sim::episodeSeed(kEvaluationSetSeed, kEvaluationSeedBase + static_cast<std::uint64_t>(j));
+  return quadruped_common::episodeSeed(kEvaluationSetSeed, kEvaluationSeedBase + static_cast<std::uint64_t>(j));
 }
 
 bool Agent::nextEpisodeEvaluates() const {

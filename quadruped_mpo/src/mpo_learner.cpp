@@ -1,5 +1,7 @@
 #include "quadruped_mpo/mpo_learner.h"
 
+#include "quadruped_common/seeds.h"
+
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -63,12 +65,6 @@ void requireFinite(const char* where, const char* what, const Eigen::Ref<const E
   }
 }
 
-// Two independent streams from one seed (std::seed_seq's mixing is fixed by the standard).
-std::mt19937_64 seededEngine(std::uint64_t seed, std::uint32_t stream) {
-  std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), stream};
-  return std::mt19937_64(sequence);
-}
-
 Eigen::VectorXf dualValues(const Eigen::VectorXf& raw) {
   return raw.unaryExpr([](float x) { return dualValue<float>(x); });
 }
@@ -82,8 +78,8 @@ MpoLearner::MpoLearner(const MpoConfig& config, std::optional<MpoMirror> mirror)
   State& s = state_;
   s.policy = GaussianPolicy<float>(obs, config_.policy_layers, act, config_.init_stddev, config_.min_stddev);
   s.critic = Critic<float>(obs, act, config_.critic_layers);
-  s.learner_rng = seededEngine(config_.seed, 1);
-  s.actor_rng = seededEngine(config_.seed, 2);
+  s.learner_rng = quadruped_common::seededEngine(config_.seed, 1);
+  s.actor_rng = quadruped_common::seededEngine(config_.seed, 2);
   s.policy.network().initialize(s.learner_rng, config_.init_scale, config_.output_init_scale);
   s.critic.network().initialize(s.learner_rng, config_.init_scale, config_.output_init_scale);
   s.target_policy = s.policy;
@@ -177,7 +173,7 @@ void MpoLearner::fitCritic(const TransitionBatch& batch, MpoStatistics& stats) {
   augmentation_.criticBatch(ws.critic_observations, ws.critic_actions, ws.critic_targets, batch.observation,
                             batch.action, ws.targets);
   const Eigen::MatrixXf& q = s.critic.forward(ws.critic, ws.critic_observations, ws.critic_actions);
-  stats.mean_q = q.mean();
+  stats.q_mean = q.mean();
   stats.critic_loss = criticLoss<float>(ws.grad_q, q, ws.critic_targets);
   ws.critic_gradient.setZero(s.critic.network().numParameters());
   s.critic.backward(ws.critic_gradient, ws.critic, ws.grad_q);
@@ -227,14 +223,14 @@ bool MpoLearner::improvePolicy(const TransitionBatch& batch, MpoStatistics& stat
   stats.kl_loss = m.kl_loss;
   stats.kl_mean = m.kl_mean.mean();
   stats.kl_stddev = m.kl_stddev.mean();
-  stats.e_step_kl = e.kl;
+  stats.kl_e_step = e.kl;
   stats.penalty_kl = penalty.kl;
   stats.temperature = duals(kTemperature);
   stats.penalty_temperature = duals(kPenaltyTemperature);
   stats.alpha_mean = alpha_mean.mean();
   stats.alpha_stddev = alpha_stddev.mean();
   stats.mean_policy_stddev = ws.policy.stddev.mean();
-  stats.mirror_error = augmentation_.mirror()
+  stats.policy_mirror_error = augmentation_.mirror()
                            ? policyMirrorError(s.policy, ws.mirror, *augmentation_.mirror(), batch.next_observation)
                            : std::numeric_limits<float>::quiet_NaN();
   return std::isfinite(e.temperature_loss) && std::isfinite(penalty.temperature_loss);

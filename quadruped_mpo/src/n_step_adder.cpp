@@ -34,6 +34,17 @@ void NStepAdder::observeFirst(const ConstVector& observation) {
   in_episode_ = true;
 }
 
+std::string stepRuleViolation(double reward, double discount, bool last, bool truncated) {
+  if (!std::isfinite(reward) || std::abs(reward) > std::numeric_limits<float>::max()) {
+    return "reward is " + std::to_string(reward) + " (not a finite float)";
+  }
+  if (!(discount >= 0.0 && discount <= 1.0)) return "discount is " + std::to_string(discount) + ", outside [0, 1]";
+  if (truncated && !last) return "truncated is set on a step that is not last";
+  if (truncated && discount == 0.0) return "discount is 0 on a truncated step (a truncation bootstraps)";
+  if (discount == 0.0 && !last) return "discount is 0 on a step that is not last (a termination ends the episode)";
+  return {};
+}
+
 void NStepAdder::add(const ConstVector& action, double reward, double discount, const ConstVector& next_observation,
                      bool last, bool truncated) {
   // Every check before any change, so a refusal loses nothing.
@@ -41,23 +52,9 @@ void NStepAdder::add(const ConstVector& action, double reward, double discount, 
     throw std::logic_error("NStepAdder::add: no episode running (call observeFirst() after a reset)");
   }
   requireFiniteVector(action, replay_->actionSize(), "NStepAdder::add: action");
-  // The replay stores float32: a reward beyond its range would become infinite there.
-  if (!std::isfinite(reward) || std::abs(reward) > std::numeric_limits<float>::max()) {
-    throw std::invalid_argument("NStepAdder::add: reward is " + std::to_string(reward) + " (not a finite float)");
-  }
-  if (!(discount >= 0.0 && discount <= 1.0)) {
-    throw std::invalid_argument("NStepAdder::add: discount must be in [0, 1], got " + std::to_string(discount));
-  }
   requireFiniteVector(next_observation, replay_->observationSize(), "NStepAdder::add: next_observation");
-  if (truncated && !last) {
-    throw std::invalid_argument("NStepAdder::add: truncated is set but last is not");
-  }
-  if (truncated && discount == 0.0) {
-    throw std::invalid_argument("NStepAdder::add: discount is 0 on a truncated step (a truncation bootstraps)");
-  }
-  if (discount == 0.0 && !last) {
-    throw std::invalid_argument("NStepAdder::add: discount is 0 but last is not set (a termination ends the episode)");
-  }
+  const std::string violation = stepRuleViolation(reward, discount, last, truncated);
+  if (!violation.empty()) throw std::invalid_argument("NStepAdder::add: " + violation);
 
   // The new step waits for n-1 more; the oldest is complete once n are pending.
   pending_.push_back(Pending{last_observation_, action, reward, discount});

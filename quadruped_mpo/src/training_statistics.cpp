@@ -42,8 +42,8 @@ std::vector<double> statisticsValues(const StatisticsRow& row) {
 void StatisticsAccumulator::add(const MpoStatistics& s) {
   // A refused update measured nothing worth averaging (its loss was not finite).
   if (s.skipped) return;
-  const double values[kFields] = {s.critic_loss, s.policy_loss, s.kl_mean,      s.kl_stddev,    s.e_step_kl,
-                                  s.temperature, s.alpha_mean,  s.alpha_stddev, s.mean_q,       s.mirror_error};
+  const double values[kFields] = {s.critic_loss, s.policy_loss, s.kl_mean,      s.kl_stddev,    s.kl_e_step,
+                                  s.temperature, s.alpha_mean,  s.alpha_stddev, s.q_mean,       s.policy_mirror_error};
   for (int i = 0; i < kFields; ++i) sums_[i] += values[i];
   ++count_;
 }

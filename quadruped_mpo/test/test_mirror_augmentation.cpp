@@ -162,8 +162,8 @@ TEST(MirrorAugmentation, AugmentedLearnerBecomesMoreSymmetric) {
   const float augmented_error = augmented.mirrorError(states, mirror);
   EXPECT_LT(augmented_error, 0.5f * normal_error) << "normal " << normal_error << " augmented " << augmented_error;
   // The statistics carry the same metric (on the batch's next states, before the step).
-  EXPECT_TRUE(std::isfinite(normal_stats.mirror_error));
-  EXPECT_LT(augmented_stats.mirror_error, normal_stats.mirror_error);
+  EXPECT_TRUE(std::isfinite(normal_stats.policy_mirror_error));
+  EXPECT_LT(augmented_stats.policy_mirror_error, normal_stats.policy_mirror_error);
   // Both still learn the task where the data is.
   EXPECT_LT(testing::optimumError(augmented, task, 200, 5), 0.15f);
 }

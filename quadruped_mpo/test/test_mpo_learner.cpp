@@ -82,7 +82,7 @@ TEST(MpoLearner, LearnsTheOptimumOfAContextualBandit) {
   // The critic fits the bandit's rewards and the policy narrows.
   EXPECT_LT(stats.critic_loss, 0.01f);
   EXPECT_LT(stats.mean_policy_stddev, 0.5f);
-  EXPECT_TRUE(std::isnan(stats.mirror_error));  // no mirror given
+  EXPECT_TRUE(std::isnan(stats.policy_mirror_error));  // no mirror given
 }
 
 TEST(MpoLearner, StatisticsReportTheConstraints) {
@@ -99,7 +99,7 @@ TEST(MpoLearner, StatisticsReportTheConstraints) {
   EXPECT_NEAR(first.mean_policy_stddev, 0.7f, 0.01f);
   for (int step = 0; step < 1500; ++step) stats = learner.update(banditBatch(task, 64, data));
   // The temperature dual holds the E-step KL near epsilon, the M-step stays near its bounds.
-  EXPECT_NEAR(stats.e_step_kl, config.epsilon, 0.05f);
+  EXPECT_NEAR(stats.kl_e_step, config.epsilon, 0.05f);
   EXPECT_LT(stats.kl_mean, 10 * config.epsilonMeanPerDimension());
   EXPECT_LT(stats.temperature, first.temperature);
   for (int i = 0; i < learner.rawDuals().size(); ++i) EXPECT_GE(learner.rawDuals()(i), config.dual_floor);

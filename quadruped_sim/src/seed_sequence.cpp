@@ -8,22 +8,12 @@ namespace quadruped_sim {
 namespace {
 
 constexpr uint64_t kGolden = 0x9E3779B97F4A7C15ULL;
-
-// splitmix64's output function (Steele, Lea, Flood 2014): a bijection with good avalanche.
-uint64_t mix(uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
+using quadruped_common::splitmix64;
 
 }  // namespace
 
-uint64_t episodeSeed(uint64_t base_seed, uint64_t episode_id) {
-  return mix(mix(base_seed) + (episode_id + 1) * kGolden);
-}
-
 SeededActions::SeededActions(uint64_t seed, int size, double low, double high)
-    : state_(mix(seed)), size_(size), low_(low), high_(high) {
+    : state_(splitmix64(seed)), size_(size), low_(low), high_(high) {
   if (size <= 0) throw std::invalid_argument("SeededActions: size " + std::to_string(size) + " is not positive");
   if (!(std::isfinite(low) && std::isfinite(high) && low < high)) {
     throw std::invalid_argument("SeededActions: range [" + std::to_string(low) + ", " + std::to_string(high) +
@@ -35,7 +25,7 @@ void SeededActions::next(double* out) {
   for (int i = 0; i < size_; ++i) {
     // splitmix64 stream; the top 53 bits make a double uniform in [0, 1).
     state_ += kGolden;
-    const double unit = static_cast<double>(mix(state_) >> 11) * 0x1.0p-53;
+    const double unit = static_cast<double>(splitmix64(state_) >> 11) * 0x1.0p-53;
     out[i] = low_ + (high_ - low_) * unit;
   }
 }

@@ -8,11 +8,12 @@ catkin_package(
   LIBRARIES ${PROJECT_NAME}
 )
 
-# ROS-free library: atomic file writes, checksums, CSV.
+# ROS-free library: atomic file writes, checksums, CSV, seeded streams, binary framing.
 add_library(${PROJECT_NAME}
   src/atomic_file.cpp
   src/crc32.cpp
   src/csv_writer.cpp
+  src/seeds.cpp
 )
 target_include_directories(${PROJECT_NAME} PUBLIC include)
 target_compile_features(${PROJECT_NAME} PUBLIC cxx_std_17)

@@ -103,7 +103,7 @@ class Agent {
   bool betweenEpisodes() const;
   // Whether actor 0's running episode (or, between its episodes, its next one) is an evaluation episode.
   bool evaluating() const;
-  // The reset seed for the next episode (between episodes; quadruped_sim::episodeSeed): a training
+  // The reset seed for the next episode (between episodes; quadruped_common::episodeSeed): a training
   // episode gets episode id episodes() of the config's seed, as the sim node's own sequence would;
   // an evaluation episode the j-th seed of one fixed set (j = its place in its block, ids from
   // kEvaluationSeedBase of kEvaluationSetSeed, whatever the run's seed), so every evaluation of

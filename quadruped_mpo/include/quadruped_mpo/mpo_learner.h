@@ -33,25 +33,25 @@ struct MpoStatistics {
   float kl_loss = 0;                 // sum_d alpha_d KL_d, mean and stddev parts together
   float kl_mean = 0;                 // KL(pi_target || pi_mu), mean over action dimensions
   float kl_stddev = 0;               // KL(pi_target || pi_sigma), mean over action dimensions
-  float e_step_kl = 0;               // mean_j sum_i w_ij log(N w_ij): E-step weights against uniform
+  float kl_e_step = 0;               // mean_j sum_i w_ij log(N w_ij): E-step weights against uniform
   float penalty_kl = 0;              // the same for the action-penalisation weights
   float temperature = 0;             // eta
   float penalty_temperature = 0;     // the action penalisation's eta
   float alpha_mean = 0;              // mean over dimensions
   float alpha_stddev = 0;            // mean over dimensions
-  float mean_q = 0;                  // mean online Q(s_t, a_t) over the critic batch
+  float q_mean = 0;                  // mean online Q(s_t, a_t) over the critic batch
   float mean_target = 0;             // mean TD target y
   float mean_policy_stddev = 0;      // mean online stddev at s'
   float critic_gradient_norm = 0;    // before clipping
   float policy_gradient_norm = 0;    // before clipping
   // E_j || mu(M_s s'_j) - M_a mu(s'_j) || before the update; NaN when the learner has no mirror.
-  float mirror_error = 0;
+  float policy_mirror_error = 0;
 };
 
 class MpoLearner {
  public:
   // Validates config (std::invalid_argument naming the field). A mirror is required when
-  // config.augmentation is on; given with augmentation off, it only feeds mirror_error.
+  // config.augmentation is on; given with augmentation off, it only feeds policy_mirror_error.
   explicit MpoLearner(const MpoConfig& config, std::optional<MpoMirror> mirror = std::nullopt);
 
   // The action for one observation: a sample of the online policy (from the acting random

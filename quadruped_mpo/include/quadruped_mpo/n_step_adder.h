@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <string>
 
 #include "quadruped_mpo/replay_buffer.h"
 
@@ -25,6 +26,12 @@ struct NStepConfig {
 //   D   = prod_{j<=n'} d_{t+j},
 // n' = n, or what is left of the episode at its end. A termination (discount 0) gives D = 0; a
 // time-limit truncation keeps its discount (1) and so bootstraps from the final observation.
+// The rules of a step after the first, in one place for the adder and the agent that feeds it:
+// a finite reward within float range (the replay stores float32), a discount in [0, 1], truncated
+// only on a last step and never with discount 0 (a truncation bootstraps), discount 0 only on a
+// last step (a termination ends the episode). Empty when they hold, else what is wrong.
+std::string stepRuleViolation(double reward, double discount, bool last, bool truncated);
+
 class NStepAdder {
  public:
   // replay must outlive the adder; its sizes are the ones checked here.

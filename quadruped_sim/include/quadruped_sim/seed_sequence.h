@@ -6,11 +6,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "quadruped_common/seeds.h"
+
 namespace quadruped_sim {
 
-// The reset seed of episode episode_id of a sim started with base_seed (splitmix64 of both, so
-// nearby base seeds give unrelated episodes).
-uint64_t episodeSeed(uint64_t base_seed, uint64_t episode_id);
+// The reset seed of episode episode_id of a sim started with base_seed (quadruped_common's, which
+// the learner uses too without depending on the simulator).
+using quadruped_common::episodeSeed;
 
 // Actions with entries uniform in [low, high), the same on every platform (no std::
 // distribution, whose output the standard leaves to the implementation).
