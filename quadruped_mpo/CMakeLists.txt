@@ -27,6 +27,7 @@ catkin_package(
 # explicitly (ROS nodes of this package must not land in it).
 set(quadruped_mpo_core_sources
     src/mpo_config.cpp
+    src/mpo_fields.cpp
     src/mlp.cpp
     src/gaussian_policy.cpp
     src/critic.cpp
@@ -91,15 +92,18 @@ endif()
 # ---------------------------------------------------------------------------------------------
 # ROS-free and MuJoCo-free: learner + replay + n-step adder + schedule, fed environment steps; the
 # in-process runner and the ROS learner node both drive it.
+# The run shell around it (training_run.h) serves all three drivers: train_move, the learner
+# node, train_from_bag. The episode seeds come from quadruped_common, as the sim's do.
 add_library(quadruped_mpo_agent
   src/agent_config.cpp
+  src/agent_fields.cpp
   src/presets.cpp
   src/training_statistics.cpp
   src/agent.cpp
   src/agent_checkpoint.cpp
+  src/training_run.cpp
 )
-# (quadruped_sim_node_logic, ROS- and MuJoCo-free, for the episode seed sequence of nextEpisodeSeed.)
-target_link_libraries(quadruped_mpo_agent PUBLIC quadruped_mpo_core quadruped_sim_node_logic)
+target_link_libraries(quadruped_mpo_agent PUBLIC quadruped_mpo_core)
 
 # One training run on the Move environment in-process (links MuJoCo through quadruped_move_env);
 # episode seeds come from the sim node's sequence (quadruped_sim_node_logic, ROS-free) so that a
@@ -135,6 +139,12 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(test_agent test/test_agent.cpp)
     target_link_libraries(test_agent quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
   endif()
+  # The run shell of every driver (files, resume, cadence, done marker, progress line).
+  catkin_add_gtest(test_training_run test/test_training_run.cpp)
+  target_link_libraries(test_training_run quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
+  # The hyper-parameter table: describe(), train_move's options, a run's saved arguments.
+  catkin_add_gtest(test_agent_fields test/test_agent_fields.cpp)
+  target_link_libraries(test_agent_fields quadruped_mpo_experiment ${GTEST_MAIN_LIBRARIES})
   # The learner's config and the named presets (presets.cpp lives beside AgentConfig).
   catkin_add_gtest(test_mpo_config test/test_mpo_config.cpp)
   target_link_libraries(test_mpo_config quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
@@ -161,13 +171,15 @@ endif()
 add_library(quadruped_mpo_node_logic STATIC
   nodes/step_stream.cpp
   nodes/mirror_from_message.cpp
+  nodes/statistics_message.cpp
 )
 target_include_directories(quadruped_mpo_node_logic PUBLIC nodes)
 target_link_libraries(quadruped_mpo_node_logic PUBLIC quadruped_mpo_core)
 add_dependencies(quadruped_mpo_node_logic ${catkin_EXPORTED_TARGETS})
 
-add_executable(learner_node nodes/learner_node.cpp nodes/learner_params.cpp)
-target_link_libraries(learner_node quadruped_mpo_node_logic quadruped_mpo_experiment ${catkin_LIBRARIES})
+# The node links the agent and its run shell only: neither MuJoCo nor the simulator.
+add_executable(learner_node nodes/learner_node.cpp nodes/learner_params.cpp nodes/sim_channel.cpp nodes/graph_waits.cpp)
+target_link_libraries(learner_node quadruped_mpo_node_logic quadruped_mpo_agent ${catkin_LIBRARIES})
 add_dependencies(learner_node ${catkin_EXPORTED_TARGETS})
 install(TARGETS learner_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

@@ -164,14 +164,14 @@ inline quadruped_mpo::ExperimentConfig inProcessConfig(const ros::NodeHandle& pn
   config.episode_steps = episode_steps;
   config.environment_step_budget = environment_steps;
   config.output_dir = output_dir;
-  config.checkpoint_interval = 0;
+  config.checkpoint_every_steps = 0;
   config.progress = false;
   return config;
 }
 
 // Waits for the learner's done marker in dir (it writes it last, before it exits).
 inline bool waitForDone(const std::string& dir, double timeout) {
-  return spinUntil([&] { return fileExists(dir + "/" + quadruped_mpo::ExperimentFiles::kDone); }, timeout);
+  return spinUntil([&] { return fileExists(dir + "/" + quadruped_mpo::RunFiles::kDone); }, timeout);
 }
 
 // Starts `rosrun quadruped_mpo learner_node <args>` under this test's master, in the background.

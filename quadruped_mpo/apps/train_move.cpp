@@ -19,11 +19,11 @@ int main(int argc, char** argv) {
   try {
     parsed = quadruped_mpo::parseExperimentArguments(arguments);
   } catch (const std::invalid_argument& e) {
-    std::cerr << "train_move: " << e.what() << "\n" << quadruped_mpo::kExperimentUsage;
+    std::cerr << "train_move: " << e.what() << "\n" << quadruped_mpo::experimentUsage();
     return 2;
   }
   if (parsed.help) {
-    std::cout << quadruped_mpo::kExperimentUsage;
+    std::cout << quadruped_mpo::experimentUsage();
     return 0;
   }
   parsed.config.arguments = arguments;

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "quadruped_mpo/experiment.h"
+#include "quadruped_mpo/agent_fields.h"
 #include "quadruped_mpo/presets.h"
 
 namespace quadruped_mpo_node {
@@ -230,7 +230,9 @@ quadruped_mpo::AgentConfig readAgentConfig(ParamReader* reader) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("parameter ~preset: ") + e.what());
   }
-  forEachAgentField(&config, [&](const char* name, auto* field) { reader->read(name, field); });
+  quadruped_mpo::forEachAgentField(config, [&](const quadruped_mpo::FieldInfo& info, auto& field) {
+    reader->read(info.name, &field);
+  });
   std::string condition = "normal";
   std::string mode = "lockstep";
   reader->read("condition", &condition);
@@ -248,6 +250,94 @@ quadruped_mpo::AgentConfig readAgentConfig(ParamReader* reader) {
   // The config's own checks name its fields, which are the parameters' names.
   config.validate();
   return config;
+}
+
+void LearnerNodeConfig::validate() const {
+  const auto bad = [](const std::string& name, const std::string& value, const std::string& why) {
+    throw std::invalid_argument("parameter ~" + name + " = " + value + " " + why);
+  };
+  if (sim_namespaces.empty()) bad("sim_namespaces", "[]", "is empty: name at least one sim ('' is this namespace)");
+  if (sim_namespaces.size() > static_cast<std::size_t>(quadruped_mpo::Agent::kMaxActors)) {
+    bad("sim_namespaces", std::to_string(sim_namespaces.size()) + " sims",
+        "is more than the agent's " + std::to_string(quadruped_mpo::Agent::kMaxActors) + " actors");
+  }
+  for (std::size_t i = 0; i < sim_namespaces.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (sim_namespaces[i] == sim_namespaces[j]) bad("sim_namespaces", "'" + sim_namespaces[i] + "'", "is listed twice");
+    }
+  }
+  if (mirror_map_topic.empty()) bad("mirror_map_topic", "''", "is empty");
+  if (checkpoint_dir.empty()) bad("checkpoint_dir", "''", "is empty");
+  if (checkpoint_every_steps < 0) bad("checkpoint_every_steps", std::to_string(checkpoint_every_steps), "is negative");
+  if (max_environment_steps < 0) bad("max_environment_steps", std::to_string(max_environment_steps), "is negative");
+  if (max_gradient_steps < 0) bad("max_gradient_steps", std::to_string(max_gradient_steps), "is negative");
+  if (!(std::isfinite(statistics_period) && statistics_period >= 0)) {
+    bad("statistics_period", std::to_string(statistics_period), "is not a period >= 0");
+  }
+  if (threads < 1) bad("threads", std::to_string(threads), "is below 1");
+  if (!(std::isfinite(shutdown_grace) && shutdown_grace >= 0)) {
+    bad("shutdown_grace", std::to_string(shutdown_grace), "is not a time >= 0");
+  }
+  if (wait_for_subscribers < 0) bad("wait_for_subscribers", std::to_string(wait_for_subscribers), "is negative");
+  if (action_subscribers < 1) bad("action_subscribers", std::to_string(action_subscribers), "is below 1 (the sim itself)");
+  if (!(std::isfinite(answer_timeout) && answer_timeout >= 0)) {
+    bad("answer_timeout", std::to_string(answer_timeout), "is not a time >= 0");
+  }
+}
+
+LearnerNodeConfig readNodeConfig(ParamReader* reader) {
+  LearnerNodeConfig config;
+  reader->read("sim_namespaces", &config.sim_namespaces);
+  reader->read("mirror_map_topic", &config.mirror_map_topic);
+  reader->read("use_mirror", &config.use_mirror);
+  reader->read("checkpoint_dir", &config.checkpoint_dir);
+  reader->read("csv_path", &config.csv_path);
+  reader->read("resume", &config.resume);
+  reader->read("checkpoint_every_steps", &config.checkpoint_every_steps);
+  reader->read("max_environment_steps", &config.max_environment_steps);
+  reader->read("max_gradient_steps", &config.max_gradient_steps);
+  reader->read("learning", &config.learning);
+  reader->read("statistics_period", &config.statistics_period);
+  reader->read("threads", &config.threads);
+  reader->read("wait_for_subscribers", &config.wait_for_subscribers);
+  reader->read("action_subscribers", &config.action_subscribers);
+  reader->read("answer_timeout", &config.answer_timeout);
+  reader->read("shutdown_grace", &config.shutdown_grace);
+  config.validate();
+  return config;
+}
+
+quadruped_mpo::TrainingRunConfig nodeRunConfig(const LearnerNodeConfig& node, const quadruped_mpo::AgentConfig& agent,
+                                               const std::string& sim_names) {
+  quadruped_mpo::TrainingRunConfig run;
+  run.output_dir = node.checkpoint_dir;
+  run.curve_path = node.csv_path;
+  if (node.resume == "auto") {
+    run.start = quadruped_mpo::RunStart::kResume;
+  } else if (!node.resume.empty()) {
+    run.start = quadruped_mpo::RunStart::kFile;
+    run.resume_file = node.resume;
+  }
+  run.environment_step_budget = node.max_environment_steps;
+  run.gradient_step_budget = node.max_gradient_steps;
+  run.checkpoint_every_steps = node.checkpoint_every_steps;
+  const char* condition = agent.mpo.augmentation ? "augmented" : "normal";
+  std::ostringstream description;
+  description << "condition=" << condition << "\nsim_namespaces=" << sim_names
+              << "\nlearning=" << (node.learning ? "true" : "false")
+              << "\nmax_environment_steps=" << node.max_environment_steps
+              << "\nmax_gradient_steps=" << node.max_gradient_steps << '\n';
+  run.description = description.str();
+  // train_move's options for the same agent (its default preset, then what differs), so that the
+  // tools reading a run (gait_symmetry) rebuild this config. A run without a budget is saved with
+  // the largest one.
+  const std::int64_t budget = node.max_environment_steps > 0 ? node.max_environment_steps
+                                                             : std::numeric_limits<std::int64_t>::max();
+  run.arguments = {"--output-dir", node.checkpoint_dir, "--condition", condition, "--env-steps", std::to_string(budget)};
+  if (node.max_gradient_steps > 0) run.arguments.insert(run.arguments.end(), {"--gradient-steps", std::to_string(node.max_gradient_steps)});
+  const std::vector<std::string> fields = quadruped_mpo::fieldArguments(agent, quadruped_mpo::AgentConfig());
+  run.arguments.insert(run.arguments.end(), fields.begin(), fields.end());
+  return run;
 }
 
 }  // namespace quadruped_mpo_node

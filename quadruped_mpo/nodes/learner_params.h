@@ -11,55 +11,9 @@
 #include <vector>
 
 #include "quadruped_mpo/agent_config.h"
+#include "quadruped_mpo/training_run.h"
 
 namespace quadruped_mpo_node {
-
-// Calls visit(name, &field) for every hyper-parameter of config that is read as it is stored
-// (the MPO config's fields, then the agent's ratio and evaluation interval). The schedule and the
-// condition are read from ~mode and ~condition by readAgentConfig.
-template <typename Visitor>
-void forEachAgentField(quadruped_mpo::AgentConfig* config, Visitor&& visit) {
-  quadruped_mpo::MpoConfig& m = config->mpo;
-  visit("observation_dim", &m.observation_dim);
-  visit("action_dim", &m.action_dim);
-  visit("policy_layers", &m.policy_layers);
-  visit("critic_layers", &m.critic_layers);
-  visit("init_scale", &m.init_scale);
-  visit("output_init_scale", &m.output_init_scale);
-  visit("init_stddev", &m.init_stddev);
-  visit("min_stddev", &m.min_stddev);
-  visit("num_samples", &m.num_samples);
-  visit("epsilon", &m.epsilon);
-  visit("epsilon_mean", &m.epsilon_mean);
-  visit("divide_epsilon_mean_by_action_dim", &m.divide_epsilon_mean_by_action_dim);
-  visit("epsilon_stddev", &m.epsilon_stddev);
-  visit("action_penalization", &m.action_penalization);
-  visit("epsilon_penalty", &m.epsilon_penalty);
-  visit("init_log_temperature", &m.init_log_temperature);
-  visit("init_log_alpha_mean", &m.init_log_alpha_mean);
-  visit("init_log_alpha_stddev", &m.init_log_alpha_stddev);
-  visit("dual_floor", &m.dual_floor);
-  visit("policy_learning_rate", &m.policy_learning_rate);
-  visit("critic_learning_rate", &m.critic_learning_rate);
-  visit("dual_learning_rate", &m.dual_learning_rate);
-  visit("adam_beta1", &m.adam_beta1);
-  visit("adam_beta2", &m.adam_beta2);
-  visit("adam_epsilon", &m.adam_epsilon);
-  visit("max_gradient_norm", &m.max_gradient_norm);
-  visit("target_update_period", &m.target_update_period);
-  visit("batch_size", &m.batch_size);
-  visit("discount", &m.discount);
-  visit("n_step", &m.n_step);
-  visit("replay_size", &m.replay_size);
-  visit("min_replay_size", &m.min_replay_size);
-  visit("samples_per_insert", &m.samples_per_insert);
-  visit("seed", &m.seed);
-  visit("learner_steps_per_env_step", &config->learner_steps_per_env_step);
-  visit("evaluation_interval", &config->evaluation_interval);
-  visit("evaluation_episodes", &config->evaluation_episodes);
-  visit("exploration_correlation", &config->exploration_correlation);
-  visit("upright_index", &config->upright_index);
-}
 
 // Reads a private parameter that holds the default on entry and the value taken on return, and
 // logs "<node>: param ~name = value". A parameter set with the wrong type (a list for a number, a
@@ -95,8 +49,42 @@ class ParamReader {
   std::set<std::string> known_;
 };
 
+// The node's own parameters (the agent's are read by readAgentConfig; the run's files, budgets and
+// checkpoint cadence go to the run shell, training_run.h).
+struct LearnerNodeConfig {
+  std::vector<std::string> sim_namespaces{""};  // "" is the node's own namespace
+  std::string mirror_map_topic = "mirror_map";
+  // Wait for the mirror map in the normal condition too (it only feeds policy_mirror_error there,
+  // as in the in-process runner); the augmented condition always needs it.
+  bool use_mirror = true;
+  std::string checkpoint_dir = "learner";  // the run's directory; relative: the node's working directory (ROS_HOME)
+  std::string csv_path;                    // "": <checkpoint_dir>/learning_curve.csv
+  std::string resume;                      // "": a fresh run; "auto": checkpoint_dir's if present; or a file
+  int checkpoint_every_steps = static_cast<int>(quadruped_mpo::TrainingRunConfig().checkpoint_every_steps);
+  int max_environment_steps = 0;           // stop after the episode that reaches it (0: no limit)
+  int max_gradient_steps = 0;              // the same for gradient steps (0: no limit)
+  bool learning = true;                    // false: act and store only (benchmarks)
+  double statistics_period = 1.0;          // s (wall) between periodic statistics; 0: one per episode only
+  int threads = 1;                         // Eigen/OpenMP threads of the learner's products
+  int wait_for_subscribers = 0;            // hold the first episode until this many listen to statistics
+  int action_subscribers = 1;              // ... and until this many listen to each sim's actions (+1: a recorder)
+  double shutdown_grace = 5.0;             // s (wall) a signal waits for the running episode to end
+  double answer_timeout = 10.0;            // s (wall) without a step after an answer before resending; 0: never
+
+  // Throws std::invalid_argument naming the first bad parameter and its value.
+  void validate() const;
+};
+
+// The node's parameters; validated.
+LearnerNodeConfig readNodeConfig(ParamReader* reader);
+
+// The run shell's settings for the node's run: the files of ~checkpoint_dir, ~resume, the
+// budgets, the cadence, config.txt's lines, and train_move's arguments for this agent config.
+quadruped_mpo::TrainingRunConfig nodeRunConfig(const LearnerNodeConfig& node, const quadruped_mpo::AgentConfig& agent,
+                                               const std::string& sim_names);
+
 // The agent's config from the private parameters of pnh: ~preset (default | paper) gives the values
-// the others start from, then every field of forEachAgentField, then
+// the others start from, then every field of the table (agent_fields.h), then
 // ~condition (normal | augmented: mpo.augmentation) and ~mode (lockstep | free: the schedule).
 // Validated: std::invalid_argument names the first bad parameter and its value.
 quadruped_mpo::AgentConfig readAgentConfig(ParamReader* reader);

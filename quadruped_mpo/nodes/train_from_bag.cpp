@@ -6,8 +6,9 @@
 // agent's schedule runs its gradient steps as the data streams in: with the live run's options
 // (seed, batch, networks, ratio) this repeats the live run's learning curve. --env-steps, if given,
 // stops at the first episode end at or past it; by default the whole bag is used.
-// Writes learning_curve.csv, config.txt, arguments.txt, checkpoint.bin (every
-// --checkpoint-interval episodes and at the end) and done. Exit status 0, 1 on failure, 2 for bad
+// The run around it is train_move's (training_run.h): learning_curve.csv, config.txt,
+// arguments.txt (the options given, without the bag's own, so gait_symmetry reads them as
+// train_move's), checkpoint.bin (every --checkpoint-every env steps and at the end) and done. Exit status 0, 1 on failure, 2 for bad
 // arguments.
 #include <Eigen/Core>
 
@@ -21,9 +22,8 @@
 #include <vector>
 
 #include "bag_feed.h"
-#include "quadruped_common/atomic_file.h"
-#include "quadruped_common/csv_writer.h"
 #include "quadruped_mpo/experiment_arguments.h"
+#include "quadruped_mpo/training_run.h"
 #include "quadruped_symmetry/move_mirror.h"
 
 namespace {
@@ -41,6 +41,7 @@ struct BagArguments {
   std::string step_topic = "/step";
   std::string action_topic = "/action";
   quadruped_mpo::ExperimentArguments experiment;
+  std::vector<std::string> experiment_arguments;  // train_move's options among them (arguments.txt)
 };
 
 BagArguments parseArguments(const std::vector<std::string>& arguments) {
@@ -64,69 +65,44 @@ BagArguments parseArguments(const std::vector<std::string>& arguments) {
   // No budget: the whole bag.
   if (!budget) rest.insert(rest.end(), {"--env-steps", std::to_string(std::numeric_limits<std::int64_t>::max())});
   parsed.experiment = quadruped_mpo::parseExperimentArguments(rest);
+  parsed.experiment_arguments = rest;
   if (!parsed.experiment.help && parsed.bag.empty()) throw std::invalid_argument("--bag is missing");
   return parsed;
 }
 
-int run(const BagArguments& args, const std::vector<std::string>& command_line) {
+int run(const BagArguments& args) {
   const quadruped_mpo::ExperimentConfig& config = args.experiment.config;
-  const std::string dir = config.output_dir;
-  std::filesystem::create_directories(dir);
-  const std::string checkpoint = dir + "/" + quadruped_mpo::ExperimentFiles::kCheckpoint;
-  std::remove((dir + "/" + quadruped_mpo::ExperimentFiles::kDone).c_str());
 
-  // The agent, with the mirror of the shipped URDF (the symmetry node's), as train_move's.
+  // The agent, with the mirror of the shipped URDF (the symmetry node's), as train_move's, and
+  // the run around it; a bag run starts afresh.
   const quadruped_symmetry::SagittalMirror mirror = quadruped_symmetry::deriveMoveMirror();
   quadruped_mpo::Agent agent(config.agent, quadruped_mpo::MpoMirror{mirror.observation, mirror.action});
-  std::ostringstream description;
-  description << "bag=" << args.bag << "\nstep_topic=" << args.step_topic << "\naction_topic=" << args.action_topic
-              << "\ncondition=" << quadruped_mpo::toString(config.condition) << '\n'
-              << quadruped_mpo::describe(agent.config());
-  quadruped_common::writeFileAtomically(dir + "/" + quadruped_mpo::ExperimentFiles::kConfig, description.str());
-  std::string saved_arguments;
-  for (const std::string& argument : command_line) saved_arguments += argument + "\n";
-  quadruped_common::writeFileAtomically(dir + "/" + quadruped_mpo::ExperimentFiles::kArguments, saved_arguments);
-  quadruped_common::CsvWriter curve(dir + "/" + quadruped_mpo::ExperimentFiles::kCurve,
-                                    quadruped_mpo::statisticsColumns(), /*append=*/false);
+  quadruped_mpo::TrainingRunConfig run_config = quadruped_mpo::trainingRunConfig(config);
+  run_config.start = quadruped_mpo::RunStart::kFresh;
+  run_config.description = "bag=" + args.bag + "\nstep_topic=" + args.step_topic + "\naction_topic=" +
+                           args.action_topic + "\ncondition=" + quadruped_mpo::toString(config.condition) + '\n';
+  run_config.arguments = args.experiment_arguments;
+  quadruped_mpo::TrainingRun::LineSink lines;
+  if (config.progress) lines = [](const std::string& line) { std::cout << "train_from_bag: " << line << '\n'; };
+  quadruped_mpo::TrainingRun run(run_config, &agent, lines);
+  run.open();
 
-  // Every episode of the bag, a row each; checkpoints as train_move writes them.
-  const auto after_episode = [&]() {
-    quadruped_mpo::StatisticsRow row;
-    while (agent.popRow(&row)) {
-      curve.writeRow(quadruped_mpo::statisticsValues(row));
-      if (config.progress) {
-        std::cout << "train_from_bag: episode " << row.episode << (row.evaluation ? " eval " : " train ")
-                  << " env_steps " << row.environment_steps << "  grad_steps " << row.gradient_step << "  return "
-                  << (row.evaluation ? row.evaluation_return : row.episode_return) << "  replay " << row.replay_size
-                  << '\n';
-      }
-    }
-    if (config.checkpoint_interval > 0 && agent.episodes() % config.checkpoint_interval == 0) agent.save(checkpoint);
-    const bool budget = (config.environment_step_budget > 0 && agent.environmentSteps() >= config.environment_step_budget) ||
-                        (config.gradient_step_budget > 0 && agent.gradientSteps() >= config.gradient_step_budget);
-    return !budget;
-  };
+  // Every episode of the bag, its rows and checkpoints as train_move writes them.
   const quadruped_mpo_node::BagFeedCounts counts =
-      quadruped_mpo_node::feedBag(args.bag, args.step_topic, args.action_topic, &agent, after_episode);
+      quadruped_mpo_node::feedBag(args.bag, args.step_topic, args.action_topic, &agent, [&run] { return run.afterEpisode(); });
 
-  // The end: a checkpoint between episodes (a bag cut mid-episode leaves its last one running).
-  const bool saved = agent.betweenEpisodes();
-  if (saved) agent.save(checkpoint);
-  std::ostringstream done;
-  done << "bag=" << args.bag << "\nsteps_read=" << counts.steps_read << "\nactions_read=" << counts.actions_read
-       << "\nsteps_fed=" << counts.steps_fed << "\nstale_steps=" << counts.stale_steps
-       << "\nbroken_episodes=" << counts.broken_episodes << "\nunanswered_starts=" << counts.unanswered_starts
-       << "\nmissing_actions=" << counts.missing_actions
-       << "\nrefused_steps=" << counts.refused_steps << "\nepisodes=" << agent.episodes()
-       << "\nenvironment_steps=" << agent.environmentSteps() << "\nevaluation_steps=" << agent.evaluationSteps()
-       << "\ngradient_steps=" << agent.gradientSteps() << "\nreplay_size=" << agent.replaySize()
-       << "\ninterrupted_episodes=" << agent.interruptedEpisodes() << "\ncheckpoint_saved=" << (saved ? "true" : "false")
-       << '\n';
-  quadruped_common::writeFileAtomically(dir + "/" + quadruped_mpo::ExperimentFiles::kDone, done.str());
+  // The end; a bag cut mid-episode leaves its last one running, which ends as an interrupted one.
+  const auto count = [](std::uint64_t n) { return std::to_string(n); };
+  run.finish("the bag's end or the budget",
+             {{"bag", args.bag}, {"steps_read", count(counts.steps_read)}, {"actions_read", count(counts.actions_read)},
+              {"steps_fed", count(counts.steps_fed)}, {"stale_steps", count(counts.stale_steps)},
+              {"broken_episodes", count(counts.broken_episodes)}, {"unanswered_starts", count(counts.unanswered_starts)},
+              {"missing_actions", count(counts.missing_actions)}, {"refused_steps", count(counts.refused_steps)}});
   std::cout << "train_from_bag: " << counts.steps_fed << " of " << counts.steps_read << " steps fed ("
             << counts.stale_steps << " stale, " << counts.broken_episodes << " broken episodes, "
             << counts.missing_actions << " without a recorded action), " << agent.episodes() << " episodes, "
-            << agent.gradientSteps() << " gradient steps, replay " << agent.replaySize() << " -> " << dir << '\n';
+            << agent.gradientSteps() << " gradient steps, replay " << agent.replaySize() << " -> "
+            << config.output_dir << '\n';
   return 0;
 }
 
@@ -138,16 +114,16 @@ int main(int argc, char** argv) {
   try {
     parsed = parseArguments(arguments);
   } catch (const std::invalid_argument& e) {
-    std::cerr << "train_from_bag: " << e.what() << "\n" << kUsage << quadruped_mpo::kExperimentUsage;
+    std::cerr << "train_from_bag: " << e.what() << "\n" << kUsage << quadruped_mpo::experimentUsage();
     return 2;
   }
   if (parsed.experiment.help) {
-    std::cout << kUsage << quadruped_mpo::kExperimentUsage;
+    std::cout << kUsage << quadruped_mpo::experimentUsage();
     return 0;
   }
   Eigen::setNbThreads(parsed.experiment.threads);
   try {
-    return run(parsed, arguments);
+    return run(parsed);
   } catch (const std::exception& e) {
     std::cerr << "train_from_bag: " << e.what() << "\n";
     return 1;

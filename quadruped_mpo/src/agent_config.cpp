@@ -1,5 +1,7 @@
 #include "quadruped_mpo/agent_config.h"
 
+#include "quadruped_mpo/agent_fields.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -15,6 +17,14 @@ LearnerSchedule parseLearnerSchedule(const std::string& name) {
 const char* toString(LearnerSchedule schedule) {
   return schedule == LearnerSchedule::kLockstep ? "lockstep" : "free";
 }
+
+Condition parseCondition(const std::string& name) {
+  if (name == "normal") return Condition::kNormal;
+  if (name == "augmented") return Condition::kAugmented;
+  throw std::invalid_argument("condition '" + name + "' is unknown: expected normal or augmented");
+}
+
+const char* toString(Condition condition) { return condition == Condition::kAugmented ? "augmented" : "normal"; }
 
 void AgentConfig::validate() const {
   mpo.validate();
@@ -58,19 +68,16 @@ double AgentConfig::learnerStepsPerEnvironmentStep() const {
 }
 
 std::string describe(const AgentConfig& config) {
-  std::ostringstream out;
-  out.precision(17);
   // The mpo fields first, prefixed, so that one listing names every hyper-parameter of a run.
+  std::string text;
   std::istringstream mpo_lines(describe(config.mpo));
-  for (std::string line; std::getline(mpo_lines, line);) out << "mpo." << line << '\n';
-  out << "learner_steps_per_env_step=" << config.learner_steps_per_env_step << '\n'
-      << "learner_steps_per_env_step_used=" << config.learnerStepsPerEnvironmentStep() << '\n'
-      << "evaluation_interval=" << config.evaluation_interval << '\n'
-      << "evaluation_episodes=" << config.evaluation_episodes << '\n'
-      << "upright_index=" << config.upright_index << '\n'
-      << "exploration_correlation=" << config.exploration_correlation << '\n'
-      << "schedule=" << toString(config.schedule) << '\n';
-  return out.str();
+  for (std::string line; std::getline(mpo_lines, line);) text += "mpo." + line + "\n";
+  forEachAgentOwnField(config, [&text](const FieldInfo& info, const auto& field) {
+    text += std::string(info.name) + "=" + fieldText(field) + "\n";
+  });
+  text += "learner_steps_per_env_step_used=" + fieldText(config.learnerStepsPerEnvironmentStep()) + "\n";
+  text += std::string("schedule=") + toString(config.schedule) + "\n";
+  return text;
 }
 
 }  // namespace quadruped_mpo

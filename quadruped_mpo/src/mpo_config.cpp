@@ -1,5 +1,7 @@
 #include "quadruped_mpo/mpo_config.h"
 
+#include "quadruped_mpo/mpo_fields.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -78,48 +80,12 @@ float MpoConfig::epsilonMeanPerDimension() const {
 }
 
 std::string describe(const MpoConfig& c) {
-  std::ostringstream out;
-  out.precision(9);
-  auto layers = [&out](const char* name, const std::vector<int>& sizes) {
-    out << name << '=';
-    for (std::size_t i = 0; i < sizes.size(); ++i) out << (i ? "," : "") << sizes[i];
-    out << '\n';
-  };
-  out << "observation_dim=" << c.observation_dim << '\n' << "action_dim=" << c.action_dim << '\n';
-  layers("policy_layers", c.policy_layers);
-  layers("critic_layers", c.critic_layers);
-  out << "init_scale=" << c.init_scale << '\n'
-      << "output_init_scale=" << c.output_init_scale << '\n'
-      << "init_stddev=" << c.init_stddev << '\n'
-      << "min_stddev=" << c.min_stddev << '\n'
-      << "num_samples=" << c.num_samples << '\n'
-      << "epsilon=" << c.epsilon << '\n'
-      << "epsilon_mean=" << c.epsilon_mean << '\n'
-      << "divide_epsilon_mean_by_action_dim=" << c.divide_epsilon_mean_by_action_dim << '\n'
-      << "epsilon_stddev=" << c.epsilon_stddev << '\n'
-      << "action_penalization=" << c.action_penalization << '\n'
-      << "epsilon_penalty=" << c.epsilon_penalty << '\n'
-      << "init_log_temperature=" << c.init_log_temperature << '\n'
-      << "init_log_alpha_mean=" << c.init_log_alpha_mean << '\n'
-      << "init_log_alpha_stddev=" << c.init_log_alpha_stddev << '\n'
-      << "dual_floor=" << c.dual_floor << '\n'
-      << "policy_learning_rate=" << c.policy_learning_rate << '\n'
-      << "critic_learning_rate=" << c.critic_learning_rate << '\n'
-      << "dual_learning_rate=" << c.dual_learning_rate << '\n'
-      << "adam_beta1=" << c.adam_beta1 << '\n'
-      << "adam_beta2=" << c.adam_beta2 << '\n'
-      << "adam_epsilon=" << c.adam_epsilon << '\n'
-      << "max_gradient_norm=" << c.max_gradient_norm << '\n'
-      << "target_update_period=" << c.target_update_period << '\n'
-      << "batch_size=" << c.batch_size << '\n'
-      << "discount=" << c.discount << '\n'
-      << "n_step=" << c.n_step << '\n'
-      << "replay_size=" << c.replay_size << '\n'
-      << "min_replay_size=" << c.min_replay_size << '\n'
-      << "samples_per_insert=" << c.samples_per_insert << '\n'
-      << "seed=" << c.seed << '\n'
-      << "augmentation=" << c.augmentation << '\n';
-  return out.str();
+  // One "name=value" line per field, in the table's order (checkpoint fingerprints compare it).
+  std::string text;
+  forEachMpoField(c, [&text](const FieldInfo& info, const auto& field) {
+    text += std::string(info.name) + "=" + fieldText(field) + "\n";
+  });
+  return text;
 }
 
 }  // namespace quadruped_mpo

@@ -1,11 +1,11 @@
-# What the learner reports after its gradient steps.
+# What the learner reports after its gradient steps: the learning curve's names (training_statistics.h).
 std_msgs/Header header
 string condition                 # normal or augmented
 uint64 gradient_steps
 uint64 environment_steps
 uint64 episodes
 float64 episode_return           # return of the last finished training episode (NaN if none yet)
-float64 evaluation_return        # return of the last evaluation episode with the mean policy (NaN if none)
+float64 evaluation_return        # mean return of the last evaluation block with the mean policy (NaN if none)
 float64 critic_loss
 float64 policy_loss
 float64 kl_mean                  # mean over action dimensions of KL(pi_target || pi_mu)
@@ -16,5 +16,8 @@ float64 alpha_mean
 float64 alpha_stddev
 float64 q_mean
 float64 policy_mirror_error      # E||mu(M s) - M mu(s)|| on the last batch
+float64 righting_rate            # the last evaluation block's back starts that ended upright (NaN elsewhere)
+float64 upright_return           # the last evaluation block's mean return from upright starts (NaN elsewhere)
 float64 gradient_steps_per_second
 uint64 replay_size
+uint64 skipped_updates           # updates refused for a non-finite loss or gradient, so far

@@ -22,6 +22,14 @@ enum class LearnerSchedule {
 LearnerSchedule parseLearnerSchedule(const std::string& name);
 const char* toString(LearnerSchedule schedule);
 
+// The paper's two conditions: plain MPO, and MPO learning from mirrored data as well
+// (kAugmented sets MpoConfig::augmentation).
+enum class Condition { kNormal, kAugmented };
+
+// Parses "normal" or "augmented"; throws std::invalid_argument naming the bad value.
+Condition parseCondition(const std::string& name);
+const char* toString(Condition condition);
+
 struct AgentConfig {
   MpoConfig mpo;
 

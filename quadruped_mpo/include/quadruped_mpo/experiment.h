@@ -10,16 +10,10 @@
 
 #include "quadruped_mpo/agent.h"
 #include "quadruped_mpo/mirror_augmentation.h"
+#include "quadruped_mpo/training_run.h"
 #include "quadruped_sim/move_env.h"
 
 namespace quadruped_mpo {
-
-// The paper's two conditions: plain MPO, and MPO learning from mirrored data as well.
-enum class Condition { kNormal, kAugmented };
-
-// Parses "normal" or "augmented"; throws std::invalid_argument naming the bad value.
-Condition parseCondition(const std::string& name);
-const char* toString(Condition condition);
 
 struct ExperimentConfig {
   quadruped_sim::Task task = quadruped_sim::Task::kWalk;
@@ -35,41 +29,21 @@ struct ExperimentConfig {
   std::int64_t environment_step_budget = 0;
   std::int64_t gradient_step_budget = 0;
 
-  std::string output_dir;        // created if missing
-  int checkpoint_interval = 20;  // episodes between checkpoints (0: only at the end)
+  std::string output_dir;  // created if missing
+  // A checkpoint at the first episode end past every multiple of this many training env steps
+  // (0: only at the end): 20 of the control suite's 1000-step episodes.
+  std::int64_t checkpoint_every_steps = 20000;
   // Continue from output_dir's checkpoint (rows after it are dropped from the CSV) or, without
   // one, start afresh; a run whose done marker shows the budgets met is not run again (a larger
   // budget continues it). Without resume the directory's files are replaced.
   bool resume = false;
-  bool progress = true;          // a line per episode on the progress stream
+  bool progress = true;  // a line per episode on the progress stream
   // The command line that made this config (experiment_arguments.h), saved with the run so that
   // its checkpoint can be read back with the same config later; empty: not saved.
   std::vector<std::string> arguments;
 
   // Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;
-};
-
-// The files of a run, relative to its output directory.
-struct ExperimentFiles {
-  static constexpr const char* kCurve = "learning_curve.csv";
-  static constexpr const char* kCheckpoint = "checkpoint.bin";
-  static constexpr const char* kConfig = "config.txt";
-  static constexpr const char* kDone = "done";
-  static constexpr const char* kArguments = "arguments.txt";
-};
-
-struct ExperimentResult {
-  bool already_done = false;          // resume found the done marker: nothing was run
-  bool resumed = false;               // continued from a checkpoint
-  std::int64_t gradient_steps = 0;
-  std::int64_t environment_steps = 0;
-  std::int64_t episodes = 0;
-  double last_episode_return = 0;     // NaN when none
-  double last_evaluation_return = 0;  // the last evaluation block's mean return; NaN when none
-  double wall_seconds = 0;            // of this invocation
-  double environment_steps_per_second = 0;  // training and evaluation steps over wall_seconds
-  double gradient_steps_per_second = 0;     // this invocation's updates over wall_seconds
 };
 
 // The flags and reward of an environment step as the agent takes them.
@@ -79,14 +53,13 @@ StepInfo toStepInfo(const quadruped_sim::TimeStep& step);
 // URDF shipped with quadruped_sim).
 MpoMirror moveMirror(const quadruped_sim::MoveEnv& env);
 
+// The run shell's settings for this experiment: directory, start, budgets, cadence, config.txt's
+// own lines and the saved command line.
+TrainingRunConfig trainingRunConfig(const ExperimentConfig& config);
+
 // Runs (or resumes) one training run; progress lines go to progress. Throws std::runtime_error or
 // std::invalid_argument naming the file or field when the run cannot start or a file cannot be
 // written.
-ExperimentResult runExperiment(const ExperimentConfig& config, std::ostream& progress);
-
-// Keeps the header and the rows of path whose "episode" column is at most episodes (rewritten
-// atomically): a resumed run drops the rows written after its checkpoint. No-op without the file.
-// Throws std::runtime_error naming the file when it has no episode column.
-void truncateCurve(const std::string& path, std::int64_t episodes);
+RunSummary runExperiment(const ExperimentConfig& config, std::ostream& progress);
 
 }  // namespace quadruped_mpo

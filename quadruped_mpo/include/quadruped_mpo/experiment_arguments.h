@@ -1,5 +1,5 @@
 // The command line of a training run (train_move's), parsed into an ExperimentConfig. A run saves
-// its arguments (ExperimentFiles::kArguments) so that tools reading its checkpoint later
+// its arguments (RunFiles::kArguments) so that tools reading its checkpoint later
 // (gait_symmetry) rebuild exactly the config the checkpoint was written with.
 #pragma once
 
@@ -10,8 +10,8 @@
 
 namespace quadruped_mpo {
 
-// train_move's options, one per line, for --help.
-extern const char* const kExperimentUsage;
+// train_move's options, one per line, for --help: the run's, then every agent field's (agent_fields.h).
+std::string experimentUsage();
 
 struct ExperimentArguments {
   ExperimentConfig config;
@@ -23,7 +23,7 @@ struct ExperimentArguments {
 // argument or value; the config is validated unless help is set.
 ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arguments);
 
-// The arguments of a run directory's saved command line (ExperimentFiles::kArguments, one per
+// The arguments of a run directory's saved command line (RunFiles::kArguments, one per
 // line). Throws std::runtime_error naming the file when it is missing.
 std::vector<std::string> readRunArguments(const std::string& run_dir);
 

@@ -1,0 +1,47 @@
+// The agent's own hyper-parameters (AgentConfig's, after MpoConfig's in mpo_fields.h), declared
+// once, and what is made from the whole table: the saved arguments of a run, the usage text.
+#pragma once
+
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "quadruped_mpo/agent_config.h"
+#include "quadruped_mpo/mpo_fields.h"
+
+namespace quadruped_mpo {
+
+// The same for AgentConfig's own fields, after mpo's. The schedule (~mode lockstep|free) has no
+// entry: it is an enum and a property of the driver, named in describe() apart.
+template <typename Config, typename Visitor>
+void forEachAgentOwnField(Config& c, Visitor&& visit) {
+  static_assert(std::is_same_v<std::remove_const_t<Config>, AgentConfig>, "an AgentConfig");
+  visit(FieldInfo{"learner_steps_per_env_step", "--learner-steps-per-env-step",
+                  "gradient steps per env step (0: samples_per_insert / batch_size)"},
+        c.learner_steps_per_env_step);
+  visit(FieldInfo{"evaluation_interval", "--eval-interval", "evaluation after every K training episodes (0: none)"},
+        c.evaluation_interval);
+  visit(FieldInfo{"evaluation_episodes", "--eval-episodes", "evaluation episodes each time, of one fixed set"},
+        c.evaluation_episodes);
+  visit(FieldInfo{"upright_index", "--upright-index", "torso_upright's index in the observation (-1: none)"},
+        c.upright_index);
+  visit(FieldInfo{"exploration_correlation", "--exploration-correlation",
+                  "AR(1) correlation of the exploration noise, [0, 1) (0: white)"},
+        c.exploration_correlation);
+}
+
+// Every field: mpo's, then the agent's own.
+template <typename Config, typename Visitor>
+void forEachAgentField(Config& c, Visitor&& visit) {
+  forEachMpoField(c.mpo, visit);
+  forEachAgentOwnField(c, visit);
+}
+
+// The options of the table that differ from base's value, as train_move takes them ("--flag",
+// "value", ...): what a run saves so that its config can be rebuilt from the preset it started from.
+std::vector<std::string> fieldArguments(const AgentConfig& config, const AgentConfig& base);
+
+// The usage lines of the table's options ("  --flag N   help (default)"), defaults from config.
+std::string fieldUsage(const AgentConfig& config);
+
+}  // namespace quadruped_mpo

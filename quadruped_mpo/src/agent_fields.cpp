@@ -1,0 +1,57 @@
+#include "quadruped_mpo/agent_fields.h"
+
+#include <cstdint>
+#include <iomanip>
+#include <sstream>
+#include <type_traits>
+
+namespace quadruped_mpo {
+
+std::vector<std::string> fieldArguments(const AgentConfig& config, const AgentConfig& base) {
+  // The table's two walks side by side: the values of base, then those of config that differ.
+  std::vector<std::string> base_texts;
+  forEachAgentField(base, [&](const FieldInfo&, const auto& field) { base_texts.push_back(fieldText(field)); });
+  std::vector<std::string> arguments;
+  std::size_t i = 0;
+  forEachAgentField(config, [&](const FieldInfo& info, const auto& field) {
+    const std::string text = fieldText(field);
+    if (info.flag != nullptr && text != base_texts[i]) arguments.insert(arguments.end(), {info.flag, text});
+    ++i;
+  });
+  return arguments;
+}
+
+namespace {
+
+// What a usage line shows for a field: a placeholder by its type, and its default readably
+// (6 significant digits, not describe()'s exact 9).
+const char* placeholder(int) { return "N"; }
+const char* placeholder(std::uint64_t) { return "N"; }
+const char* placeholder(float) { return "X"; }
+const char* placeholder(double) { return "X"; }
+const char* placeholder(bool) { return "0|1"; }
+const char* placeholder(const std::vector<int>&) { return "A,B,..."; }
+template <typename T>
+std::string readable(const T& value) {
+  if constexpr (std::is_floating_point_v<T>) {
+    std::ostringstream out;
+    out << value;
+    return out.str();
+  } else {
+    return fieldText(value);
+  }
+}
+
+}  // namespace
+
+std::string fieldUsage(const AgentConfig& config) {
+  std::ostringstream out;
+  forEachAgentField(config, [&](const FieldInfo& info, const auto& field) {
+    if (info.flag == nullptr) return;
+    const std::string option = std::string(info.flag) + " " + placeholder(field);
+    out << "  " << std::left << std::setw(28) << option << ' ' << info.help << " (" << readable(field) << ")\n";
+  });
+  return out.str();
+}
+
+}  // namespace quadruped_mpo

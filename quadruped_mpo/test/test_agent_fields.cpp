@@ -1,0 +1,113 @@
+// The table of the agent's hyper-parameters (mpo_fields.h, agent_fields.h) and what is made from
+// it: describe() (the checkpoint fingerprint's text, which must not change for a field that did
+// not), train_move's options and their errors, and a run's saved arguments, which rebuild its config.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "quadruped_mpo/agent_fields.h"
+#include "quadruped_mpo/experiment_arguments.h"
+#include "quadruped_mpo/presets.h"
+
+namespace quadruped_mpo {
+namespace {
+
+TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
+  std::set<std::string> names, flags;
+  const AgentConfig config;
+  const std::string text = describe(config);
+  int fields = 0;
+  forEachAgentField(config, [&](const FieldInfo& info, const auto&) {
+    ++fields;
+    EXPECT_TRUE(names.insert(info.name).second) << info.name;
+    if (info.flag != nullptr) EXPECT_TRUE(flags.insert(info.flag).second) << info.flag;
+    EXPECT_NE(text.find(std::string(info.name) + "="), std::string::npos) << info.name;
+  });
+  EXPECT_EQ(fields, 40);  // 35 of MpoConfig, 5 of AgentConfig: a new field is added to the table
+}
+
+// The text of the default config's learner fingerprint (checkpoints compare it line by line): a
+// change here makes every saved checkpoint unreadable, so it changes only with a field.
+TEST(AgentFields, TheDefaultDescriptionIsStable) {
+  EXPECT_EQ(describe(MpoConfig()),
+            "observation_dim=78\naction_dim=12\npolicy_layers=64,64\ncritic_layers=128,128\ninit_scale=0.333000004\n"
+            "output_init_scale=9.99999975e-05\ninit_stddev=0.699999988\nmin_stddev=9.99999997e-07\nnum_samples=20\n"
+            "epsilon=0.100000001\nepsilon_mean=0.00999999978\ndivide_epsilon_mean_by_action_dim=0\n"
+            "epsilon_stddev=9.99999997e-07\naction_penalization=1\nepsilon_penalty=0.00100000005\n"
+            "init_log_temperature=10\ninit_log_alpha_mean=10\ninit_log_alpha_stddev=1000\ndual_floor=-18\n"
+            "policy_learning_rate=0.000300000014\ncritic_learning_rate=0.000300000014\ndual_learning_rate=0.00999999978\n"
+            "adam_beta1=0.899999976\nadam_beta2=0.999000013\nadam_epsilon=9.99999994e-09\nmax_gradient_norm=40\n"
+            "target_update_period=100\nbatch_size=256\ndiscount=0.99000001\nn_step=5\nreplay_size=1000000\n"
+            "min_replay_size=1000\nsamples_per_insert=32\nseed=0\naugmentation=0\n");
+}
+
+TEST(AgentFields, SavedArgumentsRebuildTheConfig) {
+  AgentConfig config = presetConfig("paper");
+  config.mpo.batch_size = 512;
+  config.mpo.seed = 12345678901ULL;
+  config.mpo.epsilon_mean = 3.3e-3f;
+  config.mpo.divide_epsilon_mean_by_action_dim = false;
+  config.mpo.action_penalization = false;
+  config.learner_steps_per_env_step = 0.3;
+  config.exploration_correlation = 0.9f;
+  std::vector<std::string> arguments = fieldArguments(config, AgentConfig());
+  arguments.insert(arguments.end(), {"--output-dir", "/tmp/unused", "--env-steps", "10"});
+  const ExperimentArguments parsed = parseExperimentArguments(arguments);
+  EXPECT_EQ(describe(parsed.config.agent), describe(config));
+  // Nothing differs from the base: no options.
+  EXPECT_TRUE(fieldArguments(AgentConfig(), AgentConfig()).empty());
+}
+
+TEST(AgentFields, EveryFieldIsAnOptionOfTrainMove) {
+  // Each field with a flag, set to a value other than its default through that flag.
+  AgentConfig expected;
+  std::vector<std::string> arguments{"--output-dir", "/tmp/unused", "--env-steps", "10"};
+  forEachAgentField(expected, [&](const FieldInfo& info, auto& field) {
+    if (info.flag == nullptr) return;
+    using T = std::decay_t<decltype(field)>;
+    if constexpr (std::is_same_v<T, bool>) {
+      field = !field;
+    } else if constexpr (std::is_same_v<T, std::vector<int>>) {
+      field.push_back(3);
+    } else if constexpr (std::is_same_v<T, float> || std::is_same_v<T, double>) {
+      field = field * T(0.5) + T(0.125);
+    } else {
+      field = field + 1;
+    }
+    arguments.insert(arguments.end(), {info.flag, fieldText(field)});
+  });
+  // (Values a validation would refuse are fixed up the same way on both sides.)
+  expected.mpo.min_replay_size = 7;
+  arguments.insert(arguments.end(), {"--min-replay", "7"});
+  expected.upright_index = 2;
+  arguments.insert(arguments.end(), {"--upright-index", "2"});
+  ExperimentArguments parsed;
+  ASSERT_NO_THROW(parsed = parseExperimentArguments(arguments));
+  EXPECT_EQ(describe(parsed.config.agent), describe(expected));
+}
+
+TEST(AgentFields, BadOptionValuesAreRefusedByName) {
+  const auto refused = [](std::vector<std::string> arguments, const std::string& message) {
+    arguments.insert(arguments.end(), {"--output-dir", "/tmp/unused", "--env-steps", "10"});
+    try {
+      parseExperimentArguments(arguments);
+      ADD_FAILURE() << "accepted: " << arguments[0] << " " << arguments[1];
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  refused({"--batch-size", "1.5"}, "--batch-size takes an integer, not '1.5'");
+  refused({"--seed", "-1"}, "--seed takes an integer >= 0, not '-1'");
+  refused({"--divide-epsilon-mean", "2"}, "--divide-epsilon-mean takes 0|1");
+  refused({"--epsilon-mean", "small"}, "--epsilon-mean takes a number, not 'small'");
+  refused({"--policy-layers", "64,x"}, "--policy-layers takes an integer, not 'x'");
+  refused({"--bach-size", "256"}, "unknown argument '--bach-size'");
+  refused({"--checkpoint-interval", "4"}, "--checkpoint-every N (env steps)");
+  // A value of the right type that the config refuses: named by its field.
+  refused({"--target-period", "0"}, "target_update_period = 0");
+}
+
+}  // namespace
+}  // namespace quadruped_mpo
