@@ -75,3 +75,22 @@ if(CATKIN_ENABLE_TESTING)
     endforeach()
   endforeach()
 endif()
+
+# ---------------------------------------------------------------------------------------------
+# The training graph across two hosts (issue 15): two network namespaces made by the test stand
+# for the README's machines A (master, learner, symmetry node: train.launch remote_sims:=simb)
+# and B (sim.launch ns:=simb), joined by a veth pair. A plain gtest, not a rostest: rostest's
+# master would be outside the namespaces. Skipped, saying why, where namespaces cannot be made.
+# ---------------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_learner_two_hosts.cpp)
+  catkin_add_gtest(test_learner_two_hosts test/test_learner_two_hosts.cpp TIMEOUT 240)
+  target_include_directories(test_learner_two_hosts SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_learner_two_hosts ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+  add_dependencies(test_learner_two_hosts ${catkin_EXPORTED_TARGETS})
+  # The nodes the launch files start, built with the test.
+  foreach(dependency learner_node sim_node symmetry_node)
+    if(TARGET ${dependency})
+      add_dependencies(test_learner_two_hosts ${dependency})
+    endif()
+  endforeach()
+endif()
