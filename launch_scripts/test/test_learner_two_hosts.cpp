@@ -13,9 +13,7 @@
 
 #include <quadruped_msgs/Action.h>
 #include <quadruped_msgs/EnvStep.h>
-#include <quadruped_msgs/LearnerStatistics.h>
 #include <quadruped_msgs/RefusedActions.h>
-#include <ros/callback_queue.h>
 #include <ros/ros.h>
 
 #include <fcntl.h>
@@ -37,6 +35,10 @@
 #include <utility>
 #include <vector>
 
+#include "learner_test_helpers.h"
+
+using namespace quadruped_launch_test;
+
 namespace {
 
 const char* kAddressA = "10.213.7.1";
@@ -50,21 +52,9 @@ std::string shellQuote(const std::string& s) {
   return out + "'";
 }
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 std::string tail(const std::string& path, size_t characters = 4000) {
-  const std::string text = readFile(path);
+  const std::string text = readText(path);
   return text.size() > characters ? "..." + text.substr(text.size() - characters) : text;
-}
-
-bool exists(const std::string& path) {
-  struct stat info;
-  return ::stat(path.c_str(), &info) == 0;
 }
 
 // Runs a shell command, its output into log; returns the exit status.
@@ -73,27 +63,7 @@ int run(const std::string& command, const std::string& log) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::map<std::string, std::string> readKeyValues(const std::string& path) {
-  std::map<std::string, std::string> out;
-  std::istringstream in(readFile(path));
-  for (std::string line; std::getline(in, line);) {
-    const size_t eq = line.find('=');
-    if (eq != std::string::npos) out[line.substr(0, eq)] = line.substr(eq + 1);
-  }
-  return out;
-}
-
 void sleepSeconds(double seconds) { std::this_thread::sleep_for(std::chrono::duration<double>(seconds)); }
-
-// Spins the global queue until done() holds or timeout seconds (wall) pass; returns done().
-template <typename Done>
-bool spinUntil(Done done, double timeout) {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
-  while (!done() && ros::ok() && ros::WallTime::now() < end) {
-    ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.01));
-  }
-  return done();
-}
 
 // A process this test started (fork + exec), output into log.
 struct Process {
@@ -201,10 +171,10 @@ class LearnerTwoHosts : public ::testing::Test {
     if (::geteuid() != 0) return "network namespaces need root, and this test is not root";
     if (run("ip -V", dir_ + "/ip.log") != 0) return "no `ip` program (Debian package iproute2)";
     if (run("ip netns add " + ns_a_, dir_ + "/netns.log") != 0) {
-      return "`ip netns add` failed: " + readFile(dir_ + "/netns.log");
+      return "`ip netns add` failed: " + readText(dir_ + "/netns.log");
     }
     made_a_ = true;
-    if (run("ip netns add " + ns_b_, dir_ + "/netns.log") != 0) return "`ip netns add` failed: " + readFile(dir_ + "/netns.log");
+    if (run("ip netns add " + ns_b_, dir_ + "/netns.log") != 0) return "`ip netns add` failed: " + readText(dir_ + "/netns.log");
     made_b_ = true;
     const std::string a = "ip -n " + ns_a_ + " ", b = "ip -n " + ns_b_ + " ";
     const std::vector<std::string> steps = {
@@ -216,7 +186,7 @@ class LearnerTwoHosts : public ::testing::Test {
         a + "link set lo up", b + "link set lo up",
         a + "link set " + veth_a_ + " up", b + "link set " + veth_b_ + " up"};
     for (const std::string& step : steps) {
-      if (run(step, dir_ + "/link.log") != 0) return "`" + step + "` failed: " + readFile(dir_ + "/link.log");
+      if (run(step, dir_ + "/link.log") != 0) return "`" + step + "` failed: " + readText(dir_ + "/link.log");
     }
     return "";
   }
@@ -265,7 +235,7 @@ class LearnerTwoHosts : public ::testing::Test {
   std::string capturePids(const std::string& ns) {
     const std::string log = dir_ + "/pids_" + ns + ".log";
     run("ip netns pids " + ns, log);
-    return readFile(log);
+    return readText(log);
   }
 
   std::string logs() const {
@@ -322,18 +292,15 @@ TEST_F(LearnerTwoHosts, ARemoteSimsStepsReachTheLearnerAndItsActionsComeBack) {
   // The learner holds its start until the statistics have a listener: sim 0 is heard here first,
   // so that none of its steps goes by unheard.
   ASSERT_TRUE(spinUntil([&] { return watch.hearsSim0(); }, 60.0)) << "sim 0 not heard on host B\n" << logs();
-  ros::NodeHandle nh;
-  int statistics = 0;
-  ros::Subscriber statistics_sub = nh.subscribe<quadruped_msgs::LearnerStatistics>(
-      "/statistics", 100, [&](const quadruped_msgs::LearnerStatistics::ConstPtr&) { ++statistics; });
-  ASSERT_TRUE(spinUntil([&] { return exists(out + "/done"); }, 120.0)) << "the learner wrote no done marker\n" << logs();
+  StatisticsLog statistics;
+  ASSERT_TRUE(spinUntil([&] { return fileExists(out + "/done"); }, 120.0)) << "the learner wrote no done marker\n" << logs();
   // The learner's last actions and simb's last steps still on their way.
-  spinUntil([] { return false; }, 1.0);
+  spinFor(1.0);
 
   // The graph: the learner on host A, the remote sim on host B (their addresses as ROS_IP).
   EXPECT_NE(nodeUri("/simb/sim").find(std::string("//") + kAddressB + ":"), std::string::npos) << nodeUri("/simb/sim");
   const std::map<std::string, std::string> done = readKeyValues(out + "/done");
-  ASSERT_TRUE(done.count("environment_steps")) << readFile(out + "/done");
+  ASSERT_TRUE(done.count("environment_steps")) << readText(out + "/done");
 
   // simb's steps reached the learner and its actions came back: in lockstep every step after a
   // reset is the answer to an action the learner sent for the step before it, and every action
@@ -362,7 +329,7 @@ TEST_F(LearnerTwoHosts, ARemoteSimsStepsReachTheLearnerAndItsActionsComeBack) {
   EXPECT_GE(stepped, kEpisodeSteps) << "simb ran less than an episode";
   EXPECT_GE(episodes, 1) << "simb finished no episode";
   EXPECT_GE(seeds.size(), 1u);
-  EXPECT_GT(statistics, 0) << "no statistics of the learner heard on host B";
+  EXPECT_FALSE(statistics.all().empty()) << "no statistics of the learner heard on host B";
   ASSERT_TRUE(watch.refused) << "simb's refusal count not heard";
   EXPECT_EQ(watch.refused->count, 0u) << "simb refused actions";
 
