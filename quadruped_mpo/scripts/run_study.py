@@ -46,13 +46,13 @@ PRESETS = {
         "tasks": "walk,run", "batches": "256,512", "conditions": "normal,augmented", "seeds": "0,1",
         "env_steps": 600, "gradient_steps": 0, "eval_interval": 3, "eval_episodes": 1, "episode_steps": 50,
         "min_replay": 100, "policy_layers": "16,16", "critic_layers": "16,16", "num_samples": 8,
-        "learning_rate": 3e-4, "checkpoint_interval": 4,
+        "learning_rate": 3e-4, "checkpoint_every": 200,
     },
     "study": {
         "tasks": "walk,run", "batches": "256,512", "conditions": "normal,augmented", "seeds": "0,1,2,3,4",
         "env_steps": 100000, "gradient_steps": 0, "eval_interval": 5, "eval_episodes": 10, "episode_steps": 1000,
         "min_replay": 1000, "policy_layers": "64,64", "critic_layers": "128,128", "num_samples": 20,
-        "learning_rate": 3e-4, "checkpoint_interval": 10,
+        "learning_rate": 3e-4, "checkpoint_every": 10000,
     },
 }
 
@@ -103,7 +103,7 @@ def parse_args(argv):
     parser.add_argument("--critic-layers")
     parser.add_argument("--num-samples", type=int)
     parser.add_argument("--learning-rate", type=float, help="Adam rate of policy and critic")
-    parser.add_argument("--checkpoint-interval", type=int)
+    parser.add_argument("--checkpoint-every", type=int, help="training env steps between checkpoints")
     parser.add_argument("--train-move", help="path of the train_move executable")
     parser.add_argument("--plot-study", help="path of plot_study.py")
     parser.add_argument("--no-plot", action="store_true")
@@ -164,7 +164,7 @@ def command(args, train_move, task, condition, batch, seed, run_dir):
            "--min-replay", str(args.min_replay), "--policy-layers", args.policy_layers,
            "--critic-layers", args.critic_layers, "--num-samples", str(args.num_samples),
            "--learning-rate", repr(args.learning_rate),
-           "--checkpoint-interval", str(args.checkpoint_interval), "--threads", "1",
+           "--checkpoint-every", str(args.checkpoint_every), "--threads", "1",
            "--output-dir", run_dir, "--resume"]
     return cmd + args.extra.split()
 
@@ -258,7 +258,7 @@ def last_output(run_dir):
     return text[at + 1:] if at >= 0 else text
 
 
-def wait_for_array(args, sbatch, job):
+def wait_for_array(sbatch, job):
     """Polls squeue (beside sbatch) every 2 s until no task of the array is pending or running."""
     squeue = os.path.join(os.path.dirname(sbatch), "squeue")
     if not os.access(squeue, os.X_OK):
@@ -309,12 +309,11 @@ def submit_slurm(args, grid, commands):
                                                            (proc.stderr + proc.stdout).strip() or "no output"))
     print("run_study: submitted job array %s; each task logs to its run's train.log and to %s/%s_<task>.out"
           % (job, slurm_dir, job), flush=True)
-    if args.wait:
-        wait_for_array(args, sbatch, job)
     if not args.wait:
         print("run_study: watch it with `squeue -j %s`; when it has ended, `plot_study.py %s` draws the figures "
               "(submitting again resumes unfinished runs and skips finished ones)" % (job, args.output_dir), flush=True)
         return 0
+    wait_for_array(sbatch, job)
     failed = 0
     for done, g in enumerate(grid, 1):
         run_dir = os.path.join(args.output_dir, run_name(*g))

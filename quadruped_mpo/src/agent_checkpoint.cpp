@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "quadruped_common/atomic_file.h"
+#include "quadruped_common/byte_codec.h"
 #include "quadruped_common/crc32.h"
 #include "quadruped_mpo/agent.h"
 
@@ -26,55 +27,14 @@ constexpr std::uint32_t kVersion = 2;
 constexpr std::uint32_t kOldestVersion = 1;
 constexpr std::uint32_t kByteOrderMark = 0x01020304u;
 
-// Appends plain values and length-prefixed byte strings.
-class Writer {
- public:
-  template <typename T>
-  void put(const T& value) {
-    bytes_.append(reinterpret_cast<const char*>(&value), sizeof(T));
-  }
-  void putString(const std::string& s) {
-    put<std::uint64_t>(s.size());
-    bytes_ += s;
-  }
-  std::string& bytes() { return bytes_; }
+using Writer = quadruped_common::ByteWriter;
 
- private:
-  std::string bytes_;
-};
-
-// Reads them back, throwing std::runtime_error naming the file and the section on a short read.
-class Reader {
- public:
-  Reader(const std::string& bytes, std::size_t end, const std::string& path) : bytes_(bytes), end_(end), path_(path) {}
-  template <typename T>
-  T get(const char* what) {
-    need(sizeof(T), what);
-    T value;
-    std::memcpy(&value, bytes_.data() + offset_, sizeof(T));
-    offset_ += sizeof(T);
-    return value;
-  }
-  std::string getString(const char* what) {
-    const auto size = get<std::uint64_t>(what);
-    need(size, what);
-    std::string s = bytes_.substr(offset_, size);
-    offset_ += size;
-    return s;
-  }
-  bool atEnd() const { return offset_ == end_; }
-
- private:
-  void need(std::uint64_t size, const char* what) const {
-    if (size > end_ - offset_) {
-      throw std::runtime_error("agent checkpoint '" + path_ + "' is truncated in its " + what);
-    }
-  }
-  const std::string& bytes_;
-  std::size_t end_;
-  std::size_t offset_ = 0;
-  const std::string& path_;
-};
+// The codec's reader with this format's error: the file and the section cut short.
+quadruped_common::ByteReader checkpointReader(const std::string& bytes, std::size_t end, const std::string& path) {
+  return quadruped_common::ByteReader(bytes, 0, end, [path](const std::string& what) {
+    throw std::runtime_error("agent checkpoint '" + path + "' is truncated in its " + what);
+  });
+}
 
 // What a checkpoint must agree on: every hyper-parameter except who runs the gradient steps (a
 // lockstep run may resume free-running and back).
@@ -160,7 +120,7 @@ void Agent::load(const std::string& path) {
   const std::size_t body = bytes.size() - sizeof(std::uint32_t);
   std::uint32_t stored_crc;
   std::memcpy(&stored_crc, bytes.data() + body, sizeof(stored_crc));
-  Reader r(bytes, body, path);
+  quadruped_common::ByteReader r = checkpointReader(bytes, body, path);
   r.get<std::uint64_t>("magic");
   const auto version = r.get<std::uint32_t>("version");
   if (version < kOldestVersion || version > kVersion) {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "quadruped_common/atomic_file.h"
+#include "quadruped_common/byte_codec.h"
 #include "quadruped_common/crc32.h"
 #include "quadruped_mpo/mpo_learner.h"
 
@@ -21,66 +22,53 @@ constexpr std::uint32_t kVersion = 1;
 constexpr std::uint32_t kByteOrder = 0x01020304;
 constexpr std::size_t kHeaderBytes = sizeof(kMagic) + 4 + 4 + 8;
 
-// Appends plain values and length-prefixed blocks.
+// The codec's writer with the learner's blocks: vectors (a u64 size, then floats) and Adam states.
 class Writer {
  public:
   template <typename T>
   void put(const T& value) {
-    out_.append(reinterpret_cast<const char*>(&value), sizeof(T));
+    out_.put(value);
   }
-  void putString(const std::string& s) {
-    put<std::uint64_t>(s.size());
-    out_.append(s);
-  }
+  void putString(const std::string& s) { out_.putString(s); }
   void putVector(const Eigen::VectorXf& v) {
-    put<std::uint64_t>(static_cast<std::uint64_t>(v.size()));
-    out_.append(reinterpret_cast<const char*>(v.data()), sizeof(float) * static_cast<std::size_t>(v.size()));
+    out_.put<std::uint64_t>(static_cast<std::uint64_t>(v.size()));
+    out_.putBytes(v.data(), sizeof(float) * static_cast<std::size_t>(v.size()));
   }
   void putAdam(const AdamState& a) {
     put<std::int64_t>(a.steps);
     putVector(a.first_moment);
     putVector(a.second_moment);
   }
-  std::string& bytes() { return out_; }
+  std::string& bytes() { return out_.bytes(); }
 
  private:
-  std::string out_;
+  quadruped_common::ByteWriter out_;
 };
 
 // Reads what Writer wrote; every failure names the file and the part being read.
 class Reader {
  public:
   Reader(const std::string& bytes, std::size_t begin, std::size_t end, const std::string& path)
-      : bytes_(bytes), at_(begin), end_(end), path_(path) {}
+      : path_(path), in_(bytes, begin, end, [this](const std::string& what) { fail("payload ends inside " + what); }) {}
+  Reader(const Reader&) = delete;  // the short-read handler refers to this reader
+  Reader& operator=(const Reader&) = delete;
 
   [[noreturn]] void fail(const std::string& what) const {
     throw std::runtime_error("MPO checkpoint " + path_ + ": " + what);
   }
   template <typename T>
   T get(const char* what) {
-    need(sizeof(T), what);
-    T value;
-    std::memcpy(&value, bytes_.data() + at_, sizeof(T));
-    at_ += sizeof(T);
-    return value;
+    return in_.get<T>(what);
   }
-  std::string getString(const char* what) {
-    const std::uint64_t size = get<std::uint64_t>(what);
-    need(size, what);
-    std::string s = bytes_.substr(at_, size);
-    at_ += size;
-    return s;
-  }
+  std::string getString(const char* what) { return in_.getString(what); }
   // A vector that must have expected entries (the learner's own size).
   Eigen::VectorXf getVector(const char* what, Eigen::Index expected) {
     const std::uint64_t size = get<std::uint64_t>(what);
     if (size != static_cast<std::uint64_t>(expected)) {
       fail(std::string(what) + " has " + std::to_string(size) + " entries, this learner " + std::to_string(expected));
     }
-    need(size * sizeof(float), what);
     Eigen::VectorXf v(expected);
-    std::memcpy(v.data(), bytes_.data() + at_, size * sizeof(float));
-    at_ += size * sizeof(float);
+    in_.getBytes(v.data(), size * sizeof(float), what);
     // A learner never saves non-finite numbers (it skips such steps): these are not its numbers.
     if (!v.allFinite()) fail(std::string(what) + " holds non-finite values");
     return v;
@@ -99,15 +87,11 @@ class Reader {
     if ((a.second_moment.array() < 0.0f).any()) fail(std::string(what) + " has a negative second moment");
     return a;
   }
-  bool atEnd() const { return at_ == end_; }
+  bool atEnd() const { return in_.atEnd(); }
 
  private:
-  void need(std::uint64_t size, const char* what) const {
-    if (size > end_ - at_) fail(std::string("payload ends inside ") + what);
-  }
-  const std::string& bytes_;
-  std::size_t at_, end_;
-  const std::string& path_;
+  std::string path_;
+  quadruped_common::ByteReader in_;
 };
 
 // The first line where two config listings differ, for the error message.

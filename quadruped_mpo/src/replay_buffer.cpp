@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "quadruped_common/byte_codec.h"
 #include "quadruped_common/crc32.h"
 
 namespace quadruped_mpo {
@@ -18,17 +19,11 @@ constexpr uint32_t kByteOrderMark = 0x01020304u;
 constexpr std::size_t kHeaderBytes = sizeof(kMagic) + sizeof(uint32_t) + 2 * sizeof(int32_t) + 2 * sizeof(int64_t);
 constexpr std::size_t kCrcBytes = sizeof(uint32_t);
 
-template <typename T>
-void appendRaw(std::string* out, const T& value) {
-  out->append(reinterpret_cast<const char*>(&value), sizeof(T));
-}
-
-template <typename T>
-T readRaw(const std::string& blob, std::size_t* offset) {
-  T value;
-  std::memcpy(&value, blob.data() + *offset, sizeof(T));
-  *offset += sizeof(T);
-  return value;
+// The codec's reader over a blob whose length was checked before reading (a short read is a bug).
+quadruped_common::ByteReader blobReader(const std::string& blob, std::size_t begin) {
+  return quadruped_common::ByteReader(blob, begin, blob.size(), [](const std::string& what) {
+    throw std::invalid_argument("ReplayBuffer::deserialize: blob ends inside its " + what);
+  });
 }
 
 std::string formatFloat(float value) {
@@ -164,14 +159,15 @@ void ReplayBuffer::clear() {
 
 std::string ReplayBuffer::serialize() const {
   const std::size_t record_floats = 2 * static_cast<std::size_t>(observation_size_) + action_size_ + 2;
-  std::string out;
+  quadruped_common::ByteWriter writer;
   // Header: what deserialize() checks before reading any record.
-  out.append(kMagic, sizeof(kMagic));
-  appendRaw(&out, kByteOrderMark);
-  appendRaw(&out, static_cast<int32_t>(observation_size_));
-  appendRaw(&out, static_cast<int32_t>(action_size_));
-  appendRaw(&out, static_cast<int64_t>(size_));
-  appendRaw(&out, static_cast<int64_t>(total_added_));
+  writer.putBytes(kMagic, sizeof(kMagic));
+  writer.put(kByteOrderMark);
+  writer.put(static_cast<int32_t>(observation_size_));
+  writer.put(static_cast<int32_t>(action_size_));
+  writer.put(static_cast<int64_t>(size_));
+  writer.put(static_cast<int64_t>(total_added_));
+  std::string& out = writer.bytes();
   // Records oldest first, so the blob does not depend on where the ring stood; sized once and
   // filled by memcpy (appending field by field is several times slower at 1e6 records).
   out.resize(kHeaderBytes + static_cast<std::size_t>(size_) * record_floats * sizeof(float));
@@ -192,8 +188,8 @@ std::string ReplayBuffer::serialize() const {
     std::memcpy(p, c.next_observation.col(col).data(), obs_bytes);
     p += obs_bytes;
   }
-  appendRaw(&out, quadruped_common::crc32(out.data(), out.size()));
-  return out;
+  writer.put(quadruped_common::crc32(out.data(), out.size()));
+  return std::move(out);
 }
 
 void ReplayBuffer::deserialize(const std::string& blob) {
@@ -206,14 +202,14 @@ void ReplayBuffer::deserialize(const std::string& blob) {
   if (std::memcmp(blob.data(), kMagic, sizeof(kMagic)) != 0) {
     throw std::invalid_argument(where + "bad magic: not a replay blob of this version");
   }
-  std::size_t offset = sizeof(kMagic);
-  if (readRaw<uint32_t>(blob, &offset) != kByteOrderMark) {
+  quadruped_common::ByteReader header = blobReader(blob, sizeof(kMagic));
+  if (header.get<uint32_t>("byte-order mark") != kByteOrderMark) {
     throw std::invalid_argument(where + "byte-order mark differs: the blob was written on another architecture");
   }
-  const int32_t observation_size = readRaw<int32_t>(blob, &offset);
-  const int32_t action_size = readRaw<int32_t>(blob, &offset);
-  const int64_t size = readRaw<int64_t>(blob, &offset);
-  const int64_t total_added = readRaw<int64_t>(blob, &offset);
+  const int32_t observation_size = header.get<int32_t>("observation size");
+  const int32_t action_size = header.get<int32_t>("action size");
+  const int64_t size = header.get<int64_t>("size");
+  const int64_t total_added = header.get<int64_t>("added count");
   if (observation_size != observation_size_ || action_size != action_size_) {
     throw std::invalid_argument(where + "blob holds observation_size " + std::to_string(observation_size) +
                                 ", action_size " + std::to_string(action_size) + "; this buffer has " +
@@ -234,8 +230,7 @@ void ReplayBuffer::deserialize(const std::string& blob) {
                                 std::to_string(expected) + " for " + std::to_string(size) +
                                 " transitions (truncated or trailing data)");
   }
-  std::size_t crc_offset = expected - kCrcBytes;
-  const uint32_t stored_crc = readRaw<uint32_t>(blob, &crc_offset);
+  const uint32_t stored_crc = blobReader(blob, expected - kCrcBytes).get<uint32_t>("CRC-32");
   if (quadruped_common::crc32(blob.data(), expected - kCrcBytes) != stored_crc) {
     throw std::invalid_argument(where + "CRC-32 mismatch (corrupted data)");
   }
@@ -244,17 +239,15 @@ void ReplayBuffer::deserialize(const std::string& blob) {
   // Each record is checked once more as add() would: a hand-made blob with a valid CRC can hold a NaN.
   ReplayBuffer fresh(observation_size_, action_size_, config_);
   const std::size_t obs_bytes = observation_size_ * sizeof(float), act_bytes = action_size_ * sizeof(float);
+  quadruped_common::ByteReader records = blobReader(blob, kHeaderBytes);
   for (int64_t i = 0; i < size; ++i) {
     Chunk& c = fresh.writableChunk(i);
     const int64_t col = fresh.column(i);
-    std::memcpy(c.observation.col(col).data(), blob.data() + offset, obs_bytes);
-    offset += obs_bytes;
-    std::memcpy(c.action.col(col).data(), blob.data() + offset, act_bytes);
-    offset += act_bytes;
-    c.reward[col] = readRaw<float>(blob, &offset);
-    c.discount[col] = readRaw<float>(blob, &offset);
-    std::memcpy(c.next_observation.col(col).data(), blob.data() + offset, obs_bytes);
-    offset += obs_bytes;
+    records.getBytes(c.observation.col(col).data(), obs_bytes, "observation");
+    records.getBytes(c.action.col(col).data(), act_bytes, "action");
+    c.reward[col] = records.get<float>("reward");
+    c.discount[col] = records.get<float>("discount");
+    records.getBytes(c.next_observation.col(col).data(), obs_bytes, "next observation");
     const float discount = c.discount[col];
     if (!c.observation.col(col).allFinite() || !c.action.col(col).allFinite() || !std::isfinite(c.reward[col]) ||
         !(discount >= 0.0f && discount <= 1.0f) || !c.next_observation.col(col).allFinite()) {
