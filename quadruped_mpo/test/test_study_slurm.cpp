@@ -385,7 +385,7 @@ TEST_F(StudySlurm, AJobArrayGivesTheLocalCurvesAndACancelledTaskResumesToTheSame
   EXPECT_EQ(skipped, 4u) << again;
   EXPECT_EQ(readFile(cluster + "/walk_normal_b256_s0/learning_curve.csv"), before);
 
-  // A longer run (6000 env steps, a checkpoint every 4 episodes), cancelled with scancel once
+  // A longer run (6000 env steps, a checkpoint every 200: 4 episodes), cancelled with scancel once
   // its first checkpoint is there, then submitted again: it resumes and ends with the curve of
   // the same run done locally in one go.
   const std::string longer = "--seeds 0 --conditions normal --env-steps 6000 --no-plot";
