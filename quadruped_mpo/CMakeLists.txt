@@ -26,20 +26,20 @@ catkin_package(
 # ROS-free library: networks, losses, learner, checkpoints, replay buffer. Sources are listed
 # explicitly (ROS nodes of this package must not land in it).
 set(quadruped_mpo_core_sources
-    src/mpo_config.cpp
-    src/mpo_fields.cpp
-    src/mlp.cpp
-    src/gaussian_policy.cpp
-    src/critic.cpp
-    src/adam.cpp
-    src/random_normal.cpp
-    src/exploration_noise.cpp
-    src/mpo_losses.cpp
-    src/mirror_augmentation.cpp
-    src/mpo_learner.cpp
-    src/learner_checkpoint.cpp
-    src/replay_buffer.cpp
-    src/n_step_adder.cpp
+    src/core/mpo_config.cpp
+    src/core/mpo_fields.cpp
+    src/core/mlp.cpp
+    src/core/gaussian_policy.cpp
+    src/core/critic.cpp
+    src/core/adam.cpp
+    src/core/random_normal.cpp
+    src/core/exploration_noise.cpp
+    src/core/mpo_losses.cpp
+    src/core/mirror_augmentation.cpp
+    src/core/mpo_learner.cpp
+    src/core/learner_checkpoint.cpp
+    src/core/replay_buffer.cpp
+    src/core/n_step_adder.cpp
     )
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
@@ -95,20 +95,20 @@ endif()
 # The run shell around it (training_run.h) serves all three drivers: train_move, the learner
 # node, train_from_bag. The episode seeds come from quadruped_common, as the sim's do.
 add_library(quadruped_mpo_agent
-  src/agent_config.cpp
-  src/agent_fields.cpp
-  src/presets.cpp
-  src/training_statistics.cpp
-  src/agent.cpp
-  src/agent_checkpoint.cpp
-  src/training_run.cpp
+  src/agent/agent_config.cpp
+  src/agent/agent_fields.cpp
+  src/agent/presets.cpp
+  src/agent/training_statistics.cpp
+  src/agent/agent.cpp
+  src/agent/agent_checkpoint.cpp
+  src/agent/training_run.cpp
 )
 target_link_libraries(quadruped_mpo_agent PUBLIC quadruped_mpo_core)
 
 # One training run on the Move environment in-process (links MuJoCo through quadruped_move_env);
 # episode seeds come from the sim node's sequence (quadruped_sim_node_logic, ROS-free) so that a
 # run over ROS sees the same episodes.
-add_library(quadruped_mpo_experiment src/experiment.cpp src/experiment_arguments.cpp)
+add_library(quadruped_mpo_experiment src/experiment/experiment.cpp src/experiment/experiment_arguments.cpp)
 target_link_libraries(quadruped_mpo_experiment PUBLIC
   quadruped_mpo_agent quadruped_move_env quadruped_move_mirror quadruped_sim_node_logic)
 

@@ -121,7 +121,7 @@ add_executable(lockstep_driver nodes/lockstep_driver.cpp)
 add_executable(bench_lockstep_ros bench/bench_lockstep_ros.cpp)
 foreach(node sim_node lockstep_driver bench_lockstep_ros)
   target_include_directories(${node} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(${node} quadruped_move_env quadruped_sim_node_logic ${catkin_LIBRARIES})
+  target_link_libraries(${node} quadruped_move_env quadruped_sim_node_logic quadruped_param_reader ${catkin_LIBRARIES})
   add_dependencies(${node} ${catkin_EXPORTED_TARGETS})
 endforeach()
 

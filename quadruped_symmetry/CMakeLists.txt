@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.10)
 project(quadruped_symmetry)
 
-find_package(catkin REQUIRED COMPONENTS geometry_msgs quadruped_msgs quadruped_sim roscpp sensor_msgs tf2 tf2_eigen tf2_ros)
+find_package(catkin REQUIRED COMPONENTS quadruped_common geometry_msgs quadruped_msgs quadruped_sim roscpp sensor_msgs tf2 tf2_eigen tf2_ros)
 find_package(Eigen3 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(urdfdom_headers REQUIRED)
@@ -41,9 +41,9 @@ add_executable(print_mirror src/print_mirror.cpp)
 target_link_libraries(print_mirror quadruped_move_mirror)
 
 # ROS glue: publishes the map, the mirrored joint states and the mirrored torso frame.
-add_executable(symmetry_node src/symmetry_node.cpp)
+add_executable(symmetry_node nodes/symmetry_node.cpp)
 target_include_directories(symmetry_node PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(symmetry_node quadruped_move_mirror ${catkin_LIBRARIES})
+target_link_libraries(symmetry_node quadruped_move_mirror quadruped_param_reader ${catkin_LIBRARIES})
 add_dependencies(symmetry_node ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS quadruped_mirror quadruped_move_mirror

@@ -21,6 +21,7 @@
   <exec_depend>console_bridge</exec_depend>
   <exec_depend>tinyxml2</exec_depend>
   <depend>quadruped_sim</depend>
+  <depend>quadruped_common</depend>
   <!-- symmetry_node -->
   <build_depend>roscpp</build_depend>
   <build_depend>sensor_msgs</build_depend>

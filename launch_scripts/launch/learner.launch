@@ -12,7 +12,7 @@
   <arg name="max_gradient_steps" default="0"/>
   <arg name="output_dir" default="$(env HOME)/.ros/quadruped_train"/>
   <arg name="resume" default=""/>                   <!-- "" | auto | a checkpoint file -->
-  <arg name="checkpoint_every_steps" default="10000"/>
+  <arg name="checkpoint_every_steps" default="20000"/>
   <!-- The learner's hyper-parameters: "preset" leaves a field at the preset's value (presets.h;
        the defaults are in MpoConfig / AgentConfig and the README). -->
   <arg name="preset" default="default" doc="default (what the walk ablation picked) | paper (the paper's MPO)"/>

@@ -25,7 +25,7 @@
   <arg name="max_gradient_steps" default="0"/>
   <arg name="output_dir" default="$(env HOME)/.ros/quadruped_train"/>  <!-- checkpoint, curve, config, done -->
   <arg name="resume" default=""/>                   <!-- "": afresh; auto: output_dir's checkpoint; or a file -->
-  <arg name="checkpoint_every_steps" default="10000"/>
+  <arg name="checkpoint_every_steps" default="20000"/>
   <!-- The learner's hyper-parameters, as learner.launch documents them: "preset" keeps the
        preset's value; config:=FILE.yaml sets any learner parameter (the arguments win over it). -->
   <arg name="preset" default="default" doc="default (what the walk ablation picked) | paper (the paper's MPO)"/>

@@ -1,9 +1,11 @@
 // The learner node's parameters, ros_controllers style: every hyper-parameter of the agent (the
-// MPO config's fields by their own names, the schedule's too) is a private parameter with the
-// reference default, read by one generic reader per field type, and every value taken is logged.
+// table's fields by their own names, agent_fields.h) is a private parameter with the project's
+// default, read by the nodes' one reader (quadruped_common/param_reader.h), each value logged.
 #pragma once
 
 #include <ros/ros.h>
+
+#include "quadruped_common/param_reader.h"
 
 #include <cstdint>
 #include <set>
@@ -15,39 +17,7 @@
 
 namespace quadruped_mpo_node {
 
-// Reads a private parameter that holds the default on entry and the value taken on return, and
-// logs "<node>: param ~name = value". A parameter set with the wrong type (a list for a number, a
-// float for an integer, a negative seed) throws std::invalid_argument naming it and what it
-// holds, instead of silently keeping the default. Floats accept integers ("1" for 1.0);
-// a string list also accepts one comma-separated string ("sim0,sim1").
-class ParamReader {
- public:
-  ParamReader(const ros::NodeHandle& pnh, std::string node) : pnh_(pnh), node_(std::move(node)) {}
-
-  void read(const std::string& name, int* value);
-  void read(const std::string& name, double* value);
-  void read(const std::string& name, float* value);
-  void read(const std::string& name, bool* value);
-  void read(const std::string& name, std::uint64_t* value);
-  void read(const std::string& name, std::string* value);
-  void read(const std::string& name, std::vector<int>* value);
-  void read(const std::string& name, std::vector<std::string>* value);
-
-  // Names read so far.
-  const std::set<std::string>& known() const { return known_; }
-  // The private parameters that are set but that nothing read (typos such as ~bach_size).
-  std::vector<std::string> unknown() const;
-
- private:
-  // The parameter's value when set; false when unset.
-  bool fetch(const std::string& name, XmlRpc::XmlRpcValue* value);
-  [[noreturn]] void wrongType(const std::string& name, XmlRpc::XmlRpcValue& value, const char* expected) const;
-  void log(const std::string& name, const std::string& text) const;
-
-  ros::NodeHandle pnh_;
-  std::string node_;
-  std::set<std::string> known_;
-};
+using quadruped_common::ParamReader;
 
 // The node's own parameters (the agent's are read by readAgentConfig; the run's files, budgets and
 // checkpoint cadence go to the run shell, training_run.h).

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "logged_param.h"
+#include "quadruped_common/param_reader.h"
 #include "node_main.h"
 #include "quadruped_sim/move_env.h"
 #include "quadruped_sim/seed_sequence.h"
@@ -48,13 +48,15 @@ struct LockstepDriverConfig {
 class LockstepDriver {
  public:
   LockstepDriver(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
-    loggedParam(pnh, "lockstep_driver", "seed", &config_.seed);
-    loggedParam(pnh, "lockstep_driver", "steps", &config_.steps);
-    loggedParam(pnh, "lockstep_driver", "action_low", &config_.action_low);
-    loggedParam(pnh, "lockstep_driver", "action_high", &config_.action_high);
-    loggedParam(pnh, "lockstep_driver", "wait_for_subscribers", &config_.wait_for_subscribers);
-    loggedParam(pnh, "lockstep_driver", "shutdown_when_done", &config_.shutdown_when_done);
-    loggedParam(pnh, "lockstep_driver", "max_rate", &config_.max_rate);
+    quadruped_common::ParamReader reader(pnh, "lockstep_driver");
+    reader.read("seed", &config_.seed);
+    reader.read("steps", &config_.steps);
+    reader.read("action_low", &config_.action_low);
+    reader.read("action_high", &config_.action_high);
+    reader.read("wait_for_subscribers", &config_.wait_for_subscribers);
+    reader.read("shutdown_when_done", &config_.shutdown_when_done);
+    reader.read("max_rate", &config_.max_rate);
+    reader.warnUnknown();
     config_.validate();
     actions_ = std::make_unique<SeededActions>(static_cast<uint64_t>(config_.seed), MoveEnv::kActionSize,
                                                config_.action_low, config_.action_high);

@@ -22,7 +22,7 @@
 
 #include "env_step_message.h"
 #include "quadruped_sim/action_gate.h"
-#include "logged_param.h"
+#include "quadruped_common/param_reader.h"
 #include "node_main.h"
 #include "quadruped_sim/move_env.h"
 #include "quadruped_sim/seed_sequence.h"
@@ -126,21 +126,23 @@ class SimNode {
 
  private:
   void readParameters(ros::NodeHandle& pnh) {
-    loggedParam(pnh, "sim_node", "task", &config_.task);
-    loggedParam(pnh, "sim_node", "seed", &config_.seed);
+    quadruped_common::ParamReader reader(pnh, "sim_node");
+    reader.read("task", &config_.task);
+    reader.read("seed", &config_.seed);
     config_.model = defaultModelPath();
-    loggedParam(pnh, "sim_node", "model", &config_.model);
+    reader.read("model", &config_.model);
     config_.urdf = defaultUrdfPath();
-    loggedParam(pnh, "sim_node", "urdf", &config_.urdf);
-    loggedParam(pnh, "sim_node", "mode", &config_.mode);
-    loggedParam(pnh, "sim_node", "action_space", &config_.action_space);
-    loggedParam(pnh, "sim_node", "pace", &config_.pace);
-    loggedParam(pnh, "sim_node", "episode_steps", &config_.episode_steps);
-    loggedParam(pnh, "sim_node", "publish_rate", &config_.publish_rate);
-    loggedParam(pnh, "sim_node", "publish_clock", &config_.publish_clock);
-    loggedParam(pnh, "sim_node", "world_frame", &config_.world_frame);
-    loggedParam(pnh, "sim_node", "frame_prefix", &config_.frame_prefix);
-    loggedParam(pnh, "sim_node", "wait_for_subscribers", &config_.wait_for_subscribers);
+    reader.read("urdf", &config_.urdf);
+    reader.read("mode", &config_.mode);
+    reader.read("action_space", &config_.action_space);
+    reader.read("pace", &config_.pace);
+    reader.read("episode_steps", &config_.episode_steps);
+    reader.read("publish_rate", &config_.publish_rate);
+    reader.read("publish_clock", &config_.publish_clock);
+    reader.read("world_frame", &config_.world_frame);
+    reader.read("frame_prefix", &config_.frame_prefix);
+    reader.read("wait_for_subscribers", &config_.wait_for_subscribers);
+    reader.warnUnknown();
     config_.validate();
   }
 

@@ -1,11 +1,13 @@
 cmake_minimum_required(VERSION 3.10)
 project(quadruped_common)
 
-find_package(catkin REQUIRED)
+# roscpp only for quadruped_param_reader, the nodes' parameter reader (ROS glue apart).
+find_package(catkin REQUIRED COMPONENTS roscpp)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}
+  LIBRARIES ${PROJECT_NAME} quadruped_param_reader
+  CATKIN_DEPENDS roscpp
 )
 
 # ROS-free library: atomic file writes, checksums, CSV, seeded streams, binary framing.
@@ -18,7 +20,14 @@ add_library(${PROJECT_NAME}
 target_include_directories(${PROJECT_NAME} PUBLIC include)
 target_compile_features(${PROJECT_NAME} PUBLIC cxx_std_17)
 
-install(TARGETS ${PROJECT_NAME}
+# ROS glue: the one parameter reader of the three nodes (strict types, each value logged, unknown
+# parameters warned).
+add_library(quadruped_param_reader src/param_reader.cpp)
+target_include_directories(quadruped_param_reader PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(quadruped_param_reader PUBLIC ${catkin_LIBRARIES})
+target_compile_features(quadruped_param_reader PUBLIC cxx_std_17)
+
+install(TARGETS ${PROJECT_NAME} quadruped_param_reader
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})

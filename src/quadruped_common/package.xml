@@ -10,5 +10,6 @@
   <license>BSD</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>roscpp</depend>
   <test_depend>rosunit</test_depend>
 </package>

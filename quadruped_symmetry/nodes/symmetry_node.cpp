@@ -11,6 +11,8 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <quadruped_msgs/MirrorMap.h>
 #include <ros/ros.h>
+
+#include "quadruped_common/param_reader.h"
 #include <sensor_msgs/JointState.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
@@ -54,15 +56,6 @@ struct Config {
     if (!(tf_rate > 0.0) || !std::isfinite(tf_rate)) bad("tf_rate", std::to_string(tf_rate), "must be > 0");
   }
 };
-
-// ~name into *value (holding the default); the value taken is logged.
-template <typename T>
-void param(ros::NodeHandle& pnh, const std::string& name, T* value) {
-  pnh.param(name, *value, *value);
-  std::ostringstream s;
-  s << *value;
-  ROS_INFO("%s: ~%s = '%s'", kNode, name.c_str(), s.str().c_str());
-}
 
 quadruped_msgs::MirrorMap toMessage(const SagittalMirror& m, const std::string& frame) {
   quadruped_msgs::MirrorMap msg;
@@ -166,15 +159,17 @@ int main(int argc, char** argv) {
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
   Config config;
-  param(pnh, "robot_description_param", &config.robot_description_param);
-  param(pnh, "model_path", &config.model_path);
-  param(pnh, "world_frame", &config.world_frame);
-  param(pnh, "base_frame", &config.base_frame);
-  param(pnh, "source_prefix", &config.source_prefix);
-  param(pnh, "mirrored_prefix", &config.mirrored_prefix);
-  param(pnh, "offset_y", &config.offset_y);
-  param(pnh, "tf_rate", &config.tf_rate);
+  quadruped_common::ParamReader reader(pnh, kNode);
   try {
+    reader.read("robot_description_param", &config.robot_description_param);
+    reader.read("model_path", &config.model_path);
+    reader.read("world_frame", &config.world_frame);
+    reader.read("base_frame", &config.base_frame);
+    reader.read("source_prefix", &config.source_prefix);
+    reader.read("mirrored_prefix", &config.mirrored_prefix);
+    reader.read("offset_y", &config.offset_y);
+    reader.read("tf_rate", &config.tf_rate);
+    reader.warnUnknown();
     config.validate();
   } catch (const std::invalid_argument& e) {
     ROS_FATAL("%s", e.what());

@@ -1,0 +1,52 @@
+// The nodes' one way of reading ROS parameters (the sim node, the symmetry node and the learner
+// alike), ros_controllers style: a private parameter with a default, its value logged, its type
+// checked. ROS glue, apart from quadruped_common's ROS-free library.
+#pragma once
+
+#include <ros/ros.h>
+
+#include <cstdint>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace quadruped_common {
+
+// Reads a private parameter that holds the default on entry and the value taken on return, and
+// logs "<node>: param ~name = value". A parameter set with the wrong type (a list for a number, a
+// float for an integer, a negative seed) throws std::invalid_argument naming it and what it
+// holds, instead of silently keeping the default. Floats accept integers ("1" for 1.0);
+// a string list also accepts one comma-separated string ("sim0,sim1").
+class ParamReader {
+ public:
+  ParamReader(const ros::NodeHandle& pnh, std::string node) : pnh_(pnh), node_(std::move(node)) {}
+
+  void read(const std::string& name, int* value);
+  void read(const std::string& name, double* value);
+  void read(const std::string& name, float* value);
+  void read(const std::string& name, bool* value);
+  void read(const std::string& name, std::uint64_t* value);
+  void read(const std::string& name, std::string* value);
+  void read(const std::string& name, std::vector<int>* value);
+  void read(const std::string& name, std::vector<std::string>* value);
+
+  // Names read so far.
+  const std::set<std::string>& known() const { return known_; }
+  // The private parameters that are set but that nothing read (typos such as ~bach_size).
+  std::vector<std::string> unknown() const;
+  // Warns "<node>: parameter ~x is set but is not a parameter of this node (a typo?); ignored"
+  // for each of unknown().
+  void warnUnknown() const;
+
+ private:
+  // The parameter's value when set; false when unset.
+  bool fetch(const std::string& name, XmlRpc::XmlRpcValue* value);
+  [[noreturn]] void wrongType(const std::string& name, XmlRpc::XmlRpcValue& value, const char* expected) const;
+  void log(const std::string& name, const std::string& text) const;
+
+  ros::NodeHandle pnh_;
+  std::string node_;
+  std::set<std::string> known_;
+};
+
+}  // namespace quadruped_common
