@@ -407,8 +407,11 @@ TEST_F(StudySlurm, AJobArrayGivesTheLocalCurvesAndACancelledTaskResumesToTheSame
 
   ASSERT_EQ(run(study(dir_ + "/cancel", slurmOptions() + " " + longer + " --wait"), dir_ + "/resume.log"), 0)
       << readFile(dir_ + "/resume.log") << slurm_.logs();
+  // The second task's output (from its command line on): it resumed, and did not start over.
   const std::string log = readFile(victim + "/train.log");
-  EXPECT_NE(log.find("(resumed at episode "), std::string::npos) << log;
+  const std::string second = log.substr(log.rfind("\n$ ") == std::string::npos ? 0 : log.rfind("\n$ "));
+  EXPECT_NE(second.find("resumed"), std::string::npos) << log;
+  EXPECT_EQ(second.find("\nepisode 1 "), std::string::npos) << "the resubmitted task started afresh\n" << log;
   ASSERT_EQ(run(study(dir_ + "/cancel_local", "--jobs 1 " + longer), dir_ + "/cancel_local.log"), 0)
       << readFile(dir_ + "/cancel_local.log");
   const std::vector<std::string> expected = curveWithoutRate(dir_ + "/cancel_local/walk_normal_b256_s0/learning_curve.csv");
