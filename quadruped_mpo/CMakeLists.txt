@@ -3,7 +3,7 @@ project(quadruped_mpo)
 
 # roscpp and quadruped_msgs only for the learner node (nodes/); the libraries stay ROS-free and
 # neither is exported.
-find_package(catkin REQUIRED COMPONENTS quadruped_common quadruped_symmetry quadruped_sim roscpp rosbag quadruped_msgs)
+find_package(catkin REQUIRED COMPONENTS quadruped_common quadruped_symmetry quadruped_sim roscpp rosbag std_msgs quadruped_msgs)
 find_package(Eigen3 REQUIRED)
 # Eigen spreads its matrix products over threads through OpenMP (Eigen::setNbThreads).
 find_package(OpenMP)
@@ -108,7 +108,8 @@ target_link_libraries(quadruped_mpo_agent PUBLIC quadruped_mpo_core)
 # One training run on the Move environment in-process (links MuJoCo through quadruped_move_env);
 # episode seeds come from the sim node's sequence (quadruped_sim_node_logic, ROS-free) so that a
 # run over ROS sees the same episodes.
-add_library(quadruped_mpo_experiment src/experiment/experiment.cpp src/experiment/experiment_arguments.cpp)
+add_library(quadruped_mpo_experiment src/experiment/experiment.cpp src/experiment/experiment_arguments.cpp
+  src/experiment/policy_evaluation.cpp)
 target_link_libraries(quadruped_mpo_experiment PUBLIC
   quadruped_mpo_agent quadruped_move_env quadruped_move_mirror quadruped_sim_node_logic)
 
@@ -117,12 +118,15 @@ target_link_libraries(train_move quadruped_mpo_experiment)
 # Mirror error and torque symmetry indices of a trained policy's gait (a run directory's checkpoint).
 add_executable(gait_symmetry apps/gait_symmetry.cpp)
 target_link_libraries(gait_symmetry quadruped_mpo_experiment)
+# A trained policy's return, righting rate, mirror error and gait symmetry on the fixed evaluation set.
+add_executable(evaluate apps/evaluate.cpp)
+target_link_libraries(evaluate quadruped_mpo_experiment)
 
 install(TARGETS quadruped_mpo_agent quadruped_mpo_experiment
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS train_move gait_symmetry RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS train_move gait_symmetry evaluate RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # Gradient steps/s and env steps/s of the training loop per batch and condition (a program, not a test).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_agent_loop.cpp)
   add_executable(bench_agent_loop bench/bench_agent_loop.cpp)
@@ -178,13 +182,20 @@ target_link_libraries(quadruped_mpo_node_logic PUBLIC quadruped_mpo_core)
 add_dependencies(quadruped_mpo_node_logic ${catkin_EXPORTED_TARGETS})
 
 # The node links the agent and its run shell only: neither MuJoCo nor the simulator.
-add_executable(learner_node nodes/learner_node.cpp nodes/learner_params.cpp nodes/sim_channel.cpp nodes/graph_waits.cpp)
+add_executable(learner_node nodes/learner_node.cpp nodes/learner_params.cpp nodes/sim_channel.cpp nodes/graph_waits.cpp
+  nodes/bag_recorder.cpp)
 target_link_libraries(learner_node quadruped_mpo_node_logic quadruped_mpo_agent ${catkin_LIBRARIES})
 add_dependencies(learner_node ${catkin_EXPORTED_TARGETS})
 install(TARGETS learner_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
+# The mean policy of a run's checkpoint on the sim (play.launch); reads the run, writes nothing.
+add_executable(policy_player nodes/policy_player.cpp nodes/sim_channel.cpp nodes/graph_waits.cpp)
+target_link_libraries(policy_player quadruped_mpo_node_logic quadruped_mpo_experiment quadruped_param_reader ${catkin_LIBRARIES})
+add_dependencies(policy_player ${catkin_EXPORTED_TARGETS})
+install(TARGETS policy_player RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 # Offline training from a recorded bag: the node's step filter over rosbag's reader, no master.
-add_library(quadruped_mpo_bag_feed STATIC nodes/bag_feed.cpp)
+add_library(quadruped_mpo_bag_feed STATIC nodes/bag_feed.cpp nodes/bag_recorder.cpp)
 target_link_libraries(quadruped_mpo_bag_feed PUBLIC quadruped_mpo_node_logic quadruped_mpo_agent ${catkin_LIBRARIES})
 add_dependencies(quadruped_mpo_bag_feed ${catkin_EXPORTED_TARGETS})
 add_executable(train_from_bag nodes/train_from_bag.cpp)

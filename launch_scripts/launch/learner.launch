@@ -34,6 +34,7 @@
   <arg name="statistics_period" default="1.0"/>
   <arg name="required" default="true"/>
   <arg name="wait_for_subscribers" default="0"/>    <!-- hold the first episode until this many listen to statistics -->
+  <arg name="record_bag" default="" doc="the learner records every step and action it handles to this bag ('': none)"/>
   <arg name="action_subscribers" default="1"/>      <!-- ... and this many to each sim's actions (2: the sim and a recorder) -->
   <arg name="config" default=""/>                   <!-- YAML of further learner parameters -->
 
@@ -69,5 +70,6 @@
     <param name="statistics_period" type="double" value="$(arg statistics_period)"/>
     <param name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
     <param name="action_subscribers" value="$(arg action_subscribers)"/>
+    <param name="record_bag" value="$(arg record_bag)"/>
   </node>
 </launch>

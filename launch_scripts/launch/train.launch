@@ -50,8 +50,9 @@
   <arg name="statistics_period" default="1.0"/>
   <arg name="required" default="true"/>             <!-- the learner's exit ends the launch -->
   <arg name="wait_for_subscribers" default="0"/>    <!-- learner: hold the start until this many listen to statistics -->
-  <!-- record:=true: sim 0's steps and the learner's actions go to a bag (record.launch) from the
-       first step on, for train_from_bag (offline training: rosrun quadruped_mpo train_from_bag). -->
+  <!-- record:=true: the learner itself writes every step it trains on and every action it sends to
+       the bag (lossless under load), with its options and robot_description, for train_from_bag
+       (offline training: rosrun quadruped_mpo train_from_bag with the bag and an output directory). -->
   <arg name="record" default="false"/>
   <arg name="bag" default="$(arg output_dir)/training.bag"/>
 
@@ -67,10 +68,6 @@
     <arg name="episode_steps" value="$(arg episode_steps)"/>
     <arg name="action_space" value="$(arg action_space)"/>
     <arg name="publish_rate" value="$(arg publish_rate)"/>
-    <arg name="wait_for_subscribers" value="$(eval 2 if arg('record') else 0)"/>  <!-- learner and recorder -->
-  </include>
-  <include if="$(arg record)" file="$(find quadruped_launch)/launch/record.launch">
-    <arg name="bag" value="$(arg bag)"/>
   </include>
   <include if="$(eval int(arg('num_sims')) >= 2)" file="$(find quadruped_launch)/launch/sim.launch">
     <arg name="ns" value="sim1"/> <arg name="frame_prefix" value="sim1/"/> <arg name="publish_clock" value="false"/>
@@ -131,6 +128,6 @@
     <arg name="statistics_period" value="$(arg statistics_period)"/>
     <arg name="required" value="$(arg required)"/>
     <arg name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
-    <arg name="action_subscribers" value="$(eval 2 if arg('record') else 1)"/>  <!-- sim and recorder -->
+    <arg name="record_bag" value="$(eval arg('bag') if arg('record') else '')"/>
   </include>
 </launch>

@@ -1,9 +1,15 @@
-// rostest (learner_from_bag.test): a live lockstep run recorded with train.launch record:=true,
-// then train_from_bag on that bag without a sim: the replay it builds is the live learner's,
-// transition by transition, and (same seed, same schedule) so is the learning curve.
+// rostest (learner_from_bag.test): a live lockstep run recorded with train.launch record:=true
+// under CPU load, then train_from_bag on that bag alone (no sim, no option but --output-dir): the
+// bag holds every step the learner handled and every action it sent, the replay train_from_bag
+// builds is the live learner's, transition by transition, and (same seed, same schedule) so is the
+// learning curve.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
 #include <memory>
 
 #include "learner_test_helpers.h"
@@ -58,29 +64,30 @@ int runProgram(const std::vector<std::string>& args) {
 }  // namespace
 
 TEST(LearnerFromBag, TheBagGivesTheSameReplayAsTheLiveRun) {
-  // The live run ends on its own; then the recorder is stopped so that it closes the bag.
+  // The live run ends on its own; the learner closes its bag as it finishes.
   ASSERT_TRUE(waitForDone(dir() + "/live", 120.0)) << "the live learner did not finish";
-  std::string why;
-  ASSERT_TRUE(shutdownNode("/record", "test_learner_from_bag: the run is over", &why)) << why;
   const std::string bag = dir() + "/training.bag";
-  ASSERT_TRUE(spinUntil([&] { return fileExists(bag) && !fileExists(bag + ".active"); }, 30.0))
-      << "rosbag record did not close " << bag;
+  ASSERT_TRUE(fileExists(bag)) << "the learner wrote no " << bag;
 
-  // Offline: no sim, no master needed; the live run's options.
-  int seed = 0;
-  ros::NodeHandle("~").getParam("seed", seed);
+  // Offline: no sim, no master needed, no option but the output: the bag carries the live run's.
   const std::string offline = dir() + "/offline";
-  ASSERT_EQ(runProgram({"rosrun", "quadruped_mpo", "train_from_bag", "--bag", bag, "--output-dir", offline,
-                        "--condition", "augmented", "--seed", std::to_string(seed), "--batch-size", "16",
-                        "--policy-layers", "16,16", "--critic-layers", "16,16", "--min-replay", "50",
-                        "--eval-interval", "2", "--eval-episodes", "1", "--learning-rate", "1e-3", "--quiet"}),
-            0);
+  ASSERT_EQ(runProgram({"rosrun", "quadruped_mpo", "train_from_bag", "--bag", bag, "--output-dir", offline, "--quiet"}), 0);
   const auto counts = readKeyValues(offline + "/done");
+  const auto live_done = readKeyValues(dir() + "/live/done");
   std::cout << "train_from_bag: steps_read " << counts.at("steps_read") << ", steps_fed " << counts.at("steps_fed")
-            << ", missing_actions " << counts.at("missing_actions") << "\n";
+            << ", actions_read " << counts.at("actions_read") << ", missing_actions " << counts.at("missing_actions")
+            << "\n";
+  // Every step the learner handled (its first steps, training and evaluation steps) and one action
+  // for each step but an episode's last, nothing stale, nothing missing.
+  const long long episodes = std::stoll(live_done.at("episodes"));
+  const long long handled = std::stoll(live_done.at("environment_steps")) + std::stoll(live_done.at("evaluation_steps")) + episodes;
+  EXPECT_EQ(std::stoll(counts.at("steps_read")), handled);
+  EXPECT_EQ(std::stoll(counts.at("steps_fed")), handled);
+  EXPECT_EQ(std::stoll(counts.at("actions_read")), handled - episodes);
+  EXPECT_EQ(counts.at("stale_steps"), "0");
   EXPECT_EQ(counts.at("missing_actions"), "0");
   EXPECT_EQ(counts.at("broken_episodes"), "0");
-  EXPECT_EQ(counts.at("unanswered_starts"), "1");  // the sim's own first episode, before the learner's reset
+  EXPECT_EQ(counts.at("unanswered_starts"), "0");  // only what the learner handled: its resets' episodes
   EXPECT_EQ(counts.at("interrupted_episodes"), "0");
 
   // The two replays, transition by transition.
@@ -109,6 +116,39 @@ TEST(LearnerFromBag, TheBagGivesTheSameReplayAsTheLiveRun) {
   const Csv offline_curve = readCsv(offline + "/learning_curve.csv");
   EXPECT_EQ(live_curve.rows.size(), offline_curve.rows.size());
   EXPECT_EQ(curveDifferences(live_curve, offline_curve, &difference), 0) << difference;
+}
+
+// The files of a run directory and their contents: what reading a run must leave as it was.
+std::map<std::string, std::string> runFiles(const std::string& run) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(run)) {
+    std::ifstream in(entry.path(), std::ios::binary);
+    files[entry.path().filename().string()] = std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  return files;
+}
+
+TEST(LearnerFromBag, EvaluateGaitSymmetryAndThePlayerReadTheNodesAndTheBagsRunsAndWriteNothing) {
+  const std::string live = dir() + "/live", offline = dir() + "/offline";
+  ASSERT_TRUE(fileExists(offline + "/checkpoint.bin")) << "the first test made no offline run";
+  const auto live_before = runFiles(live), offline_before = runFiles(offline);
+  for (const std::string& run : {live, offline}) {
+    EXPECT_EQ(runProgram({"rosrun", "quadruped_mpo", "evaluate", "--checkpoint", run + "/checkpoint.bin", "--episodes",
+                          "2", "--episode-steps", "50"}),
+              0)
+        << run;
+    EXPECT_EQ(runProgram({"rosrun", "quadruped_mpo", "gait_symmetry", "--run-dir", run, "--episodes", "1"}), 0) << run;
+  }
+  // The policy player on the live graph's sim (the learner is done; the sim still runs): two
+  // episodes of the mean policy, then it exits.
+  EXPECT_EQ(runProgram({"rosrun", "quadruped_mpo", "policy_player", "_checkpoint:=" + live + "/checkpoint.bin",
+                        "_episodes:=2", "__name:=test_policy_player"}),
+            0);
+  EXPECT_EQ(runFiles(live), live_before);
+  EXPECT_EQ(runFiles(offline), offline_before);
+  // A missing checkpoint is named (1), a missing option is a usage error (2).
+  EXPECT_EQ(runProgram({"rosrun", "quadruped_mpo", "evaluate", "--checkpoint", dir() + "/none/checkpoint.bin"}), 1);
+  EXPECT_EQ(runProgram({"rosrun", "quadruped_mpo", "evaluate", "--episodes", "2"}), 2);
 }
 
 TEST(LearnerFromBag, ABadBagIsRefusedNamingIt) {

@@ -2,11 +2,34 @@
 
 #include <quadruped_msgs/MirrorMap.h>
 
+#include <sstream>
 #include <stdexcept>
 
 #include "mirror_from_message.h"
 
 namespace quadruped_mpo_node {
+
+void waitForSims(const std::vector<std::unique_ptr<SimChannel>>& sims, std::uint32_t action_listeners,
+                 const std::atomic<bool>& stop) {
+  ros::CallbackQueue* queue = ros::getGlobalCallbackQueue();
+  for (const auto& sim : sims) {
+    waitFor(queue, stop, [&] { return sim->resetService().waitForExistence(ros::Duration(0.2)); }, 5.0,
+            "the sim's reset service " + sim->resetService().getService() + " (start sim_node there)");
+  }
+  for (const auto& sim : sims) waitFor(queue, stop, [&] { return sim->heard(); }, 5.0, "a step on " + sim->name());
+  for (const auto& sim : sims) {
+    waitFor(queue, stop, [&] { return sim->actions().getNumSubscribers() >= action_listeners; }, 5.0,
+            std::to_string(action_listeners) + " subscriber(s) to " + sim->actions().getTopic());
+  }
+}
+
+std::string scheduleText(bool learning, const quadruped_mpo::AgentConfig& config) {
+  if (!learning) return "no gradient steps";
+  if (config.schedule == quadruped_mpo::LearnerSchedule::kFreeRunning) return "gradient steps on a learner thread";
+  std::ostringstream out;
+  out << config.learnerStepsPerEnvironmentStep() << " gradient steps per env step";
+  return out.str();
+}
 
 std::optional<quadruped_mpo::MpoMirror> waitForMirrorMap(const ros::NodeHandle& parent, const std::string& topic_name,
                                                          int observation_dim, int action_dim,

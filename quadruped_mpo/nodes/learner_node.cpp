@@ -24,6 +24,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <iostream>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -34,6 +35,7 @@
 #include <thread>
 #include <vector>
 
+#include "bag_recorder.h"
 #include "env_step_info.h"
 #include "graph_waits.h"
 #include "learner_params.h"
@@ -76,22 +78,8 @@ class LearnerNode {
       }));
     }
     if (!createAgent()) return;  // the run is done already
-    // The sims' reset services: every episode starts with one.
-    for (auto& sim : sims_) {
-      waitFor(ros::getGlobalCallbackQueue(), g_shutdown_requested, [&] { return sim->resetService().waitForExistence(ros::Duration(0.2)); }, 5.0,
-              "the sim's reset service " + sim->resetService().getService() + " (start sim_node there)");
-    }
-    // ... their step topics (a latched step arrives once connected) ...
-    for (auto& sim : sims_) {
-      waitFor(ros::getGlobalCallbackQueue(), g_shutdown_requested, [&] { return sim->heard(); }, 5.0, "a step on " + sim->name());
-    }
-    // ... and their subscriptions to our actions: a lockstep sim would wait forever for a lost first
-    // answer, and a bag recorded for offline training (train_from_bag) needs every action.
-    const auto action_listeners = static_cast<std::uint32_t>(config_.action_subscribers);
-    for (auto& sim : sims_) {
-      waitFor(ros::getGlobalCallbackQueue(), g_shutdown_requested, [&] { return sim->actions().getNumSubscribers() >= action_listeners; }, 5.0,
-              std::to_string(action_listeners) + " subscriber(s) to " + sim->actions().getTopic());
-    }
+    // The sims' reset services, step topics and subscriptions to our actions.
+    waitForSims(sims_, static_cast<std::uint32_t>(config_.action_subscribers), g_shutdown_requested);
     // ... and for recorders (rosbag, tests) that must see every statistics row.
     waitFor(ros::getGlobalCallbackQueue(), g_shutdown_requested,
             [&] { return statistics_pub_.getNumSubscribers() >= static_cast<std::uint32_t>(config_.wait_for_subscribers); },
@@ -109,7 +97,7 @@ class LearnerNode {
     ROS_INFO("%s: %s, %s, batch %d, seed %lu, %zu sim(s), %s -> %s%s", kNode, condition(),
              config_.learning ? quadruped_mpo::toString(agent_->config().schedule) : "not learning",
              agent_->config().mpo.batch_size, static_cast<unsigned long>(agent_->config().mpo.seed), sims_.size(),
-             learningRate().c_str(), config_.checkpoint_dir.c_str(),
+             scheduleText(config_.learning, agent_->config()).c_str(), config_.checkpoint_dir.c_str(),
              run_->resumed() ? (" (resumed at episode " + std::to_string(agent_->episodes()) + ")").c_str() : "");
     // Where this run starts (a resumed one: the checkpoint's counters), before any step.
     publishStatistics(agent_->currentStatistics());
@@ -171,18 +159,17 @@ class LearnerNode {
     }
     ROS_INFO("%s: learning curve -> %s, checkpoints -> %s", kNode, run_->curvePath().c_str(),
              run_->checkpointPath().c_str());
+    if (!config_.record_bag.empty()) {
+      std::string robot_description;
+      nh_.getParam("robot_description", robot_description);
+      recorder_ = std::make_unique<BagRecorder>(config_.record_bag, run_->config().arguments,
+                                                run_->config().description + quadruped_mpo::describe(agent_->config()),
+                                                robot_description);
+    }
     return true;
   }
 
   const char* condition() const { return agent_config_.mpo.augmentation ? "augmented" : "normal"; }
-
-  std::string learningRate() const {
-    if (!config_.learning) return "no gradient steps";
-    if (agent_->config().schedule == quadruped_mpo::LearnerSchedule::kFreeRunning) return "gradient steps on a learner thread";
-    std::ostringstream out;
-    out << agent_->config().learnerStepsPerEnvironmentStep() << " gradient steps per env step";
-    return out.str();
-  }
 
   // Starts sim k's next episode with a reset whose first step goes to the agent (actor k) at once.
   // Sim 0 resets with the seed the agent gives (the in-process runner resets with the same, and
@@ -201,6 +188,7 @@ class LearnerNode {
     const StepVerdict verdict = sim.stream().accept(msg.session, msg.episode_id, msg.step_index, msg.first, msg.last);
     if (verdict == StepVerdict::kStale) return;
     sim.stepped();
+    if (recorder_ && verdict != StepVerdict::kRestarted && verdict != StepVerdict::kBroken) recorder_->step(sim.name(), msg);
     if (verdict == StepVerdict::kRestarted) {
       // A new sim process: the episode it was running is gone (the reset below starts a new one,
       // whose first step flushes the agent's episode as a truncation).
@@ -238,6 +226,7 @@ class LearnerNode {
     }
     if (!msg.last) {
       sim.answer(msg, *action);
+      if (recorder_) recorder_->action(sim.actions().getTopic(), sim.lastAnswer());
       return;
     }
     episodeEnded(k);
@@ -336,6 +325,7 @@ class LearnerNode {
     finished_ = true;
     stopLearnerThread();
     run_->finish(reason);
+    if (recorder_) recorder_->close();
     ros::shutdown();
   }
 
@@ -344,6 +334,7 @@ class LearnerNode {
   quadruped_mpo::AgentConfig agent_config_;
   std::unique_ptr<quadruped_mpo::Agent> agent_;
   std::unique_ptr<quadruped_mpo::TrainingRun> run_;
+  std::unique_ptr<BagRecorder> recorder_;  // ~record_bag
   std::vector<std::unique_ptr<SimChannel>> sims_;
   std::int64_t logged_skipped_updates_ = 0;
   bool started_ = false;   // the constructor got through its waits
@@ -361,6 +352,12 @@ class LearnerNode {
 }  // namespace quadruped_mpo_node
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::cout << quadruped_mpo_node::learnerUsage();
+      return 0;
+    }
+  }
   // Our own SIGINT handler: Ctrl-C asks the node to save before it shuts down.
   ros::init(argc, argv, "learner", ros::init_options::NoSigintHandler);
   std::signal(SIGINT, quadruped_mpo_node::onSignal);

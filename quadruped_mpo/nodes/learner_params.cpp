@@ -76,6 +76,18 @@ void LearnerNodeConfig::validate() const {
   }
 }
 
+constexpr const char* kUsage =
+    "usage: rosrun quadruped_mpo learner_node [_name:=value ...] (roslaunch quadruped_launch train.launch)\n"
+    "  the MPO learner behind the sims' step topics; its private parameters:\n"
+    "  ~preset default|paper, ~condition normal|augmented, ~mode lockstep|free, ~sim_namespaces '',\n"
+    "  ~mirror_map_topic mirror_map, ~use_mirror true, ~checkpoint_dir learner, ~csv_path '',\n"
+    "  ~resume ''|auto|FILE, ~checkpoint_every_steps 20000, ~max_environment_steps 0, ~max_gradient_steps 0,\n"
+    "  ~learning true, ~statistics_period 1.0, ~threads 1, ~wait_for_subscribers 0, ~action_subscribers 1,\n"
+    "  ~answer_timeout 10.0, ~shutdown_grace 5.0, ~record_bag '' (learner_params.h says what each does)\n"
+    "  and the agent's hyper-parameters (agent_fields.h; defaults of the preset default):\n";
+
+std::string learnerUsage() { return kUsage + quadruped_mpo::fieldParameterUsage(quadruped_mpo::AgentConfig()); }
+
 LearnerNodeConfig readNodeConfig(ParamReader* reader) {
   LearnerNodeConfig config;
   reader->read("sim_namespaces", &config.sim_namespaces);
@@ -94,6 +106,7 @@ LearnerNodeConfig readNodeConfig(ParamReader* reader) {
   reader->read("action_subscribers", &config.action_subscribers);
   reader->read("answer_timeout", &config.answer_timeout);
   reader->read("shutdown_grace", &config.shutdown_grace);
+  reader->read("record_bag", &config.record_bag);
   config.validate();
   return config;
 }

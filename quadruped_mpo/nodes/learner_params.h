@@ -40,10 +40,14 @@ struct LearnerNodeConfig {
   int action_subscribers = 1;              // ... and until this many listen to each sim's actions (+1: a recorder)
   double shutdown_grace = 5.0;             // s (wall) a signal waits for the running episode to end
   double answer_timeout = 10.0;            // s (wall) without a step after an answer before resending; 0: never
+  std::string record_bag;                  // "": none; else every step handled and action sent, to this bag
 
   // Throws std::invalid_argument naming the first bad parameter and its value.
   void validate() const;
 };
+
+// --help: the node's parameters, then the agent's (the field table's names, defaults, help).
+std::string learnerUsage();
 
 // The node's parameters; validated.
 LearnerNodeConfig readNodeConfig(ParamReader* reader);

@@ -36,6 +36,7 @@ class SimChannel {
   bool checkAnswer(double timeout);
 
   const std::string& name() const { return name_; }
+  const quadruped_msgs::Action& lastAnswer() const { return answer_; }
   std::string ns() const { return nh_.getNamespace(); }
   bool heard() const { return heard_; }
   bool active() const { return active_; }

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "bag_feed.h"
+#include "bag_recorder.h"
 #include "quadruped_mpo/experiment_arguments.h"
 #include "quadruped_mpo/training_run.h"
 #include "quadruped_symmetry/move_mirror.h"
@@ -30,7 +31,9 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: train_from_bag --bag FILE --output-dir DIR [--step-topic /step] [--action-topic /action] [options]\n"
-    "  --bag FILE                   a bag of record.launch (steps and actions of a lockstep run)\n"
+    "  --bag FILE                   a learner's own recording (train.launch record:=true: every step and\n"
+    "                               action, and the run's options, so no other option is needed) or a\n"
+    "                               bag of record.launch (steps and actions of a lockstep run)\n"
     "  --step-topic T               the sim's bundled steps in the bag (/step)\n"
     "  --action-topic T             the learner's answers in the bag (/action)\n"
     "  --env-steps N                stop at the first episode end at or past N training steps (all)\n"
@@ -42,11 +45,12 @@ struct BagArguments {
   std::string action_topic = "/action";
   quadruped_mpo::ExperimentArguments experiment;
   std::vector<std::string> experiment_arguments;  // train_move's options among them (arguments.txt)
+  bool from_bag_arguments = false;  // the bag carried the live run's options
 };
 
 BagArguments parseArguments(const std::vector<std::string>& arguments) {
   BagArguments parsed;
-  std::vector<std::string> rest;
+  std::vector<std::string> given;
   bool budget = false;
   for (std::size_t i = 0; i < arguments.size(); ++i) {
     const std::string& arg = arguments[i];
@@ -58,10 +62,24 @@ BagArguments parseArguments(const std::vector<std::string>& arguments) {
     else if (arg == "--resume") throw std::invalid_argument("--resume is not supported: a bag run starts afresh");
     else if (arg == "--task" || arg == "--episode-steps") throw std::invalid_argument(arg + " is the bag's, not an option here");
     else {
-      budget = budget || arg == "--env-steps" || arg == "--gradient-steps";
-      rest.push_back(arg);
+      given.push_back(arg);
     }
   }
+  // The live run's directory is in the bag's arguments: never write there by default.
+  bool output_dir = false;
+  for (const std::string& arg : given) output_dir = output_dir || arg == "--output-dir" || arg == "--help" || arg == "-h";
+  if (!output_dir) throw std::invalid_argument("--output-dir is missing");
+  // A learner's own recording carries its train_move arguments: they come first, the options
+  // given here after them (a later option wins), so the bag alone repeats the run.
+  std::vector<std::string> rest;
+  if (!parsed.bag.empty()) {
+    for (const std::string& saved : quadruped_mpo_node::bagArguments(parsed.bag)) {
+      if (saved != "--resume") rest.push_back(saved);
+    }
+  }
+  parsed.from_bag_arguments = !rest.empty();
+  rest.insert(rest.end(), given.begin(), given.end());
+  for (const std::string& arg : rest) budget = budget || arg == "--env-steps" || arg == "--gradient-steps";
   // No budget: the whole bag.
   if (!budget) rest.insert(rest.end(), {"--env-steps", std::to_string(std::numeric_limits<std::int64_t>::max())});
   parsed.experiment = quadruped_mpo::parseExperimentArguments(rest);
@@ -88,6 +106,7 @@ int run(const BagArguments& args) {
   run.open();
 
   // Every episode of the bag, its rows and checkpoints as train_move writes them.
+  if (args.from_bag_arguments) std::cout << "train_from_bag: the live run's options from the bag's " << quadruped_mpo_node::BagRecorder::kArgumentsTopic << '\n';
   const quadruped_mpo_node::BagFeedCounts counts =
       quadruped_mpo_node::feedBag(args.bag, args.step_topic, args.action_topic, &agent, [&run] { return run.afterEpisode(); });
 
@@ -103,6 +122,15 @@ int run(const BagArguments& args) {
             << counts.missing_actions << " without a recorded action), " << agent.episodes() << " episodes, "
             << agent.gradientSteps() << " gradient steps, replay " << agent.replaySize() << " -> "
             << config.output_dir << '\n';
+  // Gaps in the step stream and steps without their recorded answer are what a recorder lost.
+  const std::uint64_t dropped = counts.broken_episodes + counts.missing_actions;
+  if (dropped > 0) {
+    std::cout << "train_from_bag: the recording dropped " << dropped << " messages (" << counts.broken_episodes
+              << " gaps in the steps, " << counts.missing_actions
+              << " steps without their action): this run is not the live one\n";
+  } else {
+    std::cout << "train_from_bag: the recording is complete (every step and its action)\n";
+  }
   return 0;
 }
 
@@ -116,6 +144,9 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "train_from_bag: " << e.what() << "\n" << kUsage << quadruped_mpo::experimentUsage();
     return 2;
+  } catch (const std::runtime_error& e) {
+    std::cerr << "train_from_bag: " << e.what() << "\n";  // the bag cannot be read for its options
+    return 1;
   }
   if (parsed.experiment.help) {
     std::cout << kUsage << quadruped_mpo::experimentUsage();

@@ -41,6 +41,9 @@ void forEachAgentField(Config& c, Visitor&& visit) {
 // "value", ...): what a run saves so that its config can be rebuilt from the preset it started from.
 std::vector<std::string> fieldArguments(const AgentConfig& config, const AgentConfig& base);
 
+// The same as ROS parameters ("  ~name   help (default)"): the learner node's --help.
+std::string fieldParameterUsage(const AgentConfig& config);
+
 // The usage lines of the table's options ("  --flag N   help (default)"), defaults from config.
 std::string fieldUsage(const AgentConfig& config);
 

@@ -44,6 +44,15 @@ std::string readable(const T& value) {
 
 }  // namespace
 
+std::string fieldParameterUsage(const AgentConfig& config) {
+  std::ostringstream out;
+  forEachAgentField(config, [&](const FieldInfo& info, const auto& field) {
+    if (info.flag == nullptr) return;
+    out << "  ~" << std::left << std::setw(35) << info.name << ' ' << info.help << " (" << readable(field) << ")\n";
+  });
+  return out.str();
+}
+
 std::string fieldUsage(const AgentConfig& config) {
   std::ostringstream out;
   forEachAgentField(config, [&](const FieldInfo& info, const auto& field) {

@@ -87,7 +87,8 @@ RunSummary runExperiment(const ExperimentConfig& config_in, std::ostream& progre
     progress << "train_move: " << quadruped_sim::toString(config.task) << ", " << toString(config.condition)
              << ", batch " << config.agent.mpo.batch_size << ", seed " << config.agent.mpo.seed << ", "
              << config.agent.learnerStepsPerEnvironmentStep() << " gradient steps per env step -> "
-             << config.output_dir << '\n';
+             << config.output_dir
+             << (run.resumed() ? " (resumed at episode " + std::to_string(agent.episodes()) + ")" : std::string()) << '\n';
   }
 
   // Episodes until a budget is reached (and the evaluation block then running is complete).

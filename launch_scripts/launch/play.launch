@@ -1,0 +1,28 @@
+<launch>
+  <!-- Plays a trained policy on the sim: the mean policy of any run's checkpoint (train_move, the
+       learner node, train_from_bag), episode after episode from the fixed evaluation set's start
+       states, each episode's return on screen; writes nothing into the run.
+         roslaunch quadruped_launch play.launch checkpoint:=DIR/checkpoint.bin rviz:=true -->
+  <arg name="checkpoint" doc="a run's checkpoint.bin (its arguments.txt beside it gives the config); required"/>
+  <arg name="task" default="" doc="walk | run; '' takes the run's (a learner node's run does not record its sim's task)"/>
+  <arg name="episodes" default="0" doc="episodes to play, then stop (0: until Ctrl-C)"/>
+  <arg name="mode" default="paced" doc="paced: at the pace below | lockstep: as fast as the player answers"/>
+  <arg name="pace" default="50" doc="paced: steps per second; 50 is real time (the Move task's 0.02 s control step)"/>
+  <arg name="episode_steps" default="1000" doc="steps per episode"/>
+  <arg name="action_space" default="canonical" doc="the run's action space: canonical | raw"/>
+  <arg name="rviz" default="false" doc="draw the robot (and its mirror image) in rviz"/>
+
+  <include file="$(find quadruped_launch)/launch/sim.launch">
+    <arg name="task" value="$(eval arg('task') if arg('task') else 'walk')"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="pace" value="$(arg pace)"/>
+    <arg name="episode_steps" value="$(arg episode_steps)"/>
+    <arg name="action_space" value="$(arg action_space)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+  </include>
+  <node name="policy_player" pkg="quadruped_mpo" type="policy_player" output="screen" required="true">
+    <param name="checkpoint" value="$(arg checkpoint)"/>
+    <param name="task" value="$(arg task)"/>
+    <param name="episodes" value="$(arg episodes)"/>
+  </node>
+</launch>

@@ -1,0 +1,60 @@
+// A trained policy measured on the Move environment in-process: a run's checkpoint loaded with the
+// config of its saved command line (arguments.txt, which every driver writes), then episodes of
+// the mean policy from given reset seeds, with what `evaluate` and `gait_symmetry` report:
+//   - the returns, the righting rate of the back starts and the upright starts' mean return, as an
+//     evaluation block counts them (training_statistics.h);
+//   - the policy mirror error E_t ||mu(M_s s_t) - M_a mu(s_t)|| over the visited states;
+//   - two left/right symmetry indices of the joint torques (qfrc_actuator at the hinges), over the
+//     mirrored joint pairs (j, j') with mirror sign sigma:
+//       instantaneous  SI_t = sum_t sum_pairs |tau_j(t) - sigma tau_j'(t)|
+//                             / sum_t sum_pairs (|tau_j(t)| + |tau_j'(t)|) / 2
+//         0 when the legs mirror each other at every instant (pronk/bound-like), larger for a
+//         gait whose sides alternate, even a perfectly symmetric walk half a cycle apart;
+//       Robinson      SI_R = sum_pairs |A_j - A_j'| / sum_pairs (A_j + A_j') / 2,  A_j = mean_t |tau_j(t)|
+//         phase-free: 0 when each joint works as hard as its mirror counterpart.
+//     Both are in [0, 2]; 0 is perfectly symmetric.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "quadruped_mpo/agent.h"
+#include "quadruped_mpo/experiment.h"
+
+namespace quadruped_mpo {
+
+// A run's agent as its checkpoint left it, with the config it was trained with.
+struct LoadedRun {
+  ExperimentConfig config;
+  std::unique_ptr<Agent> agent;
+};
+
+// Loads checkpoint_path with the config of arguments.txt in the same directory; task and
+// episode_steps override the saved ones when given (a learner node's run does not know its
+// sim's). Throws std::runtime_error naming the file that is missing or does not fit.
+LoadedRun loadRun(const std::string& checkpoint_path, std::optional<quadruped_sim::Task> task = std::nullopt,
+                  std::optional<int> episode_steps = std::nullopt);
+
+struct PolicyEvaluation {
+  std::vector<double> returns;         // one per episode
+  double mean_return = 0;
+  double righting_rate = 0;            // NaN without back starts
+  double upright_return = 0;           // NaN without upright starts
+  double policy_mirror_error = 0;
+  double torque_symmetry_instantaneous = 0;
+  double torque_symmetry_robinson = 0;
+  std::vector<std::string> pairs;      // the mirrored hinge pairs compared ("a<->b")
+  std::int64_t steps = 0;
+};
+
+// Episodes of run's mean policy on a Move environment of its config, one per seed.
+PolicyEvaluation evaluatePolicy(const LoadedRun& run, const std::vector<std::uint64_t>& seeds);
+
+// The first `episodes` start states of the fixed evaluation set (Agent::evaluationSeed), the ones
+// every training run's evaluation blocks use.
+std::vector<std::uint64_t> evaluationSetSeeds(int episodes);
+
+}  // namespace quadruped_mpo

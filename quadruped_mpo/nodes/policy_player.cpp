@@ -1,0 +1,140 @@
+// Plays a trained policy on the sim: the mean policy of any run's checkpoint (train_move, the
+// learner node, train_from_bag; its config from arguments.txt beside it), episode after episode
+// from the fixed evaluation set's start states, each episode's return on screen. Writes nothing:
+// the run's files are only read, the agent neither stores nor learns.
+//   roslaunch quadruped_launch play.launch checkpoint:=DIR/checkpoint.bin [rviz:=true episodes:=N]
+// Parameters: ~checkpoint (required), ~task ("": the run's), ~episodes (0: until stopped),
+// ~sim_namespace ("": this namespace).
+#include <quadruped_msgs/EnvStep.h>
+#include <ros/ros.h>
+
+#include <Eigen/Core>
+
+#include <atomic>
+#include <cstdint>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "quadruped_common/param_reader.h"
+#include "quadruped_mpo/policy_evaluation.h"
+#include "graph_waits.h"
+#include "sim_channel.h"
+
+namespace {
+
+constexpr const char* kNode = "policy_player";
+constexpr const char* kUsage =
+    "usage: rosrun quadruped_mpo policy_player _checkpoint:=FILE [_task:=walk|run] [_episodes:=N] [_sim_namespace:=NS]\n"
+    "  the mean policy of the run's checkpoint on the sim (sim_node), one episode after another from\n"
+    "  the fixed evaluation set; each episode's return is logged; nothing is written.\n"
+    "  ~checkpoint     a run's checkpoint.bin (its arguments.txt beside it gives the config)\n"
+    "  ~task           walk | run; '' takes the run's (a learner node's run does not record its sim's)\n"
+    "  ~episodes       episodes to play, then exit (0: until stopped)\n"
+    "  ~sim_namespace  the sim's namespace ('': this one)\n";
+
+class PolicyPlayer {
+ public:
+  PolicyPlayer(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
+    // Parameters, each logged, a wrong type refused by name.
+    quadruped_common::ParamReader reader(pnh, kNode);
+    std::string checkpoint, task, sim_namespace;
+    reader.read("checkpoint", &checkpoint);
+    reader.read("task", &task);
+    reader.read("episodes", &episodes_);
+    reader.read("sim_namespace", &sim_namespace);
+    reader.warnUnknown();
+    if (checkpoint.empty()) throw std::invalid_argument("parameter ~checkpoint is not set: a run's checkpoint.bin");
+    if (episodes_ < 0) throw std::invalid_argument("parameter ~episodes = " + std::to_string(episodes_) + " is negative");
+    std::optional<quadruped_sim::Task> run_task;
+    if (!task.empty()) run_task = quadruped_sim::parseTask(task);
+
+    // The run's agent, read only.
+    run_ = quadruped_mpo::loadRun(checkpoint, run_task);
+    ROS_INFO("%s: %s (%s, %s, %lld env steps of training): the mean policy, from the evaluation set's starts", kNode,
+             checkpoint.c_str(), quadruped_sim::toString(run_.config.task), quadruped_mpo::toString(run_.config.condition),
+             static_cast<long long>(run_.agent->environmentSteps()));
+    sims_.push_back(std::make_unique<quadruped_mpo_node::SimChannel>(
+        nh, sim_namespace, [this](const quadruped_msgs::EnvStep& msg) { onStep(msg); }));
+    // The sim's reset service, a step on its topic and its subscription to our actions (a lockstep
+    // sim waits forever for a first answer lost before it connected), then a check of the
+    // handshake twice a second (a lost answer is sent again, then the episode given up).
+    quadruped_mpo_node::waitForSims(sims_, 1, stop_);
+    check_timer_ = nh.createWallTimer(ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) {
+      if (!sim().active() || !sim().checkAnswer(2.0)) startEpisode();
+    });
+    startEpisode();
+  }
+
+ private:
+  void startEpisode() {
+    quadruped_msgs::EnvStep first;
+    if (!sim().reset(true, quadruped_mpo::Agent::evaluationSeed(played_), &first)) {
+      ros::shutdown();
+      return;
+    }
+    onStep(first);
+  }
+
+  // A step of the running episode: its reward counted, the mean action sent, the end logged.
+  void onStep(const quadruped_msgs::EnvStep& msg) {
+    if (!sim().active()) return;
+    const auto verdict = sim().stream().accept(msg.session, msg.episode_id, msg.step_index, msg.first, msg.last);
+    if (verdict == quadruped_mpo_node::StepVerdict::kStale) return;
+    sim().stepped();
+    if (msg.first) episode_return_ = 0;
+    else episode_return_ += msg.reward;
+    if (!msg.last) {
+      const Eigen::VectorXf obs = Eigen::Map<const Eigen::VectorXf>(msg.observation.data(), msg.observation.size());
+      run_.agent->learner().policy().forward(ws_, obs);
+      sim().answer(msg, ws_.mean.col(0));
+      return;
+    }
+    ++played_;
+    return_sum_ += episode_return_;
+    ROS_INFO("%s: episode %d: return %.1f (mean so far %.1f)", kNode, played_, episode_return_, return_sum_ / played_);
+    if (episodes_ > 0 && played_ >= episodes_) {
+      ROS_INFO("%s: %d episodes, mean return %.1f", kNode, played_, return_sum_ / played_);
+      ros::shutdown();
+      return;
+    }
+    startEpisode();
+  }
+
+  quadruped_mpo::LoadedRun run_;
+  // One sim (waitForSims takes a list); its channel exists before any of its steps can arrive.
+  std::vector<std::unique_ptr<quadruped_mpo_node::SimChannel>> sims_;
+  quadruped_mpo_node::SimChannel& sim() { return *sims_.front(); }
+  std::atomic<bool> stop_{false};  // nothing stops the waits but ROS itself
+  ros::WallTimer check_timer_;
+  quadruped_mpo::GaussianPolicy<float>::Workspace ws_;
+  int episodes_ = 0;
+  int played_ = 0;
+  double episode_return_ = 0;
+  double return_sum_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::cout << kUsage;
+      return 0;
+    }
+  }
+  ros::init(argc, argv, kNode);
+  ros::NodeHandle nh, pnh("~");
+  std::unique_ptr<PolicyPlayer> player;
+  try {
+    player = std::make_unique<PolicyPlayer>(nh, pnh);
+  } catch (const std::exception& e) {
+    ROS_FATAL("%s: %s", kNode, e.what());
+    return 1;
+  }
+  ros::spin();
+  return 0;
+}

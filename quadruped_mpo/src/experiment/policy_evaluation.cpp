@@ -1,0 +1,138 @@
+#include "quadruped_mpo/policy_evaluation.h"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+
+#include "quadruped_mpo/experiment_arguments.h"
+#include "quadruped_symmetry/move_mirror.h"
+
+namespace quadruped_mpo {
+
+namespace {
+
+struct HingePair {
+  int dof_a, dof_b;  // qfrc indices of the joint and its counterpart
+  int sign;
+  std::string name;
+};
+
+// The mirrored hinge pairs of the model (self-mirrored joints left out: nothing to compare).
+std::vector<HingePair> hingePairs(const mjModel* model, const quadruped_symmetry::SagittalMirror& mirror) {
+  std::vector<HingePair> pairs;
+  for (const auto& p : mirror.jointPairs()) {
+    if (p.joint == p.counterpart) continue;
+    const int a = mj_name2id(model, mjOBJ_JOINT, p.joint.c_str());
+    const int b = mj_name2id(model, mjOBJ_JOINT, p.counterpart.c_str());
+    if (a < 0 || b < 0) continue;  // a URDF joint the MJCF does not have
+    pairs.push_back({model->jnt_dofadr[a], model->jnt_dofadr[b], p.sign, p.joint + "<->" + p.counterpart});
+  }
+  return pairs;
+}
+
+quadruped_sim::MoveEnvConfig envConfig(const ExperimentConfig& config) {
+  quadruped_sim::MoveEnvConfig env;
+  env.task = config.task;
+  env.episode_steps = config.episode_steps;
+  env.action_space = config.action_space;
+  return env;
+}
+
+}  // namespace
+
+LoadedRun loadRun(const std::string& checkpoint_path, std::optional<quadruped_sim::Task> task,
+                  std::optional<int> episode_steps) {
+  // The config from the run's saved command line, then the checkpoint.
+  std::string dir = std::filesystem::path(checkpoint_path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  if (!std::filesystem::exists(checkpoint_path)) {
+    throw std::runtime_error("checkpoint '" + checkpoint_path + "' does not exist");
+  }
+  LoadedRun run;
+  try {
+    run.config = parseExperimentArguments(readRunArguments(dir)).config;
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error("'" + dir + "/" + RunFiles::kArguments + "' is not a train_move command line: " + e.what());
+  }
+  if (task) run.config.task = *task;
+  if (episode_steps) run.config.episode_steps = *episode_steps;
+  quadruped_sim::MoveEnv env(envConfig(run.config));
+  const quadruped_symmetry::SagittalMirror mirror = quadruped_symmetry::deriveMoveMirror(env);
+  run.agent = std::make_unique<Agent>(run.config.agent, MpoMirror{mirror.observation, mirror.action});
+  run.agent->load(checkpoint_path);
+  return run;
+}
+
+PolicyEvaluation evaluatePolicy(const LoadedRun& run, const std::vector<std::uint64_t>& seeds) {
+  quadruped_sim::MoveEnv env(envConfig(run.config));
+  const quadruped_symmetry::SagittalMirror mirror = quadruped_symmetry::deriveMoveMirror(env);
+  const MpoMirror mpo_mirror{mirror.observation, mirror.action};
+  const GaussianPolicy<float>& policy = run.agent->learner().policy();
+  const std::vector<HingePair> pairs = hingePairs(env.model(), mirror);
+  const int upright = run.config.agent.upright_index;
+
+  // Mean-policy episodes: returns and uprightness for the block, states for the mirror error,
+  // torques for the indices.
+  PolicyEvaluation result;
+  EvaluationBlock block;
+  std::vector<float> states;
+  double instant_diff = 0, instant_norm = 0;
+  std::vector<double> mean_abs_a(pairs.size(), 0.0), mean_abs_b(pairs.size(), 0.0);
+  GaussianPolicy<float>::Workspace ws;
+  std::vector<double> action(quadruped_sim::MoveEnv::kActionSize);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::uint64_t seed : seeds) {
+    quadruped_sim::TimeStep step = env.reset(seed);
+    const double start_upright = upright >= 0 ? step.observation[upright] : nan;
+    double episode_return = 0;
+    while (!step.last) {
+      const Eigen::VectorXf obs =
+          Eigen::Map<const Eigen::VectorXd>(step.observation.data(), step.observation.size()).cast<float>();
+      states.insert(states.end(), obs.data(), obs.data() + obs.size());
+      policy.forward(ws, obs);
+      for (int k = 0; k < quadruped_sim::MoveEnv::kActionSize; ++k) action[k] = ws.mean(k, 0);
+      env.step(&step, action.data(), quadruped_sim::MoveEnv::kActionSize);
+      episode_return += step.reward;
+      // Torques of the step just taken, pair by pair.
+      const mjtNum* tau = env.data()->qfrc_actuator;
+      for (size_t p = 0; p < pairs.size(); ++p) {
+        const double a = tau[pairs[p].dof_a], b = tau[pairs[p].dof_b];
+        instant_diff += std::fabs(a - pairs[p].sign * b);
+        instant_norm += 0.5 * (std::fabs(a) + std::fabs(b));
+        mean_abs_a[p] += std::fabs(a);
+        mean_abs_b[p] += std::fabs(b);
+      }
+      ++result.steps;
+    }
+    block.add(episode_return, start_upright, upright >= 0 ? step.observation[upright] : nan);
+    result.returns.push_back(episode_return);
+  }
+
+  // The block's figures, the mirror error over the visited states, the two indices.
+  StatisticsRow row;
+  block.take(&row);
+  result.mean_return = row.evaluation_mean_return;
+  result.righting_rate = row.righting_rate;
+  result.upright_return = row.upright_return;
+  const int dim = run.config.agent.mpo.observation_dim;
+  result.policy_mirror_error = run.agent->learner().mirrorError(
+      Eigen::Map<const Eigen::MatrixXf>(states.data(), dim, static_cast<Eigen::Index>(states.size() / dim)), mpo_mirror);
+  double robinson_diff = 0, robinson_norm = 0;
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    robinson_diff += std::fabs(mean_abs_a[p] - mean_abs_b[p]) / static_cast<double>(result.steps);
+    robinson_norm += 0.5 * (mean_abs_a[p] + mean_abs_b[p]) / static_cast<double>(result.steps);
+    result.pairs.push_back(pairs[p].name);
+  }
+  result.torque_symmetry_instantaneous = instant_norm > 0 ? instant_diff / instant_norm : nan;
+  result.torque_symmetry_robinson = robinson_norm > 0 ? robinson_diff / robinson_norm : nan;
+  return result;
+}
+
+std::vector<std::uint64_t> evaluationSetSeeds(int episodes) {
+  std::vector<std::uint64_t> seeds;
+  for (int j = 0; j < episodes; ++j) seeds.push_back(Agent::evaluationSeed(j));
+  return seeds;
+}
+
+}  // namespace quadruped_mpo
