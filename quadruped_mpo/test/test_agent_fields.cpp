@@ -3,7 +3,9 @@
 // not), train_move's options and their errors, and a run's saved arguments, which rebuild its config.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <set>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -86,6 +88,37 @@ TEST(AgentFields, EveryFieldIsAnOptionOfTrainMove) {
   ExperimentArguments parsed;
   ASSERT_NO_THROW(parsed = parseExperimentArguments(arguments));
   EXPECT_EQ(describe(parsed.config.agent), describe(expected));
+}
+
+// The table's checks are the validation: every field that declares one is refused by its name
+// when it holds a value that fails it.
+TEST(AgentFields, EveryCheckedFieldIsRefusedByNameWithABadValue) {
+  int checked = 0;
+  const AgentConfig defaults;
+  forEachAgentField(defaults, [&](const FieldInfo& info, const auto& default_value) {
+    if (info.check == FieldCheck::kAny) return;
+    ++checked;
+    AgentConfig config;
+    forEachAgentField(config, [&](const FieldInfo& other, auto& field) {
+      if (std::string(other.name) != info.name) return;
+      using T = std::decay_t<decltype(field)>;
+      if constexpr (std::is_same_v<T, std::vector<int>>) {
+        field = {};
+      } else if constexpr (std::is_floating_point_v<T>) {
+        field = info.check == FieldCheck::kFinite ? std::numeric_limits<T>::infinity() : T(-1);
+        if (info.check == FieldCheck::kUnitOpen) field = T(1);
+      } else if constexpr (std::is_same_v<T, int>) {
+        field = info.check == FieldCheck::kNonNegative ? -1 : 0;
+      }
+    });
+    try {
+      config.validate();
+      ADD_FAILURE() << info.name << " accepted a bad value (default " << fieldText(default_value) << ")";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string(info.name) + " = "), std::string::npos) << e.what();
+    }
+  });
+  EXPECT_GE(checked, 30);
 }
 
 TEST(AgentFields, BadOptionValuesAreRefusedByName) {

@@ -28,10 +28,17 @@ const char* toString(Condition condition) { return condition == Condition::kAugm
 
 void AgentConfig::validate() const {
   mpo.validate();
-  // The ratio: 0 (the mpo default) or a finite positive number of gradient steps per env step.
-  // Bounded: the count of updates due is this ratio times a step count, converted to an integer.
-  if (!(std::isfinite(learner_steps_per_env_step) && learner_steps_per_env_step >= 0 &&
-        learner_steps_per_env_step <= kMaxLearnerStepsPerEnvStep)) {
+  // Each own field on its own, by the check the table declares for it.
+  forEachAgentOwnField(*this, [](const FieldInfo& info, const auto& value) {
+    const std::string why = fieldCheckFailure(info.check, value);
+    if (why.empty()) return;
+    std::ostringstream message;
+    message << "AgentConfig." << info.name << " = " << value << " is invalid: " << why;
+    throw std::invalid_argument(message.str());
+  });
+  // Across fields. The ratio is bounded: the count of updates due is this ratio times a step
+  // count, converted to an integer.
+  if (learner_steps_per_env_step > kMaxLearnerStepsPerEnvStep) {
     std::ostringstream message;
     message << "AgentConfig.learner_steps_per_env_step = " << learner_steps_per_env_step
             << " is invalid: must be in [0, " << kMaxLearnerStepsPerEnvStep << "] (0: samples_per_insert / batch_size)";
@@ -41,19 +48,6 @@ void AgentConfig::validate() const {
     std::ostringstream message;
     message << "MpoConfig.samples_per_insert = " << mpo.samples_per_insert << " is invalid: with batch_size "
             << mpo.batch_size << " it asks for more than " << kMaxLearnerStepsPerEnvStep << " gradient steps per env step";
-    throw std::invalid_argument(message.str());
-  }
-  if (evaluation_interval < 0) {
-    throw std::invalid_argument("AgentConfig.evaluation_interval = " + std::to_string(evaluation_interval) +
-                                " is invalid: must be >= 0 (0: no evaluation episodes)");
-  }
-  if (evaluation_episodes < 1) {
-    throw std::invalid_argument("AgentConfig.evaluation_episodes = " + std::to_string(evaluation_episodes) +
-                                " is invalid: must be >= 1");
-  }
-  if (!(exploration_correlation >= 0.0f && exploration_correlation < 1.0f)) {
-    std::ostringstream message;
-    message << "AgentConfig.exploration_correlation = " << exploration_correlation << " is invalid: must be in [0, 1)";
     throw std::invalid_argument(message.str());
   }
   if (upright_index < -1 || upright_index >= mpo.observation_dim) {

@@ -18,61 +18,33 @@ template <typename T>
   throw std::invalid_argument(message.str());
 }
 
-void requirePositive(const char* field, double value) {
-  if (!(std::isfinite(value) && value > 0)) reject(field, value, "must be finite and > 0");
+// The value a rejection shows: a number as it is, a list by its first bad size ("[]" when empty).
+template <typename T>
+std::string shown(const T& value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
 }
-
-void requireFinite(const char* field, double value) {
-  if (!std::isfinite(value)) reject(field, value, "must be finite");
-}
-
-void requireLayers(const char* field, const std::vector<int>& layers) {
-  if (layers.empty()) reject(field, "[]", "needs at least one hidden layer");
+std::string shown(const std::vector<int>& layers) {
+  if (layers.empty()) return "[]";
   for (int size : layers) {
-    if (size <= 0) reject(field, size, "every layer size must be > 0");
+    if (size <= 0) return std::to_string(size);
   }
-}
-
-void requireUnitOpen(const char* field, double value) {
-  if (!(value >= 0 && value < 1)) reject(field, value, "must be in [0, 1)");
+  return fieldText(layers);
 }
 
 }  // namespace
 
 void MpoConfig::validate() const {
-  if (observation_dim <= 0) reject("observation_dim", observation_dim, "must be > 0");
-  if (action_dim <= 0) reject("action_dim", action_dim, "must be > 0");
-  requireLayers("policy_layers", policy_layers);
-  requireLayers("critic_layers", critic_layers);
-  requirePositive("init_scale", init_scale);
-  requirePositive("output_init_scale", output_init_scale);
-  requirePositive("init_stddev", init_stddev);
-  if (!(min_stddev >= 0 && std::isfinite(min_stddev))) reject("min_stddev", min_stddev, "must be >= 0");
-  if (num_samples < 1) reject("num_samples", num_samples, "must be >= 1");
-  requirePositive("epsilon", epsilon);
-  requirePositive("epsilon_mean", epsilon_mean);
-  requirePositive("epsilon_stddev", epsilon_stddev);
-  requirePositive("epsilon_penalty", epsilon_penalty);
-  requireFinite("init_log_temperature", init_log_temperature);
-  requireFinite("init_log_alpha_mean", init_log_alpha_mean);
-  requireFinite("init_log_alpha_stddev", init_log_alpha_stddev);
-  requireFinite("dual_floor", dual_floor);
-  requirePositive("policy_learning_rate", policy_learning_rate);
-  requirePositive("critic_learning_rate", critic_learning_rate);
-  requirePositive("dual_learning_rate", dual_learning_rate);
-  requireUnitOpen("adam_beta1", adam_beta1);
-  requireUnitOpen("adam_beta2", adam_beta2);
-  requirePositive("adam_epsilon", adam_epsilon);
-  requirePositive("max_gradient_norm", max_gradient_norm);
-  if (target_update_period < 1) reject("target_update_period", target_update_period, "must be >= 1");
-  if (batch_size < 1) reject("batch_size", batch_size, "must be >= 1");
-  if (!(discount >= 0 && discount <= 1)) reject("discount", discount, "must be in [0, 1]");
-  if (n_step < 1) reject("n_step", n_step, "must be >= 1");
-  if (replay_size < 1) reject("replay_size", replay_size, "must be >= 1");
+  // Each field on its own, by the check the table declares for it.
+  forEachMpoField(*this, [](const FieldInfo& info, const auto& value) {
+    const std::string why = fieldCheckFailure(info.check, value);
+    if (!why.empty()) reject(info.name, shown(value), why.c_str());
+  });
+  // Across fields.
   if (min_replay_size < 1 || min_replay_size > replay_size) {
     reject("min_replay_size", min_replay_size, "must be in [1, replay_size]");
   }
-  requirePositive("samples_per_insert", samples_per_insert);
 }
 
 float MpoConfig::epsilonMeanPerDimension() const {

@@ -1,6 +1,7 @@
 #include "quadruped_mpo/mpo_fields.h"
 
 #include <cctype>
+#include <cmath>
 #include <cerrno>
 #include <cstdlib>
 #include <iomanip>
@@ -48,6 +49,28 @@ std::string fieldText(const std::vector<int>& value) {
   std::string text;
   for (std::size_t i = 0; i < value.size(); ++i) text += (i ? "," : "") + std::to_string(value[i]);
   return text;
+}
+
+std::string fieldCheckFailure(FieldCheck check, double value) {
+  switch (check) {
+    case FieldCheck::kAny: return {};
+    case FieldCheck::kPositive: return std::isfinite(value) && value > 0 ? "" : "must be finite and > 0";
+    case FieldCheck::kNonNegative: return std::isfinite(value) && value >= 0 ? "" : "must be finite and >= 0";
+    case FieldCheck::kFinite: return std::isfinite(value) ? "" : "must be finite";
+    case FieldCheck::kUnitOpen: return value >= 0 && value < 1 ? "" : "must be in [0, 1)";
+    case FieldCheck::kUnitClosed: return value >= 0 && value <= 1 ? "" : "must be in [0, 1]";
+    case FieldCheck::kLayers: return "is not a list of layers";
+  }
+  return {};
+}
+
+std::string fieldCheckFailure(FieldCheck check, const std::vector<int>& value) {
+  if (check != FieldCheck::kLayers) return {};
+  if (value.empty()) return "needs at least one hidden layer";
+  for (int size : value) {
+    if (size <= 0) return "every layer size must be > 0";
+  }
+  return {};
 }
 
 void parseField(const std::string& what, const std::string& text, int* value) {
