@@ -102,6 +102,7 @@ add_library(quadruped_mpo_agent
   src/agent/agent.cpp
   src/agent/agent_checkpoint.cpp
   src/agent/training_run.cpp
+  src/agent/learner_thread.cpp
 )
 target_link_libraries(quadruped_mpo_agent PUBLIC quadruped_mpo_core)
 

@@ -32,7 +32,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "bag_recorder.h"
@@ -42,6 +41,7 @@
 #include "mirror_from_message.h"
 #include "quadruped_mpo/agent.h"
 #include "quadruped_mpo/agent_fields.h"
+#include "quadruped_mpo/learner_thread.h"
 #include "quadruped_mpo/training_run.h"
 #include "statistics_message.h"
 #include "sim_channel.h"
@@ -107,13 +107,15 @@ class LearnerNode {
     }
     // The learner thread of the free-running schedule.
     if (config_.learning && agent_->config().schedule == quadruped_mpo::LearnerSchedule::kFreeRunning) {
-      learner_thread_ = std::thread([this] { learnerLoop(); });
+      learner_thread_ = std::make_unique<quadruped_mpo::LearnerThread>(agent_.get());
     }
     // Every sim runs its own episodes at once, each one of the agent's actors.
     for (std::size_t k = 0; k < sims_.size(); ++k) startEpisode(static_cast<int>(k));
   }
 
-  ~LearnerNode() { stopLearnerThread(); }
+  ~LearnerNode() {
+    if (learner_thread_) learner_thread_->stop();
+  }
 
   // After spin: ROS stopped without us (rosnode kill, the master gone): the same end, without a
   // graph (a checkpoint if between episodes, the done marker).
@@ -131,10 +133,7 @@ class LearnerNode {
     }
     // Acting and storing only: the free-running schedule without its learner thread never steps.
     if (!config_.learning) agent_config_.schedule = quadruped_mpo::LearnerSchedule::kFreeRunning;
-    for (const std::string& name : reader.unknown()) {
-      ROS_WARN("%s: parameter %s is set but is not a parameter of this node (a typo?); ignored", kNode,
-               pnh.resolveName(name).c_str());
-    }
+    reader.warnUnknown();
   }
 
   // The agent, with the mirror map when one is used, and the run around it (resumed from a
@@ -304,26 +303,13 @@ class LearnerNode {
     if (!sims_[k]->active() || !sims_[k]->checkAnswer(config_.answer_timeout)) startEpisode(k);
   }
 
-  // The free-running schedule: the agent acts with a snapshot of the policy, so observe() on the
-  // ROS thread never waits for these updates.
-  void learnerLoop() {
-    while (!stop_learner_) {
-      // Before the replay holds min_replay_size transitions there is nothing to learn from yet.
-      if (!agent_->learnerStep()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-  }
-
-  void stopLearnerThread() {
-    stop_learner_ = true;
-    if (learner_thread_.joinable()) learner_thread_.join();
-  }
 
   // The end: learner thread stopped, then the run's end (a running episode interrupted,
   // checkpoint, done marker), ros::shutdown.
   void finish(const std::string& reason) {
     if (finished_) return;
     finished_ = true;
-    stopLearnerThread();
+    if (learner_thread_) learner_thread_->stop();
     run_->finish(reason);
     if (recorder_) recorder_->close();
     ros::shutdown();
@@ -341,8 +327,7 @@ class LearnerNode {
   bool finished_ = false;
   ros::WallTime grace_start_;  // when a signal began waiting for the running episode
 
-  std::thread learner_thread_;
-  std::atomic<bool> stop_learner_{false};
+  std::unique_ptr<quadruped_mpo::LearnerThread> learner_thread_;  // the free-running schedule's
 
   ros::Publisher statistics_pub_;
   ros::WallTimer shutdown_timer_;

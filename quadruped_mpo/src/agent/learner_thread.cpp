@@ -1,0 +1,25 @@
+#include "quadruped_mpo/learner_thread.h"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace quadruped_mpo {
+
+LearnerThread::LearnerThread(Agent* agent) : agent_(agent) {
+  if (agent_->config().schedule != LearnerSchedule::kFreeRunning) {
+    throw std::logic_error("LearnerThread: the agent's schedule is lockstep (observe() runs its updates)");
+  }
+  thread_ = std::thread([this] {
+    while (!stop_) {
+      // Before the replay holds min_replay_size transitions there is nothing to learn from yet.
+      if (!agent_->learnerStep()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+}
+
+void LearnerThread::stop() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+}  // namespace quadruped_mpo
