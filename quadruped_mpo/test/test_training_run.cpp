@@ -1,7 +1,8 @@
 // The run shell every driver uses (training_run.h), on the agent's toy world: the files of a fresh
 // run, a resumed run that continues the uninterrupted one's curve row for row, a finished run
 // skipped, checkpoints at the cadence in environment steps, one done marker, one progress line,
-// a failing checkpoint reported while the run goes on, and bad settings refused by name.
+// a failing checkpoint reported while the run goes on, bad settings refused by name; and the
+// free-running schedule's learner thread.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "quadruped_common/atomic_file.h"
+#include "quadruped_mpo/learner_thread.h"
 #include "quadruped_mpo/training_run.h"
 #include "toy_agent_env.h"
 
@@ -287,6 +289,31 @@ TEST(TrainingRun, BadSettingsAreRefusedByName) {
     EXPECT_NE(std::string(e.what()).find("missing.bin"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(good.output_dir + "/" + RunFiles::kCurve));
+}
+
+}  // namespace
+}  // namespace quadruped_mpo
+
+namespace quadruped_mpo {
+namespace {
+
+TEST(LearnerThread, StepsAFreeRunningAgentUntilStoppedAndRefusesALockstepOne) {
+  AgentConfig config = testing::tinyConfig();
+  Agent lockstep(config, testing::toyMirror());
+  EXPECT_THROW(LearnerThread refused(&lockstep), std::logic_error);
+  config.schedule = LearnerSchedule::kFreeRunning;
+  Agent agent(config, testing::toyMirror());
+  ToyEnv env(kEpisodeSteps);
+  {
+    LearnerThread thread(&agent);
+    // Acting fills the replay; the thread learns from it meanwhile.
+    for (int e = 0; e < 200 && agent.gradientSteps() < 20; ++e) testing::runEpisodes(agent, env, 1);
+    thread.stop();
+  }
+  EXPECT_GE(agent.gradientSteps(), 1);
+  const std::int64_t after_stop = agent.gradientSteps();
+  testing::runEpisodes(agent, env, 2);  // nothing steps it any more
+  EXPECT_EQ(agent.gradientSteps(), after_stop);
 }
 
 }  // namespace
