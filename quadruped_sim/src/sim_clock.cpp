@@ -29,4 +29,14 @@ double SimClock::stamp(double episode_time) {
   return t;
 }
 
+double SimClock::idle(double seconds) {
+  if (!(std::isfinite(seconds) && seconds > 0.0)) {
+    throw std::invalid_argument("SimClock: idle time " + std::to_string(seconds) + " s is not positive");
+  }
+  if (!any_) throw std::logic_error("SimClock: idle before the first stamp");
+  offset_ += seconds;
+  last_ += seconds;
+  return last_;
+}
+
 }  // namespace quadruped_sim

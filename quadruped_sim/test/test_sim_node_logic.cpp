@@ -192,6 +192,28 @@ TEST(SimClock, LaysEpisodesEndToEnd) {
   EXPECT_DOUBLE_EQ(clock.stamp(0.0), 20.56);
 }
 
+TEST(SimClock, IdleTimeMovesTheClockAndTheEpisodesLaterStampsOn) {
+  SimClock clock(0.02);
+  EXPECT_THROW(clock.idle(0.2), std::logic_error);  // nothing stamped yet
+  clock.beginEpisode(0.0);
+  EXPECT_DOUBLE_EQ(clock.stamp(0.0), 0.0);
+  EXPECT_DOUBLE_EQ(clock.stamp(0.02), 0.02);
+  // Standing still twice for 0.2 s: fresh stamps, each later than the last.
+  EXPECT_DOUBLE_EQ(clock.idle(0.2), 0.22);
+  EXPECT_DOUBLE_EQ(clock.idle(0.2), 0.42);
+  EXPECT_DOUBLE_EQ(clock.last(), 0.42);
+  // The episode's next step follows the time stood still by one control step, never before it.
+  EXPECT_DOUBLE_EQ(clock.stamp(0.04), 0.44);
+  // And the next episode follows the last stamp, idle time included.
+  EXPECT_DOUBLE_EQ(clock.idle(0.1), 0.54);
+  clock.beginEpisode(0.0);
+  EXPECT_DOUBLE_EQ(clock.stamp(0.0), 0.56);
+  EXPECT_THROW(clock.idle(0.0), std::invalid_argument);
+  EXPECT_THROW(clock.idle(-0.1), std::invalid_argument);
+  EXPECT_THROW(clock.idle(std::nan("")), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(clock.last(), 0.56);  // refused idle times changed nothing
+}
+
 TEST(SimClock, RefusesTimeGoingBackwardsAndBadTimesteps) {
   SimClock clock(0.02);
   clock.beginEpisode(0.0);

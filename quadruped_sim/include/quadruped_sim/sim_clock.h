@@ -19,6 +19,14 @@ class SimClock {
   // std::logic_error when it would be earlier than the last stamp (time went backwards).
   double stamp(double episode_time);
 
+  // The sim stands still for seconds (a lockstep sim waiting for its action, a paused one): the
+  // clock moves on by that much and returns the new stamp, and the episode's later stamps follow
+  // it (each step still 20 ms after the one before, plus the time stood still). So a node can
+  // republish an unchanged state with fresh stamps (tf refuses a repeated one) without sending
+  // time backwards. Throws std::invalid_argument unless seconds is positive and finite, and
+  // std::logic_error before any stamp (nothing to hold).
+  double idle(double seconds);
+
   // The last stamp given out (0 before any).
   double last() const { return last_; }
 
