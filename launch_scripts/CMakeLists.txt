@@ -5,7 +5,7 @@ find_package(catkin REQUIRED)
 # What the rostests of the sim node build against (catkin wants every find_package before catkin_package).
 if(CATKIN_ENABLE_TESTING)
   find_package(catkin REQUIRED COMPONENTS
-    quadruped_mpo quadruped_msgs quadruped_sim quadruped_symmetry rosbag roscpp rosgraph_msgs rostest sensor_msgs std_srvs
+    geometry_msgs nav_msgs quadruped_mpo quadruped_msgs quadruped_sim quadruped_symmetry rosbag roscpp rosgraph_msgs rostest sensor_msgs std_srvs
     tf2_eigen tf2_msgs tf2_ros xmlrpcpp)
 endif()
 catkin_package()
@@ -22,13 +22,13 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sim_paced_hz.test)
   # gtest nodes: a full lockstep episode against the library, refused actions and services, two
   # namespaced sims, a recorded bag read back
-  foreach(sim_test sim_lockstep_episode sim_bad_actions sim_two_namespaces sim_record)
+  foreach(sim_test sim_lockstep_episode sim_bad_actions sim_two_namespaces sim_record sim_by_hand)
     add_rostest_gtest(test_${sim_test} test/${sim_test}.test test/test_${sim_test}.cpp)
     target_include_directories(test_${sim_test} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(test_${sim_test} ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
     add_dependencies(test_${sim_test} ${catkin_EXPORTED_TARGETS})
     # The nodes under test are built with the test (one workspace; absent in an isolated build).
-    foreach(node sim_node lockstep_driver)
+    foreach(node sim_node lockstep_driver symmetry_node)
       if(TARGET ${node})
         add_dependencies(test_${sim_test} ${node})
       endif()

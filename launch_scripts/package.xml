@@ -21,12 +21,19 @@
   <exec_depend>quadruped_symmetry</exec_depend>
   <!-- train.launch, learner.launch -->
   <exec_depend>quadruped_mpo</exec_depend>
+  <!-- the command line on the suite's topics and services (README: the sim by hand) -->
+  <exec_depend>rostopic</exec_depend>
+  <exec_depend>rosservice</exec_depend>
   <!-- rostests of the sim node -->
   <test_depend>rosbag</test_depend>
   <test_depend>roscpp</test_depend>
   <test_depend>quadruped_msgs</test_depend>
   <test_depend>quadruped_sim</test_depend>
+  <test_depend>geometry_msgs</test_depend>
+  <test_depend>nav_msgs</test_depend>
   <test_depend>rosgraph_msgs</test_depend>
+  <test_depend>rosservice</test_depend>
+  <test_depend>rostopic</test_depend>
   <test_depend>sensor_msgs</test_depend>
   <test_depend>std_srvs</test_depend>
   <test_depend>tf2_msgs</test_depend>

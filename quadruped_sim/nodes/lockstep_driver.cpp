@@ -137,6 +137,29 @@ class LockstepDriver {
 
 }  // namespace quadruped_sim
 
+namespace quadruped_sim {
+
+std::string lockstepDriverHelp() {
+  const LockstepDriverConfig d;
+  return quadruped_common::NodeHelp(
+             "quadruped_sim", "lockstep_driver",
+             "Answers every step of a lockstep sim (topic step) with the next action of a seeded uniform\n"
+             "sequence on topic action, as fast as the sim answers (benchmarks, recordings, demos).")
+      .param("seed", std::to_string(d.seed), "seed of the action sequence (>= 0)")
+      .param("steps", std::to_string(d.steps), "steps to answer, then stop (0: no limit)")
+      .param("action_low", std::to_string(d.action_low), "actions are uniform in [action_low, action_high)")
+      .param("action_high", std::to_string(d.action_high), "(the sim clips them to the control ranges)")
+      .param("wait_for_subscribers", std::to_string(d.wait_for_subscribers),
+             "answer only once this many listen to action (the sim, and a recorder: 2)")
+      .param("max_rate", std::to_string(d.max_rate), "answers per second at most (0: no limit)")
+      .param("shutdown_when_done", d.shutdown_when_done ? "true" : "false", "leave the graph after ~steps answers")
+      .note("A bad value (wrong type, negative, an empty range) ends the node at start-up naming the parameter.")
+      .text();
+}
+
+}  // namespace quadruped_sim
+
 int main(int argc, char** argv) {
-  return quadruped_sim::runNode<quadruped_sim::LockstepDriver>(argc, argv, "lockstep_driver");
+  return quadruped_sim::runNode<quadruped_sim::LockstepDriver>(argc, argv, "lockstep_driver",
+                                                                quadruped_sim::lockstepDriverHelp());
 }

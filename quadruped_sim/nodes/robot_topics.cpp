@@ -70,6 +70,11 @@ RobotTopics::RobotTopics(ros::NodeHandle& nh, const mjModel* model, const RobotT
   joint_state_pub_ = nh.advertise<sensor_msgs::JointState>("joint_states", 10);
   velocity_pub_ = nh.advertise<geometry_msgs::TwistStamped>("torso_velocity", 10);
   imu_pub_ = nh.advertise<sensor_msgs::Imu>("imu", 10);
+  // Ground truth, world -> torso (REP 105 odometry, the pose in world_frame, the twist in the
+  // torso frame); exact, so the covariances stay 0.
+  odom_.header.frame_id = config.world_frame;
+  odom_.child_frame_id = base_frame;
+  odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 10);
 }
 
 void RobotTopics::publish(const mjData* d, const ros::Time& stamp) {
@@ -127,6 +132,14 @@ void RobotTopics::publish(const mjData* d, const ros::Time& stamp) {
   base_tf_.transform.translation.z = p[2];
   base_tf_.transform.rotation = imu_.orientation;
   tf_.sendTransform(base_tf_);
+
+  odom_.header.stamp = stamp;
+  odom_.pose.pose.position.x = p[0];
+  odom_.pose.pose.position.y = p[1];
+  odom_.pose.pose.position.z = p[2];
+  odom_.pose.pose.orientation = imu_.orientation;
+  odom_.twist.twist = velocity_.twist;
+  odom_pub_.publish(odom_);
 }
 
 }  // namespace quadruped_sim

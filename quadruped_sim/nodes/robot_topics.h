@@ -1,11 +1,12 @@
 // The robot's state as standard ROS topics, read straight from MuJoCo: joint_states (16 hinges),
-// torso_velocity, imu, foot_force/<leg> and the world->torso transform. What rviz, rosbag and
+// torso_velocity, imu, foot_force/<leg>, odom (ground truth) and the world->torso transform. What rviz, rosbag and
 // robot_state_publisher use; the learner reads the bundled step instead.
 #pragma once
 
 #include <geometry_msgs/TwistStamped.h>
 #include <geometry_msgs/WrenchStamped.h>
 #include <mujoco/mujoco.h>
+#include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/JointState.h>
@@ -57,6 +58,7 @@ class RobotTopics {
   ros::Publisher joint_state_pub_;
   ros::Publisher velocity_pub_;
   ros::Publisher imu_pub_;
+  ros::Publisher odom_pub_;
   std::vector<ros::Publisher> foot_pubs_;
   tf2_ros::TransformBroadcaster tf_;
 
@@ -64,6 +66,7 @@ class RobotTopics {
   sensor_msgs::JointState joint_state_;
   geometry_msgs::TwistStamped velocity_;
   sensor_msgs::Imu imu_;
+  nav_msgs::Odometry odom_;
   std::vector<geometry_msgs::WrenchStamped> wrenches_;
   geometry_msgs::TransformStamped base_tf_;
 };

@@ -1,6 +1,7 @@
 // Puts the MuJoCo Move environment on the ROS graph. lockstep: one environment step per action
 // that answers the latest step (training, tests, recording); paced: a fixed real-time rate with
-// the latest valid action held (watching in rviz). The physics is quadruped_move_env's; this node
+// the latest valid action held (watching in rviz; by hand, a std_msgs/Float64MultiArray on
+// command). rosrun quadruped_sim sim_node --help lists the parameters. The physics is quadruped_move_env's; this node
 // only moves messages, and the ROS-free ActionGate, SimClock and episodeSeed hold its logic.
 #include <quadruped_msgs/Action.h>
 #include <quadruped_msgs/EnvStep.h>
@@ -9,6 +10,7 @@
 #include <quadruped_msgs/Step.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
+#include <std_msgs/Float64MultiArray.h>
 #include <std_srvs/Empty.h>
 
 #include <cmath>
@@ -22,6 +24,7 @@
 
 #include "env_step_message.h"
 #include "quadruped_sim/action_gate.h"
+#include "quadruped_common/node_help.h"
 #include "quadruped_common/param_reader.h"
 #include "node_main.h"
 #include "quadruped_sim/move_env.h"
@@ -46,19 +49,26 @@ struct SimNodeConfig {
   std::string world_frame = "world";
   std::string frame_prefix;          // prepended to the robot's tf frames (side-by-side sims)
   int wait_for_subscribers = 0;      // hold the first step until this many step subscribers (recording)
+  bool publish_robot = true;         // joint_states, tf, odom, imu, torso_velocity, foot_force (rviz, users)
+  double idle_rate = 0.0;            // Hz (wall): while no step goes out (lockstep waiting, paused), /clock
+                                     // and the robot topics again, the clock moved on (0: never)
 
   // Throws std::invalid_argument naming the first bad parameter and its value.
   void validate() const {
     const auto bad = [](const std::string& name, const std::string& value, const std::string& why) {
       throw std::invalid_argument("parameter ~" + name + " = " + value + " " + why);
     };
-    parseTask(task);
-    parseSimMode(mode);
-    try {
-      parseActionSpace(action_space.c_str());
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("parameter ~action_space: " + std::string(e.what()));
-    }
+    // The string parameters by name: a bad one says which parameter holds it.
+    const auto parse = [](const char* name, const auto& parser) {
+      try {
+        parser();
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("parameter ~" + std::string(name) + ": " + e.what());
+      }
+    };
+    parse("task", [&] { parseTask(task); });
+    parse("mode", [&] { parseSimMode(mode); });
+    parse("action_space", [&] { parseActionSpace(action_space.c_str()); });
     if (seed < 0) bad("seed", std::to_string(seed), "is negative");
     if (!(std::isfinite(pace) && pace > 0.0)) bad("pace", std::to_string(pace), "is not a positive rate");
     if (episode_steps <= 0) bad("episode_steps", std::to_string(episode_steps), "is not positive");
@@ -67,8 +77,50 @@ struct SimNodeConfig {
     }
     if (world_frame.empty()) bad("world_frame", "''", "is empty");
     if (wait_for_subscribers < 0) bad("wait_for_subscribers", std::to_string(wait_for_subscribers), "is negative");
+    if (!(std::isfinite(idle_rate) && idle_rate >= 0.0)) {
+      bad("idle_rate", std::to_string(idle_rate), "is negative (0: no republishing while idle)");
+    }
+    if (model.empty()) bad("model", "''", "is empty");
   }
 };
+
+std::string simNodeHelp() {
+  const SimNodeConfig d;
+  const auto num = [](double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  };
+  return quadruped_common::NodeHelp(
+             "quadruped_sim", "sim_node",
+             "The MuJoCo Move environment on the ROS graph. Publishes step (quadruped_msgs/EnvStep, latched),\n"
+             "refused_actions, /clock and, with ~publish_robot, joint_states, tf world -> torso, odom\n"
+             "(nav_msgs/Odometry, ground truth), imu, torso_velocity, foot_force/<leg>. Subscribes to action\n"
+             "(quadruped_msgs/Action answering a step) and command (std_msgs/Float64MultiArray: 12 values,\n"
+             "no step id; paced: held, lockstep: answers the latest step). Services reset, step, pause, unpause.")
+      .param("task", d.task, "walk | run")
+      .param("seed", std::to_string(d.seed), "base of the episode seed sequence (>= 0)")
+      .param("model", "quadruped_sim's models/quadruped.xml", "MJCF of the robot")
+      .param("urdf", "quadruped_sim's urdf/quadruped.urdf", "URDF for robot_description (unless already set)")
+      .param("mode", d.mode, "lockstep (one step per action) | paced (~pace steps per second)")
+      .param("action_space", d.action_space, "canonical ([-1, 1] spans each actuator's range) | raw (clipped)")
+      .param("pace", num(d.pace), "paced: environment steps per second (the paper's 1000 per 30 s)")
+      .param("episode_steps", std::to_string(d.episode_steps), "steps per episode (> 0)")
+      .param("publish_rate", num(d.publish_rate), "Hz (wall) of the robot topics and tf; 0: every step")
+      .param("publish_clock", d.publish_clock ? "true" : "false", "publish /clock (one sim per master)")
+      .param("publish_robot", d.publish_robot ? "true" : "false",
+             "publish the robot topics (off for headless training: the learner reads step only)")
+      .param("idle_rate", num(d.idle_rate),
+             "Hz (wall): while no step goes out (lockstep waiting, paused) republish /clock and the robot\n"
+             "      topics, the clock moved on by 1/idle_rate each time, so a late rviz draws the robot (0: never)")
+      .param("world_frame", d.world_frame, "fixed frame of tf and odom")
+      .param("frame_prefix", d.frame_prefix, "prefix of the robot's frames (side-by-side sims, e.g. a/)")
+      .param("wait_for_subscribers", std::to_string(d.wait_for_subscribers),
+             "hold the first step until this many listen to step (a recorder)")
+      .note("A bad value (wrong type, unknown task/mode/action_space, a negative rate) ends the node at\n"
+            "start-up with an error naming the parameter; an unknown parameter is warned about.")
+      .text();
+}
 
 namespace {
 
@@ -103,16 +155,20 @@ class SimNode {
     RobotTopicsConfig topics;
     topics.world_frame = config_.world_frame;
     topics.frame_prefix = config_.frame_prefix;
-    robot_ = std::make_unique<RobotTopics>(nh_, env_->model(), topics);
+    if (config_.publish_robot) robot_ = std::make_unique<RobotTopics>(nh_, env_->model(), topics);
     step_pub_ = nh_.advertise<quadruped_msgs::EnvStep>("step", 100, /*latch=*/true);
     refused_pub_ = nh_.advertise<quadruped_msgs::RefusedActions>("refused_actions", 1, /*latch=*/true);
     if (config_.publish_clock) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     action_sub_ = nh_.subscribe("action", 10, &SimNode::onAction, this, ros::TransportHints().tcpNoDelay());
+    command_sub_ = nh_.subscribe("command", 10, &SimNode::onCommand, this);
     reset_srv_ = nh_.advertiseService("reset", &SimNode::onReset, this);
     step_srv_ = nh_.advertiseService("step", &SimNode::onStep, this);
     pause_srv_ = nh_.advertiseService("pause", &SimNode::onPause, this);
     unpause_srv_ = nh_.advertiseService("unpause", &SimNode::onUnpause, this);
     publishRefused();
+    if (config_.idle_rate > 0.0) {
+      idle_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / config_.idle_rate), &SimNode::onIdleTick, this);
+    }
 
     // The first episode starts now, or once enough subscribers listen (so a recorder misses nothing).
     if (config_.wait_for_subscribers > 0) {
@@ -142,6 +198,8 @@ class SimNode {
     reader.read("world_frame", &config_.world_frame);
     reader.read("frame_prefix", &config_.frame_prefix);
     reader.read("wait_for_subscribers", &config_.wait_for_subscribers);
+    reader.read("publish_robot", &config_.publish_robot);
+    reader.read("idle_rate", &config_.idle_rate);
     reader.warnUnknown();
     config_.validate();
   }
@@ -187,7 +245,12 @@ class SimNode {
     seed_ = use_seed ? seed : episodeSeed(static_cast<uint64_t>(config_.seed), episode_id_);
     step_ = env_->reset(seed_);
     clock_->beginEpisode(env_->data()->time);
-    held_action_.assign(MoveEnv::kActionSize, 0.0);
+    // A learner's held action answered the last episode; a command by hand holds until replaced.
+    if (has_command_) {
+      held_action_ = command_action_;
+    } else {
+      held_action_.assign(MoveEnv::kActionSize, 0.0);
+    }
     has_pending_ = false;
     ROS_DEBUG("sim_node: episode %lu, seed %lu", static_cast<unsigned long>(episode_id_),
               static_cast<unsigned long>(seed_));
@@ -236,7 +299,9 @@ class SimNode {
       clock_pub_.publish(clock);
     }
     const ros::WallTime now = ros::WallTime::now();
-    if (diverged) return;
+    last_step_publish_ = now;
+    last_diverged_ = diverged;
+    if (diverged || !robot_) return;
     if (force_robot || config_.publish_rate <= 0.0 || (now - last_robot_publish_).toSec() >= 1.0 / config_.publish_rate) {
       last_robot_publish_ = now;
       robot_->publish(env_->data(), stamp);
@@ -270,15 +335,53 @@ class SimNode {
       refuse(verdict);
       return;
     }
+    take(msg->action, /*command=*/false);
+  }
+
+  // A command has no step id: it answers the latest step (lockstep) or becomes the held action (paced).
+  void onCommand(const std_msgs::Float64MultiArray::ConstPtr& msg) {
+    const GateVerdict verdict = gate_->checkValues(msg->data.data(), static_cast<int>(msg->data.size()));
+    if (!verdict.accepted()) {
+      refuse(verdict);
+      return;
+    }
+    if (!started_) {
+      ROS_WARN_THROTTLE(1.0, "sim_node: command ignored: no episode has started yet (waiting for subscribers)");
+      return;
+    }
+    take(msg->data, /*command=*/true);
+  }
+
+  // An accepted action: held (paced; a command is held across episodes), kept until unpause
+  // (lockstep, paused: the step it answers stays the latest one), or the answer to the step.
+  void take(const std::vector<double>& action, bool command) {
     if (mode_ == SimMode::kPaced) {
-      held_action_ = msg->action;
+      held_action_ = action;
+      has_command_ = command;
+      if (command) command_action_ = action;
     } else if (paused_) {
-      // Kept until unpause: the step it answers stays the latest one.
-      pending_action_ = msg->action;
+      pending_action_ = action;
       has_pending_ = true;
     } else {
-      answer(msg->action);
+      has_pending_ = false;
+      answer(action);
     }
+  }
+
+  // While no step goes out (waiting for an action, paused): /clock and the robot topics of the
+  // unchanged state again, with the clock moved on (tf ignores a repeated stamp), so that a viewer
+  // that starts late, or robot_state_publisher, still gets the robot.
+  void onIdleTick(const ros::WallTimerEvent&) {
+    if (!started_ || last_diverged_) return;
+    const double period = 1.0 / config_.idle_rate;
+    if ((ros::WallTime::now() - last_step_publish_).toSec() < 0.999 * period) return;
+    const ros::Time stamp = ros::Time().fromSec(clock_->idle(period));
+    if (config_.publish_clock) {
+      rosgraph_msgs::Clock clock;
+      clock.clock = stamp;
+      clock_pub_.publish(clock);
+    }
+    if (robot_) robot_->publish(env_->data(), stamp);
   }
 
   void onPaceTick(const ros::WallTimerEvent&) {
@@ -347,24 +450,30 @@ class SimNode {
   quadruped_msgs::EnvStep last_msg_;
   std::vector<double> held_action_;     // paced: applied at every tick
   std::vector<double> pending_action_;  // lockstep while paused: applied at unpause
+  std::vector<double> command_action_;  // paced: the last command, held across episodes
+  bool has_command_ = false;
   bool has_pending_ = false;
   bool paused_ = false;
   ros::WallTime last_robot_publish_;
+  ros::WallTime last_step_publish_;
+  bool last_diverged_ = false;
 
   ros::Publisher step_pub_;
   ros::Publisher refused_pub_;
   ros::Publisher clock_pub_;
   ros::Subscriber action_sub_;
+  ros::Subscriber command_sub_;
   ros::ServiceServer reset_srv_;
   ros::ServiceServer step_srv_;
   ros::ServiceServer pause_srv_;
   ros::ServiceServer unpause_srv_;
   ros::WallTimer wait_timer_;
   ros::WallTimer pace_timer_;
+  ros::WallTimer idle_timer_;
 };
 
 }  // namespace quadruped_sim
 
 int main(int argc, char** argv) {
-  return quadruped_sim::runNode<quadruped_sim::SimNode>(argc, argv, "sim_node");
+  return quadruped_sim::runNode<quadruped_sim::SimNode>(argc, argv, "sim_node", quadruped_sim::simNodeHelp());
 }

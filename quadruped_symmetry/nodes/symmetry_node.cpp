@@ -7,11 +7,13 @@
 //    plane shifted by ~offset_y, so that a second robot_state_publisher (tf_prefix mirrored) draws
 //    the mirrored twin next to the robot.
 // Parameters (private, logged): ~robot_description_param, ~model_path, ~world_frame, ~base_frame,
-// ~source_prefix, ~mirrored_prefix, ~offset_y, ~tf_rate.
+// ~source_prefix, ~mirrored_prefix, ~offset_y, ~tf_rate, ~publish_twin (false: the map only, for
+// headless training). --help lists them with their defaults.
 #include <geometry_msgs/TransformStamped.h>
 #include <quadruped_msgs/MirrorMap.h>
 #include <ros/ros.h>
 
+#include "quadruped_common/node_help.h"
 #include "quadruped_common/param_reader.h"
 #include <sensor_msgs/JointState.h>
 #include <tf2_eigen/tf2_eigen.h>
@@ -20,6 +22,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -43,6 +46,7 @@ struct Config {
   std::string mirrored_prefix = "mirrored/";
   double offset_y = 1.5;                 // m: the mirrored twin stands this far to the left
   double tf_rate = 50.0;                 // Hz: how often world -> torso is looked up and mirrored
+  bool publish_twin = true;              // the mirrored joint states and torso frame (rviz); false: the map only
 
   void validate() const {
     const auto bad = [](const std::string& name, const std::string& value, const char* why) {
@@ -56,6 +60,31 @@ struct Config {
     if (!(tf_rate > 0.0) || !std::isfinite(tf_rate)) bad("tf_rate", std::to_string(tf_rate), "must be > 0");
   }
 };
+
+std::string help() {
+  const Config d;
+  std::ostringstream offset;
+  offset << d.offset_y;
+  std::ostringstream rate;
+  rate << d.tf_rate;
+  return quadruped_common::NodeHelp(
+             "quadruped_symmetry", kNode,
+             "The sagittal mirror on the ROS graph: derives it from the URDF in robot_description and the Move\n"
+             "layout, publishes it latched on mirror_map (quadruped_msgs/MirrorMap) and, with ~publish_twin,\n"
+             "mirrors joint_states onto mirrored/joint_states and world -> torso onto world -> mirrored/torso.")
+      .param("robot_description_param", d.robot_description_param, "parameter holding the URDF (waited for)")
+      .param("model_path", "quadruped_sim's models/quadruped.xml", "MJCF for the observation layout")
+      .param("world_frame", d.world_frame, "fixed frame")
+      .param("base_frame", d.base_frame, "the URDF's root link")
+      .param("source_prefix", d.source_prefix, "frame prefix of the original robot (the sim's ~frame_prefix)")
+      .param("mirrored_prefix", d.mirrored_prefix, "frame prefix of the mirrored twin")
+      .param("offset_y", offset.str(), "m: the twin stands this far along +y")
+      .param("tf_rate", rate.str(), "Hz: how often world -> torso is looked up and mirrored")
+      .param("publish_twin", d.publish_twin ? "true" : "false",
+             "publish the twin (mirrored joint states and tf); false: mirror_map only, no tf listener")
+      .note("A bad value ends the node at start-up naming the parameter.")
+      .text();
+}
 
 quadruped_msgs::MirrorMap toMessage(const SagittalMirror& m, const std::string& frame) {
   quadruped_msgs::MirrorMap msg;
@@ -76,10 +105,12 @@ quadruped_msgs::MirrorMap toMessage(const SagittalMirror& m, const std::string& 
 class SymmetryNode {
  public:
   SymmetryNode(ros::NodeHandle& nh, const Config& config, SagittalMirror mirror)
-      : config_(config), mirror_(std::move(mirror)), listener_(buffer_) {
+      : config_(config), mirror_(std::move(mirror)) {
     // The map, latched: late subscribers (the learner, rostest) get it too.
     map_pub_ = nh.advertise<quadruped_msgs::MirrorMap>("mirror_map", 1, true);
     map_pub_.publish(toMessage(mirror_, config_.source_prefix + config_.base_frame));
+    if (!config_.publish_twin) return;  // headless: nothing to draw, no tf to listen to
+    listener_ = std::make_unique<tf2_ros::TransformListener>(buffer_);
     joint_pub_ = nh.advertise<sensor_msgs::JointState>("mirrored/joint_states", 10);
     joint_sub_ = nh.subscribe("joint_states", 10, &SymmetryNode::onJointStates, this);
     tf_timer_ = nh.createTimer(ros::Duration(1.0 / config_.tf_rate), &SymmetryNode::onTfTimer, this);
@@ -145,7 +176,7 @@ class SymmetryNode {
   ros::Subscriber joint_sub_;
   ros::Timer tf_timer_;
   tf2_ros::Buffer buffer_;
-  tf2_ros::TransformListener listener_;
+  std::unique_ptr<tf2_ros::TransformListener> listener_;
   tf2_ros::TransformBroadcaster broadcaster_;
   std::vector<std::string> map_names_;
   SignedPermutation map_;
@@ -155,6 +186,10 @@ class SymmetryNode {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (quadruped_common::helpRequested(argc, argv)) {
+    std::fputs(help().c_str(), stdout);
+    return 0;
+  }
   ros::init(argc, argv, kNode);
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
@@ -169,6 +204,7 @@ int main(int argc, char** argv) {
     reader.read("mirrored_prefix", &config.mirrored_prefix);
     reader.read("offset_y", &config.offset_y);
     reader.read("tf_rate", &config.tf_rate);
+    reader.read("publish_twin", &config.publish_twin);
     reader.warnUnknown();
     config.validate();
   } catch (const std::invalid_argument& e) {
