@@ -11,7 +11,7 @@
 #      the paper's 1000 steps per 30 s;
 # and, for comparison, the in-process runner (train_move) with the settings of run 2.
 # Usage (from a built workspace, devel/setup.bash sourced):
-#   quadruped_mpo/bench/bench_learner_graph.sh [ENV_STEPS [POLICY_LAYERS CRITIC_LAYERS [BATCH]]]
+#   bash quadruped_mpo/bench/bench_learner_graph.sh [ENV_STEPS [POLICY_LAYERS CRITIC_LAYERS [BATCH]]]
 # defaults: 5000 env steps, the train.launch networks 64,64 / 128,128, batch 256 (reference sizes:
 # 256,256,256 512,512,256). QUADRUPED_BENCH_PORT picks the master port (default 11391).
 set -euo pipefail

@@ -2,6 +2,8 @@
 # fuzz_agent_steps (environment steps into the agent, transitions into the adder and the replay).
 # With -DQUADRUPED_FUZZ=ON (clang, see launch_scripts/scripts/fuzz.sh) libFuzzer binaries and the
 # checkpoint seed writer; always, one gtest per target replaying its corpus.
+# The libFuzzer binaries are development tools of a source checkout (fuzz.sh), never installed.
+#catkin_lint: ignore uninstalled_target
 option(QUADRUPED_FUZZ "Build the libFuzzer targets (needs clang; launch_scripts/scripts/fuzz.sh)" OFF)
 foreach(_fuzz_target fuzz_checkpoint fuzz_agent_steps)
   file(GLOB _fuzz_seeds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_fuzz_target}/*)
@@ -9,7 +11,6 @@ foreach(_fuzz_target fuzz_checkpoint fuzz_agent_steps)
   if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(test_${_fuzz_target}_corpus fuzz/test_${_fuzz_target}_corpus.cpp fuzz/${_fuzz_target}.cpp)
     target_link_libraries(test_${_fuzz_target}_corpus quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
-    target_include_directories(test_${_fuzz_target}_corpus PRIVATE ${quadruped_sim_INCLUDE_DIRS})
     target_compile_definitions(test_${_fuzz_target}_corpus PRIVATE
       FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_fuzz_target}"
       FUZZ_CORPUS_MIN_FILES=${_fuzz_seed_count})

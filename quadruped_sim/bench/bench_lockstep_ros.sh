@@ -2,7 +2,7 @@
 # Lockstep steps per second over ROS (sim_node + a driver answering as fast as it can, loopback)
 # against the library in-process. Starts its own roscore on a free port, so it runs beside
 # anything else. Usage:
-#   quadruped_sim/bench/bench_lockstep_ros.sh [devel_space] [steps] [publish_rate]
+#   bash quadruped_sim/bench/bench_lockstep_ros.sh [devel_space] [steps] [publish_rate]
 # devel_space defaults to the workspace's devel/; publish_rate 0 publishes the robot topics every step.
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)

@@ -1,6 +1,8 @@
 # The sim's input fuzz target (fuzz_sim_inputs.cpp: action gate, MoveEnv::step/setState): with
 # -DQUADRUPED_FUZZ=ON (clang, see launch_scripts/scripts/fuzz.sh) a libFuzzer binary; always, a
 # gtest replaying its corpus.
+# The libFuzzer binaries are development tools of a source checkout (fuzz.sh), never installed.
+#catkin_lint: ignore uninstalled_target
 option(QUADRUPED_FUZZ "Build the libFuzzer targets (needs clang; launch_scripts/scripts/fuzz.sh)" OFF)
 file(GLOB _fuzz_sim_seeds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/fuzz_sim_inputs/*)
 list(LENGTH _fuzz_sim_seeds _fuzz_sim_seed_count)

@@ -1,5 +1,7 @@
 # The URDF-to-mirror fuzz target (fuzz_urdf_mirror.cpp): with -DQUADRUPED_FUZZ=ON (clang, see
 # launch_scripts/scripts/fuzz.sh) a libFuzzer binary; always, a gtest replaying its corpus.
+# The libFuzzer binaries are development tools of a source checkout (fuzz.sh), never installed.
+#catkin_lint: ignore uninstalled_target
 option(QUADRUPED_FUZZ "Build the libFuzzer targets (needs clang; launch_scripts/scripts/fuzz.sh)" OFF)
 file(GLOB _fuzz_urdf_seeds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/fuzz_urdf_mirror/*)
 list(LENGTH _fuzz_urdf_seeds _fuzz_urdf_seed_count)

@@ -23,7 +23,9 @@ target_compile_features(${PROJECT_NAME} PUBLIC cxx_std_17)
 # ROS glue: the one parameter reader of the three nodes (strict types, each value logged, unknown
 # parameters warned).
 add_library(quadruped_param_reader src/param_reader.cpp)
-target_include_directories(quadruped_param_reader PUBLIC include ${catkin_INCLUDE_DIRS})
+# roscpp's headers are the nodes' own (each adds catkin_INCLUDE_DIRS), not exported from here.
+target_include_directories(quadruped_param_reader PUBLIC include)
+target_include_directories(quadruped_param_reader SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(quadruped_param_reader PUBLIC ${catkin_LIBRARIES})
 target_compile_features(quadruped_param_reader PUBLIC cxx_std_17)
 
