@@ -13,12 +13,8 @@ namespace {
 
 using quadruped_symmetry::SignedPermutation;
 using testing::Bandit;
-using testing::uniform;
-
-// Observation (x1, x2, y) -> (x2, x1, -y), action (a1, a2, b) -> (a2, a1, -b).
-MpoMirror swapMirror() {
-  return MpoMirror{SignedPermutation({1, 0, 2}, {1, 1, -1}), SignedPermutation({1, 0, 2}, {1, 1, -1})};
-}
+using testing::swapMirror;
+using testing::symmetricBandit;
 
 Eigen::MatrixXf counting(int rows, int cols, float start) {
   Eigen::MatrixXf m(rows, cols);
@@ -111,27 +107,6 @@ TEST(MirrorAugmentation, MirrorErrorMatchesItsDefinition) {
   // Under the identity mirror every policy is symmetric.
   const MpoMirror identity{SignedPermutation::identity(3), SignedPermutation::identity(3)};
   EXPECT_EQ(policyMirrorError(policy, ws, identity, s), 0.0f);
-}
-
-// An exactly symmetric bandit, f(M_s s) = M_a f(s), whose data only ever shows states with
-// x1 > x2 and y > 0: the normal learner never sees a mirrored state, the augmented one does.
-Bandit symmetricBandit() {
-  Bandit task;
-  task.observation_dim = 3;
-  task.action_dim = 3;
-  task.optimum = [](const Eigen::VectorXf& s) {
-    Eigen::VectorXf a(3);
-    a << 0.6f * s(0) - 0.3f * s(1), 0.6f * s(1) - 0.3f * s(0), 0.5f * s(2);
-    return a;
-  };
-  task.state = [](std::mt19937_64& rng) {
-    Eigen::VectorXf s(3);
-    s(0) = uniform(rng, -1.0f, 1.0f);
-    s(1) = uniform(rng, -1.0f, s(0));
-    s(2) = uniform(rng, 0.0f, 1.0f);
-    return s;
-  };
-  return task;
 }
 
 TEST(MirrorAugmentation, AugmentedLearnerBecomesMoreSymmetric) {

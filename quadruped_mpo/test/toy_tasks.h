@@ -67,6 +67,33 @@ inline Bandit linearBandit() {
   return task;
 }
 
+// Observation (x1, x2, y) -> (x2, x1, -y), action (a1, a2, b) -> (a2, a1, -b).
+inline MpoMirror swapMirror() {
+  using quadruped_symmetry::SignedPermutation;
+  return MpoMirror{SignedPermutation({1, 0, 2}, {1, 1, -1}), SignedPermutation({1, 0, 2}, {1, 1, -1})};
+}
+
+// An exactly symmetric bandit, f(M_s s) = M_a f(s), whose data only ever shows states with
+// x1 > x2 and y > 0: the normal learner never sees a mirrored state, the augmented one does.
+inline Bandit symmetricBandit() {
+  Bandit task;
+  task.observation_dim = 3;
+  task.action_dim = 3;
+  task.optimum = [](const Eigen::VectorXf& s) {
+    Eigen::VectorXf a(3);
+    a << 0.6f * s(0) - 0.3f * s(1), 0.6f * s(1) - 0.3f * s(0), 0.5f * s(2);
+    return a;
+  };
+  task.state = [](std::mt19937_64& rng) {
+    Eigen::VectorXf s(3);
+    s(0) = uniform(rng, -1.0f, 1.0f);
+    s(1) = uniform(rng, -1.0f, s(0));
+    s(2) = uniform(rng, 0.0f, 1.0f);
+    return s;
+  };
+  return task;
+}
+
 // Small networks and fast rates so a bandit is learnt in a few thousand steps (seconds).
 inline MpoConfig smallConfig(const Bandit& task) {
   MpoConfig c;
