@@ -36,6 +36,8 @@ set(quadruped_mpo_core_sources
     src/core/exploration_noise.cpp
     src/core/mpo_losses.cpp
     src/core/mirror_augmentation.cpp
+    src/core/mirror_loss.cpp
+    src/core/equivariant_networks.cpp
     src/core/mpo_learner.cpp
     src/core/learner_checkpoint.cpp
     src/core/replay_buffer.cpp
@@ -76,6 +78,7 @@ if(CATKIN_ENABLE_TESTING)
       test_mpo_losses
       test_mpo_learner
       test_mirror_augmentation
+      test_symmetry_conditions
       test_checkpoint
       test_replay_buffer
       test_n_step_adder

@@ -138,8 +138,9 @@ class LearnerNode {
     ParamReader reader(pnh, kNode);
     agent_config_ = readAgentConfig(&reader);
     config_ = readNodeConfig(&reader);
-    if (agent_config_.mpo.augmentation && !config_.use_mirror) {
-      throw std::invalid_argument("parameter ~use_mirror = false, but ~condition = augmented needs the mirror map");
+    if (quadruped_mpo::conditionOf(agent_config_.mpo) != quadruped_mpo::Condition::kNormal && !config_.use_mirror) {
+      throw std::invalid_argument(std::string("parameter ~use_mirror = false, but ~condition = ") + condition() +
+                                  " needs the mirror map");
     }
     // Acting and storing only: the free-running schedule without its learner thread never steps.
     if (!config_.learning) agent_config_.schedule = quadruped_mpo::LearnerSchedule::kFreeRunning;
@@ -174,7 +175,7 @@ class LearnerNode {
     return true;
   }
 
-  const char* condition() const { return agent_config_.mpo.augmentation ? "augmented" : "normal"; }
+  const char* condition() const { return quadruped_mpo::toString(quadruped_mpo::conditionOf(agent_config_.mpo)); }
 
   std::string learningRate() const {
     if (!config_.learning) return "no gradient steps";

@@ -29,7 +29,7 @@ quadruped_mpo::AgentConfig readAgentConfig(ParamReader* reader) {
   reader->read("condition", &condition);
   reader->read("mode", &mode);
   try {
-    config.mpo.augmentation = quadruped_mpo::parseCondition(condition) == quadruped_mpo::Condition::kAugmented;
+    quadruped_mpo::applyCondition(quadruped_mpo::parseCondition(condition), config.mpo);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("parameter ~condition: ") + e.what());
   }
@@ -112,7 +112,7 @@ quadruped_mpo::TrainingRunConfig nodeRunConfig(const LearnerNodeConfig& node, co
   run.environment_step_budget = node.max_environment_steps;
   run.gradient_step_budget = node.max_gradient_steps;
   run.checkpoint_every_steps = node.checkpoint_every_steps;
-  const char* condition = agent.mpo.augmentation ? "augmented" : "normal";
+  const char* condition = quadruped_mpo::toString(quadruped_mpo::conditionOf(agent.mpo));
   std::ostringstream description;
   description << "condition=" << condition << "\nsim_namespaces=" << sim_names
               << "\nlearning=" << (node.learning ? "true" : "false")

@@ -25,7 +25,7 @@ struct LearnerNodeConfig {
   std::vector<std::string> sim_namespaces{""};  // "" is the node's own namespace
   std::string mirror_map_topic = "mirror_map";
   // Wait for the mirror map in the normal condition too (it only feeds policy_mirror_error there,
-  // as in the in-process runner); the augmented condition always needs it.
+  // as in the in-process runner); the other conditions always need it.
   bool use_mirror = true;
   std::string checkpoint_dir = "learner";  // the run's directory; relative: the node's working directory (ROS_HOME)
   std::string csv_path;                    // "": <checkpoint_dir>/learning_curve.csv
@@ -55,7 +55,7 @@ quadruped_mpo::TrainingRunConfig nodeRunConfig(const LearnerNodeConfig& node, co
 
 // The agent's config from the private parameters of pnh: ~preset (default | paper) gives the values
 // the others start from, then every field of the table (agent_fields.h), then
-// ~condition (normal | augmented: mpo.augmentation) and ~mode (lockstep | free: the schedule).
+// ~condition (normal | augmented | mirror_loss | equivariant: mpo's switches, applyCondition) and ~mode (lockstep | free: the schedule).
 // Validated: std::invalid_argument names the first bad parameter and its value.
 quadruped_mpo::AgentConfig readAgentConfig(ParamReader* reader);
 

@@ -18,14 +18,23 @@ TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
   std::set<std::string> names, flags;
   const AgentConfig config;
   const std::string text = describe(config);
+  // Every field away from its default (describe() does not validate: the three switches at once).
+  AgentConfig changed;
+  changed.mpo.mirror_loss = changed.mpo.equivariant = true;
+  changed.mpo.mirror_loss_weight = 0.5f;
+  const std::string changed_text = describe(changed);
   int fields = 0;
   forEachAgentField(config, [&](const FieldInfo& info, const auto&) {
     ++fields;
     EXPECT_TRUE(names.insert(info.name).second) << info.name;
     if (info.flag != nullptr) EXPECT_TRUE(flags.insert(info.flag).second) << info.flag;
-    EXPECT_NE(text.find(std::string(info.name) + "="), std::string::npos) << info.name;
+    // ("name=" is no other name's tail: the match is the field's own line.)
+    const std::string line = std::string(info.name) + "=";
+    // A field added after checkpoints were written is listed only when set (their fingerprints).
+    EXPECT_EQ(text.find(line) != std::string::npos, info.listed_at_default) << info.name;
+    EXPECT_NE(changed_text.find(line), std::string::npos) << info.name;
   });
-  EXPECT_EQ(fields, 40);  // 35 of MpoConfig, 5 of AgentConfig: a new field is added to the table
+  EXPECT_EQ(fields, 43);  // 38 of MpoConfig, 5 of AgentConfig: a new field is added to the table
 }
 
 // The text of the default config's learner fingerprint (checkpoints compare it line by line): a
@@ -41,6 +50,37 @@ TEST(AgentFields, TheDefaultDescriptionIsStable) {
             "adam_beta1=0.899999976\nadam_beta2=0.999000013\nadam_epsilon=9.99999994e-09\nmax_gradient_norm=40\n"
             "target_update_period=100\nbatch_size=256\ndiscount=0.99000001\nn_step=5\nreplay_size=1000000\n"
             "min_replay_size=1000\nsamples_per_insert=32\nseed=0\naugmentation=0\n");
+  // The fields of the conditions beyond the paper follow when set, in the table's order.
+  const std::string head = describe(MpoConfig());
+  MpoConfig mirror_loss;
+  mirror_loss.mirror_loss = true;
+  mirror_loss.mirror_loss_weight = 0.25f;
+  EXPECT_EQ(describe(mirror_loss), head + "mirror_loss=1\nmirror_loss_weight=0.25\n");
+  MpoConfig equivariant;
+  equivariant.equivariant = true;
+  EXPECT_EQ(describe(equivariant), head + "equivariant=1\n");
+}
+
+TEST(AgentFields, ConditionsSetTheirSwitchAndAreParsedByName) {
+  for (Condition c : {Condition::kNormal, Condition::kAugmented, Condition::kMirrorLoss, Condition::kEquivariant}) {
+    EXPECT_EQ(parseCondition(toString(c)), c) << toString(c);
+    MpoConfig mpo;
+    mpo.equivariant = true;  // cleared unless it is the condition's
+    applyCondition(c, mpo);
+    EXPECT_EQ(conditionOf(mpo), c) << toString(c);
+    EXPECT_NO_THROW(mpo.validate()) << toString(c);
+  }
+  const std::vector<std::string> base{"--output-dir", "/tmp/unused", "--env-steps", "10"};
+  std::vector<std::string> arguments = base;
+  arguments.insert(arguments.end(), {"--condition", "mirror_loss", "--mirror-loss-weight", "3.5"});
+  const ExperimentArguments parsed = parseExperimentArguments(arguments);
+  EXPECT_EQ(parsed.config.condition, Condition::kMirrorLoss);
+  EXPECT_TRUE(parsed.config.agent.mpo.mirror_loss);
+  EXPECT_FALSE(parsed.config.agent.mpo.augmentation || parsed.config.agent.mpo.equivariant);
+  EXPECT_EQ(parsed.config.agent.mpo.mirror_loss_weight, 3.5f);
+  arguments = base;
+  arguments.insert(arguments.end(), {"--condition", "equivariant"});
+  EXPECT_TRUE(parseExperimentArguments(arguments).config.agent.mpo.equivariant);
 }
 
 TEST(AgentFields, SavedArgumentsRebuildTheConfig) {
@@ -107,6 +147,10 @@ TEST(AgentFields, BadOptionValuesAreRefusedByName) {
   refused({"--checkpoint-interval", "4"}, "--checkpoint-every N (env steps)");
   // A value of the right type that the config refuses: named by its field.
   refused({"--target-period", "0"}, "target_update_period = 0");
+  refused({"--condition", "mirror_loss", "--mirror-loss-weight", "-0.5"}, "mirror_loss_weight = -0.5 is invalid");
+  refused({"--condition", "mirror_loss", "--mirror-loss-weight", "nan"}, "mirror_loss_weight = nan is invalid");
+  refused({"--mirror-loss-weight", "heavy"}, "--mirror-loss-weight takes a number, not 'heavy'");
+  refused({"--condition", "symmetric"}, "condition 'symmetric' is unknown: expected normal, augmented, mirror_loss");
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <string>
 
 #include "quadruped_common/atomic_file.h"
@@ -55,36 +56,66 @@ class CheckpointTest : public ::testing::Test {
     EXPECT_TRUE(fingerprint(learner) == before);
   }
 
+  // A learner of config trained for 10 steps and saved; one of the same config that has moved
+  // elsewhere loads the file and becomes it; the same batches then give both the same updates,
+  // statistics and actions, to the bit.
+  void expectResumesBitIdentically(const MpoConfig& config, const std::optional<MpoMirror>& mirror,
+                                   unsigned data_seed) {
+    const Bandit t = linearBandit();
+    MpoLearner original(config, mirror);
+    std::mt19937_64 data(data_seed);
+    for (int step = 0; step < 10; ++step) original.update(testing::banditBatch(t, 32, data));
+    original.act(Eigen::VectorXf::Constant(3, 0.3f), true);  // the acting stream moves too
+    original.save(path_);
+    MpoLearner resumed(config, mirror);
+    resumed.update(testing::banditBatch(t, 32, data));
+    resumed.load(path_);
+    EXPECT_TRUE(fingerprint(resumed) == fingerprint(original));
+    for (int step = 0; step < 12; ++step) {
+      const TransitionBatch batch = testing::banditBatch(t, 32, data);
+      const MpoStatistics a = original.update(batch), b = resumed.update(batch);
+      EXPECT_EQ(a.critic_loss, b.critic_loss);
+      EXPECT_EQ(a.policy_loss, b.policy_loss);
+      EXPECT_EQ(a.temperature, b.temperature);
+      EXPECT_EQ(a.mirror_loss, b.mirror_loss);
+      EXPECT_TRUE(original.act(batch.observation.col(0), true) == resumed.act(batch.observation.col(0), true));
+    }
+    EXPECT_TRUE(fingerprint(resumed) == fingerprint(original));
+    EXPECT_EQ(resumed.steps(), 22);
+  }
+
   std::string path_;
   MpoConfig config_;
 };
 
-TEST_F(CheckpointTest, ResumedLearnerContinuesBitIdentically) {
-  const Bandit t = linearBandit();
-  MpoLearner original(config_);
-  std::mt19937_64 data(31);
-  for (int step = 0; step < 10; ++step) original.update(testing::banditBatch(t, 32, data));
-  const Eigen::VectorXf s = Eigen::VectorXf::Constant(3, 0.3f);
-  original.act(s, true);  // the acting stream moves too
-  original.save(path_);
+TEST_F(CheckpointTest, ResumedLearnerContinuesBitIdentically) { expectResumesBitIdentically(config_, std::nullopt, 31); }
 
-  // A learner of the same config that has moved elsewhere becomes the saved one.
-  MpoLearner resumed(config_);
-  resumed.update(testing::banditBatch(t, 32, data));
-  resumed.load(path_);
-  EXPECT_TRUE(fingerprint(resumed) == fingerprint(original));
-
-  // The same batches give the same updates, statistics and actions, to the bit.
-  for (int step = 0; step < 12; ++step) {
-    const TransitionBatch batch = testing::banditBatch(t, 32, data);
-    const MpoStatistics a = original.update(batch), b = resumed.update(batch);
-    EXPECT_EQ(a.critic_loss, b.critic_loss);
-    EXPECT_EQ(a.policy_loss, b.policy_loss);
-    EXPECT_EQ(a.temperature, b.temperature);
-    EXPECT_TRUE(original.act(batch.observation.col(0), true) == resumed.act(batch.observation.col(0), true));
+// Each condition that needs the mirror (its switch set directly: the agent's applyCondition is not
+// in the core library) resumes bit-identically, and its file is refused by a learner of another
+// condition, naming the switch: the condition is part of the config listing.
+TEST_F(CheckpointTest, EveryConditionResumesBitIdenticallyAndIsPartOfTheConfig) {
+  using quadruped_symmetry::SignedPermutation;
+  // Observation (x1, x2, y) -> (x2, x1, -y), action (a1, a2) -> (a2, a1).
+  const MpoMirror mirror{SignedPermutation({1, 0, 2}, {1, 1, -1}), SignedPermutation({1, 0}, {1, 1})};
+  struct Case {
+    const char* name;
+    bool MpoConfig::*flag;
+    const char* listed;
+  };
+  for (const Case& c : {Case{"augmented", &MpoConfig::augmentation, "augmentation=1"},
+                        Case{"mirror_loss", &MpoConfig::mirror_loss, "mirror_loss=1"},
+                        Case{"equivariant", &MpoConfig::equivariant, "equivariant=1"}}) {
+    SCOPED_TRACE(c.name);
+    MpoConfig config = config_;
+    config.*c.flag = true;
+    config.mirror_loss_weight = 2.0f;  // listed in every condition once away from its default
+    expectResumesBitIdentically(config, mirror, 41);
+    // Another condition (here the normal one, with the same weight) refuses the file by the switch.
+    MpoConfig normal_config = config_;
+    normal_config.mirror_loss_weight = 2.0f;
+    MpoLearner normal(normal_config, mirror);
+    expectRefused(normal, c.listed);
   }
-  EXPECT_TRUE(fingerprint(resumed) == fingerprint(original));
-  EXPECT_EQ(resumed.steps(), 22);
 }
 
 TEST_F(CheckpointTest, CorruptTruncatedForeignAndMissingFilesAreRefused) {

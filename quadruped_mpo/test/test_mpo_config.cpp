@@ -89,6 +89,13 @@ TEST(MpoConfig, EachBadFieldIsNamedWithItsValue) {
       {[](MpoConfig& c) { c.samples_per_insert = 0; }, "samples_per_insert = 0"},
       {[](MpoConfig& c) { c.init_stddev = 0; }, "init_stddev = 0"},
       {[](MpoConfig& c) { c.min_stddev = -1; }, "min_stddev = -1"},
+      {[](MpoConfig& c) { c.mirror_loss_weight = -0.5f; }, "mirror_loss_weight = -0.5"},
+      {[](MpoConfig& c) { c.mirror_loss_weight = std::nanf(""); }, "mirror_loss_weight = nan"},
+      {[](MpoConfig& c) { c.mirror_loss_weight = std::numeric_limits<float>::infinity(); }, "mirror_loss_weight = inf"},
+      // One condition at a time.
+      {[](MpoConfig& c) { c.augmentation = c.equivariant = true; },
+       "augmentation, mirror_loss, equivariant = 1, 0, 1 is invalid: at most one"},
+      {[](MpoConfig& c) { c.mirror_loss = c.equivariant = true; }, "augmentation, mirror_loss, equivariant = 0, 1, 1"},
   };
   for (const Case& k : cases) {
     MpoConfig c;

@@ -1,9 +1,11 @@
 // The critic Q(s, a): an Mlp on concat(observation, clip(action, -1, 1)) with one linear output.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "quadruped_mpo/mlp.h"
+#include "quadruped_mpo/mpo_mirror.h"
 
 namespace quadruped_mpo {
 
@@ -14,6 +16,8 @@ class Critic {
     typename Mlp<S>::Workspace net;
     MatrixX<S> input;              // concat(observation, clipped action), kept for backward
     MatrixX<S> observation_part;   // forwardSampled: W0_obs s + b0 per state
+    // Symmetrised (setMirror): [s | M_s s], [a | M_a a], the averaged Q and the network's gradient.
+    MatrixX<S> observations, actions, q, grad_net_q;
   };
 
   Critic() = default;
@@ -23,6 +27,11 @@ class Critic {
   const Mlp<S>& network() const { return network_; }
   int observationSize() const { return observation_size_; }
   int actionSize() const { return action_size_; }
+
+  // With a mirror, Q is the network symmetrised about it (equivariant_networks.h):
+  // (q(s, a) + q(M_s s, M_a a)) / 2, at twice the cost. nullopt: the network's own q.
+  void setMirror(std::optional<MpoMirror> mirror) { mirror_ = std::move(mirror); }
+  const std::optional<MpoMirror>& mirror() const { return mirror_; }
 
   // Q(s_j, clip(a_j)) for every column j: 1 x B.
   const MatrixX<S>& forward(Workspace& ws, const ConstMatrixRef<S>& observations,
@@ -38,7 +47,14 @@ class Critic {
   void backward(VectorRef<S> grad_parameters, Workspace& ws, const ConstMatrixRef<S>& grad_q) const;
 
  private:
+  // The network's own q (the plain passes).
+  const MatrixX<S>& networkForward(Workspace& ws, const ConstMatrixRef<S>& observations,
+                                   const ConstMatrixRef<S>& actions) const;
+  const MatrixX<S>& networkForwardSampled(Workspace& ws, const ConstMatrixRef<S>& observations,
+                                          const ConstMatrixRef<S>& actions, int samples_per_state) const;
+
   Mlp<S> network_;
+  std::optional<MpoMirror> mirror_;
   int observation_size_ = 0;
   int action_size_ = 0;
 };

@@ -3,9 +3,11 @@
 // pre-activation of a diagonal Gaussian, stddev = softplus(x) * init_stddev / softplus(0) + min_stddev.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "quadruped_mpo/mlp.h"
+#include "quadruped_mpo/mpo_mirror.h"
 
 namespace quadruped_mpo {
 
@@ -17,6 +19,8 @@ class GaussianPolicy {
     MatrixX<S> mean;         // action_size x B
     MatrixX<S> stddev;       // action_size x B
     MatrixX<S> grad_output;  // backward scratch
+    // Symmetrised (setMirror): the network's pass at [s | M_s s] and its gradients.
+    MatrixX<S> input, net_mean, net_stddev, grad_net_mean, grad_net_stddev;
   };
 
   GaussianPolicy() = default;
@@ -27,6 +31,12 @@ class GaussianPolicy {
   int observationSize() const { return network_.inputSize(); }
   int actionSize() const { return action_size_; }
 
+  // With a mirror, the policy is the network symmetrised about it (equivariant_networks.h):
+  // mean (f(s) + M_a f(M_s s)) / 2, stddev (g(s) + |M_a| g(M_s s)) / 2, at twice the cost.
+  // nullopt: the network's own mean and stddev. The parameters are the network's either way.
+  void setMirror(std::optional<MpoMirror> mirror) { mirror_ = std::move(mirror); }
+  const std::optional<MpoMirror>& mirror() const { return mirror_; }
+
   // Mean and stddev of the policy at every column of observations, into ws.mean and ws.stddev.
   void forward(Workspace& ws, const ConstMatrixRef<S>& observations) const;
 
@@ -36,7 +46,14 @@ class GaussianPolicy {
                 const ConstMatrixRef<S>& grad_mean, const ConstMatrixRef<S>& grad_stddev) const;
 
  private:
+  // The network's own mean and stddev at observations.
+  void networkForward(Workspace& ws, const ConstMatrixRef<S>& observations, MatrixX<S>& mean,
+                      MatrixX<S>& stddev) const;
+  void networkBackward(VectorRef<S> grad_parameters, Workspace& ws, const ConstMatrixRef<S>& observations,
+                       const ConstMatrixRef<S>& grad_mean, const ConstMatrixRef<S>& grad_stddev) const;
+
   Mlp<S> network_;
+  std::optional<MpoMirror> mirror_;
   int action_size_ = 0;
   S stddev_scale_ = S(1);  // init_stddev / softplus(0)
   S min_stddev_ = S(0);

@@ -11,16 +11,10 @@
 #include <optional>
 
 #include "quadruped_mpo/gaussian_policy.h"
+#include "quadruped_mpo/mpo_mirror.h"
 #include "quadruped_symmetry/signed_permutation.h"
 
 namespace quadruped_mpo {
-
-// The sagittal mirror on the learner's vectors (from quadruped_symmetry, e.g. SagittalMirror's
-// observation and action members).
-struct MpoMirror {
-  quadruped_symmetry::SignedPermutation observation;
-  quadruped_symmetry::SignedPermutation action;
-};
 
 // Throws std::invalid_argument unless the mirror has these sizes.
 void requireMirrorSizes(const MpoMirror& mirror, int observation_size, int action_size);

@@ -64,7 +64,16 @@ struct MpoConfig {
   float samples_per_insert = 32.0f;  // one learner step per batch_size / samples_per_insert env steps
 
   std::uint64_t seed = 0;
-  bool augmentation = false;         // the paper's mirrored data (needs a mirror at construction)
+  // The ways of teaching the learner its symmetry, one at a time (each needs a mirror at
+  // construction; set by the condition, agent_config.h): the paper's mirrored data
+  // (mirror_augmentation.h), a penalty mirror_loss_weight * E||mu(M_s s) - M_a mu(s)||^2 on the
+  // M-step (mirror_loss.h), and policy and critic symmetric by construction (equivariant_networks.h).
+  bool augmentation = false;
+  bool mirror_loss = false;
+  // Not tuned: 1 puts the penalty's gradient on the scale of the M-step's at the initial stddev
+  // (0.7); the comparison on walk is to sweep it. Read only by the mirror_loss condition.
+  float mirror_loss_weight = 1.0f;
+  bool equivariant = false;
 
   // Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;

@@ -19,6 +19,9 @@ struct FieldInfo {
   const char* name;  // as in the struct
   const char* flag;  // train_move's option; nullptr: not an option (set by another one)
   const char* help;  // one line
+  // describe() lists the field at its default too. False for fields added after checkpoints were
+  // written: they are listed only when set, so those checkpoints' fingerprints still match.
+  bool listed_at_default = true;
 };
 
 // Calls visit(info, field) for every MpoConfig field in describe(MpoConfig)'s order (the
@@ -63,8 +66,15 @@ void forEachMpoField(Config& m, Visitor&& visit) {
   visit(FieldInfo{"min_replay_size", "--min-replay", "transitions before learning starts"}, m.min_replay_size);
   visit(FieldInfo{"samples_per_insert", "--samples-per-insert", "replay ratio"}, m.samples_per_insert);
   visit(FieldInfo{"seed", "--seed", "learner and episode seeds"}, m.seed);
-  // Set by the condition (normal | augmented), not on its own.
+  // Set by the condition (normal | augmented | mirror_loss | equivariant), not on their own.
   visit(FieldInfo{"augmentation", nullptr, "mirrored data (the augmented condition)"}, m.augmentation);
+  visit(FieldInfo{"mirror_loss", nullptr, "the mirror penalty on the policy mean (the mirror_loss condition)", false},
+        m.mirror_loss);
+  visit(FieldInfo{"mirror_loss_weight", "--mirror-loss-weight",
+                  "weight of E||mu(M s) - M mu(s)||^2 in the mirror_loss condition, >= 0", false},
+        m.mirror_loss_weight);
+  visit(FieldInfo{"equivariant", nullptr, "symmetrised policy and critic (the equivariant condition)", false},
+        m.equivariant);
 }
 
 // A field's value as describe() and the command line write it (floats with 9 significant digits,

@@ -1,6 +1,8 @@
 // The MPO learner: online and target policy and critic, their Adam states, the duals, and one
-// gradient step per update(batch), with the paper's mirror augmentation as an option
-// (MpoConfig::augmentation). ROS-free; not thread-safe (one thread calls act and update, or
+// gradient step per update(batch), with the ways of teaching it the mirror as options, one at a
+// time: the paper's mirrored data (MpoConfig::augmentation, mirror_augmentation.h), a mirror
+// penalty on the policy mean (mirror_loss, mirror_loss.h), networks symmetric by construction
+// (equivariant, equivariant_networks.h). ROS-free; not thread-safe (one thread calls act and update, or
 // the caller locks). update() spreads its work over Eigen::nbThreads() threads (OpenMP; set it
 // with Eigen::setNbThreads) with the same results for any count.
 #pragma once
@@ -18,6 +20,7 @@
 #include "quadruped_mpo/critic.h"
 #include "quadruped_mpo/gaussian_policy.h"
 #include "quadruped_mpo/mirror_augmentation.h"
+#include "quadruped_mpo/mirror_loss.h"
 #include "quadruped_mpo/mpo_config.h"
 #include "quadruped_mpo/transition_batch.h"
 
@@ -44,14 +47,16 @@ struct MpoStatistics {
   float mean_policy_stddev = 0;      // mean online stddev at s'
   float critic_gradient_norm = 0;    // before clipping
   float policy_gradient_norm = 0;    // before clipping
+  float mirror_loss = 0;             // the mirror_loss condition's penalty (0 in the others)
   // E_j || mu(M_s s'_j) - M_a mu(s'_j) || before the update; NaN when the learner has no mirror.
   float policy_mirror_error = 0;
 };
 
 class MpoLearner {
  public:
-  // Validates config (std::invalid_argument naming the field). A mirror is required when
-  // config.augmentation is on; given with augmentation off, it only feeds policy_mirror_error.
+  // Validates config (std::invalid_argument naming the field). A mirror is required by every
+  // condition but the normal one (augmentation, mirror_loss, equivariant); given in the normal one,
+  // it only feeds policy_mirror_error.
   explicit MpoLearner(const MpoConfig& config, std::optional<MpoMirror> mirror = std::nullopt);
 
   // The action for one observation: a sample of the online policy (from the acting random
@@ -78,6 +83,7 @@ class MpoLearner {
 
   const MpoConfig& config() const { return config_; }
   const MirrorAugmentation& augmentation() const { return augmentation_; }
+  const MirrorLoss& mirrorLoss() const { return mirror_loss_; }
   std::int64_t steps() const { return state_.steps; }
   std::int64_t skippedUpdates() const { return state_.skipped_updates; }
   const GaussianPolicy<float>& policy() const { return state_.policy; }
@@ -109,6 +115,7 @@ class MpoLearner {
     Eigen::MatrixXf grad_q, grad_mean, grad_stddev, target_mean, target_stddev;
     Eigen::VectorXf targets, critic_targets, policy_gradient, critic_gradient, dual_gradient;
     GaussianPolicy<float>::Workspace policy, act, mirror;
+    MirrorLoss::Workspace<float> mirror_loss;
     Critic<float>::Workspace critic;
     std::vector<GaussianPolicy<float>::Workspace> target_policy;  // one per thread
     std::vector<Critic<float>::Workspace> target_critic;          // one per thread
@@ -132,6 +139,7 @@ class MpoLearner {
 
   MpoConfig config_;
   MirrorAugmentation augmentation_;
+  MirrorLoss mirror_loss_;
   State state_;
   mutable Workspace ws_;
 };

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "quadruped_mpo/equivariant_networks.h"
+
 namespace quadruped_mpo {
 
 namespace {
@@ -29,6 +31,51 @@ Critic<S>::Critic(int observation_size, int action_size, std::vector<int> hidden
 template <typename S>
 const MatrixX<S>& Critic<S>::forward(Workspace& ws, const ConstMatrixRef<S>& observations,
                                      const ConstMatrixRef<S>& actions) const {
+  if (!mirror_) return networkForward(ws, observations, actions);
+  requireShapes("Critic::forward", observations.rows(), actions.rows(), observation_size_, action_size_,
+                observations.cols(), actions.cols(), 1);
+  // One pass over [s | M_s s], [a | M_a a] (clip commutes with the signed permutation), then the
+  // two halves averaged.
+  appendMirrored<S>(ws.observations, observations, mirror_->observation);
+  appendMirrored<S>(ws.actions, actions, mirror_->action);
+  const MatrixX<S>& q = networkForward(ws, ws.observations, ws.actions);
+  const Eigen::Index b = observations.cols();
+  ws.q = S(0.5) * (q.leftCols(b) + q.rightCols(b));
+  return ws.q;
+}
+
+template <typename S>
+const MatrixX<S>& Critic<S>::forwardSampled(Workspace& ws, const ConstMatrixRef<S>& observations,
+                                            const ConstMatrixRef<S>& actions, int samples_per_state) const {
+  if (!mirror_) return networkForwardSampled(ws, observations, actions, samples_per_state);
+  requireShapes("Critic::forwardSampled", observations.rows(), actions.rows(), observation_size_, action_size_,
+                observations.cols(), actions.cols(), samples_per_state);
+  // State-major: the mirrored state B + j owns columns (B + j) N + i, the image of column j N + i,
+  // so the mirrored half of the output lines up with the original one column for column.
+  appendMirrored<S>(ws.observations, observations, mirror_->observation);
+  appendMirrored<S>(ws.actions, actions, mirror_->action);
+  const MatrixX<S>& q = networkForwardSampled(ws, ws.observations, ws.actions, samples_per_state);
+  const Eigen::Index columns = actions.cols();
+  ws.q = S(0.5) * (q.leftCols(columns) + q.rightCols(columns));
+  return ws.q;
+}
+
+template <typename S>
+void Critic<S>::backward(VectorRef<S> grad_parameters, Workspace& ws, const ConstMatrixRef<S>& grad_q) const {
+  if (!mirror_) {
+    network_.backward(grad_parameters, nullptr, ws.net, ws.input, grad_q);
+    return;
+  }
+  const Eigen::Index b = grad_q.cols();
+  ws.grad_net_q.resize(1, 2 * b);
+  ws.grad_net_q.leftCols(b) = S(0.5) * grad_q;
+  ws.grad_net_q.rightCols(b) = S(0.5) * grad_q;
+  network_.backward(grad_parameters, nullptr, ws.net, ws.input, ws.grad_net_q);
+}
+
+template <typename S>
+const MatrixX<S>& Critic<S>::networkForward(Workspace& ws, const ConstMatrixRef<S>& observations,
+                                            const ConstMatrixRef<S>& actions) const {
   requireShapes("Critic::forward", observations.rows(), actions.rows(), observation_size_, action_size_,
                 observations.cols(), actions.cols(), 1);
   ws.input.resize(observation_size_ + action_size_, observations.cols());
@@ -38,8 +85,8 @@ const MatrixX<S>& Critic<S>::forward(Workspace& ws, const ConstMatrixRef<S>& obs
 }
 
 template <typename S>
-const MatrixX<S>& Critic<S>::forwardSampled(Workspace& ws, const ConstMatrixRef<S>& observations,
-                                            const ConstMatrixRef<S>& actions, int samples_per_state) const {
+const MatrixX<S>& Critic<S>::networkForwardSampled(Workspace& ws, const ConstMatrixRef<S>& observations,
+                                                   const ConstMatrixRef<S>& actions, int samples_per_state) const {
   requireShapes("Critic::forwardSampled", observations.rows(), actions.rows(), observation_size_, action_size_,
                 observations.cols(), actions.cols(), samples_per_state);
   const auto w0 = network_.weight(network_.parameters(), 0);
@@ -58,11 +105,6 @@ const MatrixX<S>& Critic<S>::forwardSampled(Workspace& ws, const ConstMatrixRef<
   }
   pre.noalias() += w0.rightCols(action_size_) * ws.input;
   return network_.forwardFromFirstPreactivation(ws.net);
-}
-
-template <typename S>
-void Critic<S>::backward(VectorRef<S> grad_parameters, Workspace& ws, const ConstMatrixRef<S>& grad_q) const {
-  network_.backward(grad_parameters, nullptr, ws.net, ws.input, grad_q);
 }
 
 template class Critic<float>;

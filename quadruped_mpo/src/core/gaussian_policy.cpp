@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "quadruped_mpo/equivariant_networks.h"
 #include "quadruped_mpo/layers.h"
 
 namespace quadruped_mpo {
@@ -16,20 +17,47 @@ GaussianPolicy<S>::GaussianPolicy(int observation_size, std::vector<int> hidden_
 
 template <typename S>
 void GaussianPolicy<S>::forward(Workspace& ws, const ConstMatrixRef<S>& observations) const {
-  const MatrixX<S>& out = network_.forward(ws.net, observations);
-  ws.mean = out.topRows(action_size_);
-  ws.stddev.resize(action_size_, out.cols());
-  // The bottom half of the output is the stddev pre-activation.
-  for (Eigen::Index c = 0; c < out.cols(); ++c) {
-    for (int d = 0; d < action_size_; ++d) {
-      ws.stddev(d, c) = softplus<S>(out(action_size_ + d, c)) * stddev_scale_ + min_stddev_;
-    }
+  if (!mirror_) {
+    networkForward(ws, observations, ws.mean, ws.stddev);
+    return;
   }
+  // One pass of the network over [s | M_s s], then each half averaged with the other's mirror.
+  appendMirrored<S>(ws.input, observations, mirror_->observation);
+  networkForward(ws, ws.input, ws.net_mean, ws.net_stddev);
+  averageWithMirror<S>(ws.mean, ws.net_mean, mirror_->action, true);
+  averageWithMirror<S>(ws.stddev, ws.net_stddev, mirror_->action, false);
 }
 
 template <typename S>
 void GaussianPolicy<S>::backward(VectorRef<S> grad_parameters, Workspace& ws, const ConstMatrixRef<S>& observations,
                                  const ConstMatrixRef<S>& grad_mean, const ConstMatrixRef<S>& grad_stddev) const {
+  if (!mirror_) {
+    networkBackward(grad_parameters, ws, observations, grad_mean, grad_stddev);
+    return;
+  }
+  averageWithMirrorBackward<S>(ws.grad_net_mean, grad_mean, mirror_->action, true);
+  averageWithMirrorBackward<S>(ws.grad_net_stddev, grad_stddev, mirror_->action, false);
+  networkBackward(grad_parameters, ws, ws.input, ws.grad_net_mean, ws.grad_net_stddev);
+}
+
+template <typename S>
+void GaussianPolicy<S>::networkForward(Workspace& ws, const ConstMatrixRef<S>& observations, MatrixX<S>& mean,
+                                       MatrixX<S>& stddev) const {
+  const MatrixX<S>& out = network_.forward(ws.net, observations);
+  mean = out.topRows(action_size_);
+  stddev.resize(action_size_, out.cols());
+  // The bottom half of the output is the stddev pre-activation.
+  for (Eigen::Index c = 0; c < out.cols(); ++c) {
+    for (int d = 0; d < action_size_; ++d) {
+      stddev(d, c) = softplus<S>(out(action_size_ + d, c)) * stddev_scale_ + min_stddev_;
+    }
+  }
+}
+
+template <typename S>
+void GaussianPolicy<S>::networkBackward(VectorRef<S> grad_parameters, Workspace& ws,
+                                        const ConstMatrixRef<S>& observations, const ConstMatrixRef<S>& grad_mean,
+                                        const ConstMatrixRef<S>& grad_stddev) const {
   const MatrixX<S>& out = ws.net.outputs.back();
   ws.grad_output.resize(2 * action_size_, out.cols());
   ws.grad_output.topRows(action_size_) = grad_mean;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace quadruped_mpo {
 
@@ -73,6 +75,16 @@ void MpoConfig::validate() const {
     reject("min_replay_size", min_replay_size, "must be in [1, replay_size]");
   }
   requirePositive("samples_per_insert", samples_per_insert);
+  if (!(std::isfinite(mirror_loss_weight) && mirror_loss_weight >= 0)) {
+    reject("mirror_loss_weight", mirror_loss_weight, "must be finite and >= 0");
+  }
+  // One condition at a time: the combinations are not conditions of the study, and some are
+  // redundant (mirrored data changes nothing for an invariant critic but its cost).
+  if (static_cast<int>(augmentation) + static_cast<int>(mirror_loss) + static_cast<int>(equivariant) > 1) {
+    reject("augmentation, mirror_loss, equivariant",
+           std::to_string(augmentation) + ", " + std::to_string(mirror_loss) + ", " + std::to_string(equivariant),
+           "at most one of them may be on (one condition)");
+  }
 }
 
 float MpoConfig::epsilonMeanPerDimension() const {
@@ -80,10 +92,21 @@ float MpoConfig::epsilonMeanPerDimension() const {
 }
 
 std::string describe(const MpoConfig& c) {
-  // One "name=value" line per field, in the table's order (checkpoint fingerprints compare it).
+  // One "name=value" line per field, in the table's order (checkpoint fingerprints compare it). A
+  // field added after checkpoints were written is listed only away from its default, so that their
+  // fingerprints still match a config that leaves it there.
+  static const std::vector<std::string> defaults = [] {
+    std::vector<std::string> texts;
+    const MpoConfig defaults_config;
+    forEachMpoField(defaults_config, [&texts](const FieldInfo&, const auto& field) { texts.push_back(fieldText(field)); });
+    return texts;
+  }();
   std::string text;
-  forEachMpoField(c, [&text](const FieldInfo& info, const auto& field) {
-    text += std::string(info.name) + "=" + fieldText(field) + "\n";
+  std::size_t i = 0;
+  forEachMpoField(c, [&](const FieldInfo& info, const auto& field) {
+    const std::string value = fieldText(field);
+    if (info.listed_at_default || value != defaults[i]) text += std::string(info.name) + "=" + value + "\n";
+    ++i;
   });
   return text;
 }

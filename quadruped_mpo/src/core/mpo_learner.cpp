@@ -13,6 +13,7 @@
 #include <omp.h>
 #endif
 
+#include "quadruped_mpo/equivariant_networks.h"
 #include "quadruped_mpo/mpo_losses.h"
 #include "quadruped_mpo/random_normal.h"
 
@@ -73,7 +74,9 @@ Eigen::VectorXf dualValues(const Eigen::VectorXf& raw) {
 
 MpoLearner::MpoLearner(const MpoConfig& config, std::optional<MpoMirror> mirror)
     : config_((config.validate(), config)),
-      augmentation_(config.augmentation, std::move(mirror), config.observation_dim, config.action_dim) {
+      augmentation_(config.augmentation, std::move(mirror), config.observation_dim, config.action_dim),
+      mirror_loss_(config.mirror_loss, config.mirror_loss_weight, augmentation_.mirror(), config.observation_dim,
+                   config.action_dim) {
   const int obs = config_.observation_dim, act = config_.action_dim;
   State& s = state_;
   s.policy = GaussianPolicy<float>(obs, config_.policy_layers, act, config_.init_stddev, config_.min_stddev);
@@ -82,6 +85,8 @@ MpoLearner::MpoLearner(const MpoConfig& config, std::optional<MpoMirror> mirror)
   s.actor_rng = quadruped_common::seededEngine(config_.seed, 2);
   s.policy.network().initialize(s.learner_rng, config_.init_scale, config_.output_init_scale);
   s.critic.network().initialize(s.learner_rng, config_.init_scale, config_.output_init_scale);
+  // Before the copies: the targets are symmetrised alike (and so is every later copy of the policy).
+  makeEquivariant(config_.equivariant, augmentation_.mirror(), s.policy, s.critic);
   s.target_policy = s.policy;
   s.target_critic = s.critic;
   s.policy_adam = AdamState(s.policy.network().numParameters());
@@ -203,6 +208,8 @@ bool MpoLearner::improvePolicy(const TransitionBatch& batch, MpoStatistics& stat
                    ws.target_stddev, ws.policy_actions, ws.policy_weights, alpha_mean, alpha_stddev,
                    config_.epsilonMeanPerDimension(), config_.epsilon_stddev);
   ws.policy_gradient.setZero(s.policy.network().numParameters());
+  stats.mirror_loss = mirror_loss_.accumulate<float>(ws.policy_gradient, ws.grad_mean, ws.mirror_loss, s.policy,
+                                                     ws.policy_states, ws.policy.mean);
   s.policy.backward(ws.policy_gradient, ws.policy, ws.policy_states, ws.grad_mean, ws.grad_stddev);
   stats.policy_gradient_norm = clipByGlobalNorm(ws.policy_gradient, config_.max_gradient_norm);
 

@@ -12,7 +12,7 @@ namespace quadruped_mpo {
 
 void ExperimentConfig::validate() const {
   AgentConfig agent_config = agent;
-  agent_config.mpo.augmentation = condition == Condition::kAugmented;
+  applyCondition(condition, agent_config.mpo);
   agent_config.validate();
   quadruped_sim::MoveEnvConfig env;
   env.episode_steps = episode_steps;
@@ -66,7 +66,7 @@ TrainingRunConfig trainingRunConfig(const ExperimentConfig& config) {
 RunSummary runExperiment(const ExperimentConfig& config_in, std::ostream& progress) {
   config_in.validate();
   ExperimentConfig config = config_in;
-  config.agent.mpo.augmentation = config.condition == Condition::kAugmented;
+  applyCondition(config.condition, config.agent.mpo);
 
   // Environment, mirror, agent, and the run around them (fresh, resumed or done already).
   quadruped_sim::MoveEnvConfig env_config;

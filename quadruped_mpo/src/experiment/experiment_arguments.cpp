@@ -19,7 +19,9 @@ constexpr const char* kRunUsage =
     "  --preset default|paper       the settings the other options start from (default: the\n"
     "                               project's; paper: the paper's MPO, presets.h)\n"
     "  --task walk|run              Move task (walk)\n"
-    "  --condition normal|augmented plain MPO or MPO with mirrored data (normal)\n"
+    "  --condition C                normal (plain MPO), augmented (mirrored data), mirror_loss (a\n"
+    "                               mirror penalty on the policy mean, --mirror-loss-weight) or\n"
+    "                               equivariant (symmetrised policy and critic) (normal)\n"
     "  --env-steps N                budget of training environment steps (0: none)\n"
     "  --gradient-steps N           budget of gradient steps (0: none)\n"
     "  --episode-steps N            steps per episode (1000)\n"
@@ -101,7 +103,7 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
     }
   }
   if (parsed.threads < 1) throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(parsed.threads));
-  config.agent.mpo.augmentation = config.condition == Condition::kAugmented;
+  applyCondition(config.condition, config.agent.mpo);
   config.validate();
   return parsed;
 }
