@@ -17,7 +17,7 @@ import statistics
 import subprocess
 import sys
 
-RUN_NAME = re.compile(r"^(walk|run)_(normal|augmented)_b(\d+)_s(\d+)$")
+RUN_NAME = re.compile(r"^(walk|run)_(normal|augmented|mirror_loss|equivariant)_b(\d+)_s(\d+)$")
 METRICS = ("policy_mirror_error", "torque_symmetry_index_instantaneous", "torque_symmetry_index_robinson")
 
 

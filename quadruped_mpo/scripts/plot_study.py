@@ -32,7 +32,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-COLORS = {"normal": "#1f5fbf", "augmented": "#e0529c"}  # blue, pink (the paper's)
+COLORS = {"normal": "#1f5fbf", "augmented": "#e0529c",  # blue, pink (the paper's)
+          "mirror_loss": "#2a9d3f", "equivariant": "#e08a1e"}  # green, orange (issue 14's conditions)
+CONDITIONS = tuple(COLORS)  # drawn and tabulated in this order, those a study has
 CURVE = "learning_curve.csv"
 
 
@@ -134,7 +136,7 @@ def draw_grid(panels, series, ylabel, path, title):
     for r, task in enumerate(tasks):
         for c, batch in enumerate(batches):
             ax = axes[r][c]
-            for condition in ("normal", "augmented"):
+            for condition in CONDITIONS:
                 runs = [series(curve) for _, curve in panels.get((task, batch), {}).get(condition, [])]
                 runs = [(x, y) for x, y in runs if len(x)]
                 if not runs:
@@ -177,7 +179,7 @@ def summary(panels, metric, marks_arg, threshold_arg):
         for batch in batches:
             conditions = panels.get((task, batch), {})
             runs = {c: [r for r in (points(curve, metric) for _, curve in conditions.get(c, [])) if len(r[0])]
-                    for c in ("normal", "augmented")}
+                    for c in CONDITIONS}
             ends = [x[-1] for rs in runs.values() for x, _ in rs]
             if not ends:
                 continue
@@ -276,7 +278,9 @@ def main(argv):
                                           for rs in p.values() for _, c in rs):
         metric = "episode"
     draw_grid(panels, lambda c: points(c, metric), "%s return" % metric, os.path.join(path, "returns.png"),
-              "Move: MPO normal (blue) vs. augmented with mirrored data (pink)")
+              "Move: MPO normal (blue) vs. augmented with mirrored data (pink)" +
+              ("" if set(c for p in panels.values() for c in p) <= {"normal", "augmented"}
+               else ", mirror_loss (green), equivariant (orange)"))
 
     def mirror_series(curve):
         y = curve["policy_mirror_error"]

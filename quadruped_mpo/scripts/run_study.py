@@ -57,6 +57,10 @@ PRESETS = {
 }
 
 
+# train_move's --condition values (agent_config.h).
+CONDITIONS = ("normal", "augmented", "mirror_loss", "equivariant")
+
+
 def split(text, kind=str):
     return [kind(part) for part in text.split(",") if part != ""]
 
@@ -91,7 +95,9 @@ def parse_args(argv):
                         "once, default no cap)")
     parser.add_argument("--tasks", help="comma list of walk,run")
     parser.add_argument("--batches", help="comma list of batch sizes")
-    parser.add_argument("--conditions", help="comma list of normal,augmented")
+    parser.add_argument("--conditions", help="comma list of " + ",".join(CONDITIONS))
+    parser.add_argument("--mirror-loss-weight", type=float,
+                        help="train_move's --mirror-loss-weight for the mirror_loss runs (default: train_move's)")
     parser.add_argument("--seeds", help="comma list of seeds")
     parser.add_argument("--env-steps", type=int, help="training environment steps per run")
     parser.add_argument("--gradient-steps", type=int, help="gradient steps per run (0: none)")
@@ -147,8 +153,11 @@ def parse_args(argv):
         if task not in ("walk", "run"):
             parser.error("unknown task %r in --tasks" % task)
     for condition in split(args.conditions):
-        if condition not in ("normal", "augmented"):
-            parser.error("unknown condition %r in --conditions" % condition)
+        if condition not in CONDITIONS:
+            parser.error("unknown condition %r in --conditions (%s)" % (condition, ", ".join(CONDITIONS)))
+    if args.mirror_loss_weight is not None and not (args.mirror_loss_weight >= 0 and
+                                                    args.mirror_loss_weight != float("inf")):
+        parser.error("--mirror-loss-weight must be finite and >= 0, got %r" % args.mirror_loss_weight)
     return args
 
 
@@ -166,6 +175,9 @@ def command(args, train_move, task, condition, batch, seed, run_dir):
            "--learning-rate", repr(args.learning_rate),
            "--checkpoint-every", str(args.checkpoint_every), "--threads", "1",
            "--output-dir", run_dir, "--resume"]
+    # Only the runs that read it: the others' configs (and their checkpoints) stay as they were.
+    if condition == "mirror_loss" and args.mirror_loss_weight is not None:
+        cmd += ["--mirror-loss-weight", repr(args.mirror_loss_weight)]
     return cmd + args.extra.split()
 
 
