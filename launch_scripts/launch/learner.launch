@@ -37,6 +37,9 @@
   <arg name="action_subscribers" default="1"/>      <!-- ... and this many to each sim's actions (2: the sim and a recorder) -->
   <arg name="config" default=""/>                   <!-- YAML of further learner parameters -->
 
+  <!-- ~condition also takes mirror_loss (a mirror penalty on the policy mean, weighted by
+       mirror_loss_weight) and equivariant (symmetrised policy and critic): README, MPO section. -->
+  <arg name="mirror_loss_weight" default="preset" doc="weight of the mirror_loss condition's penalty (1)"/>
   <node name="learner" pkg="quadruped_mpo" type="learner_node" output="screen" required="$(arg required)">
     <rosparam if="$(eval arg('config') != '')" command="load" file="$(arg config)"/>
     <param name="seed" value="$(arg seed)"/>
@@ -64,6 +67,7 @@
     <param if="$(eval arg('min_replay_size') != 'preset')" name="min_replay_size" value="$(arg min_replay_size)"/>
     <param if="$(eval arg('evaluation_interval') != 'preset')" name="evaluation_interval" value="$(arg evaluation_interval)"/>
     <param if="$(eval arg('evaluation_episodes') != 'preset')" name="evaluation_episodes" value="$(arg evaluation_episodes)"/>
+    <param if="$(eval arg('mirror_loss_weight') != 'preset')" name="mirror_loss_weight" type="double" value="$(arg mirror_loss_weight)"/>
     <param name="learning" value="$(arg learning)"/>
     <param name="threads" value="$(arg threads)"/>
     <param name="statistics_period" type="double" value="$(arg statistics_period)"/>

@@ -100,6 +100,8 @@
     <arg name="rviz" value="$(arg rviz)"/>
   </include>
 
+  <!-- condition:=mirror_loss | equivariant as well (learner.launch) -->
+  <arg name="mirror_loss_weight" default="preset" doc="see learner.launch"/>
   <include file="$(find quadruped_launch)/launch/learner.launch">
     <arg name="seed" value="$(arg seed)"/>
     <arg name="condition" value="$(arg condition)"/>
@@ -126,6 +128,7 @@
     <arg name="min_replay_size" value="$(arg min_replay_size)"/>
     <arg name="evaluation_interval" value="$(arg evaluation_interval)"/>
     <arg name="evaluation_episodes" value="$(arg evaluation_episodes)"/>
+    <arg name="mirror_loss_weight" value="$(arg mirror_loss_weight)"/>
     <arg name="learning" value="$(arg learning)"/>
     <arg name="threads" value="$(arg threads)"/>
     <arg name="statistics_period" value="$(arg statistics_period)"/>
