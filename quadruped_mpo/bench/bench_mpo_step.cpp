@@ -1,7 +1,9 @@
 // Gradient steps per second of MpoLearner::update at the reference sizes (policy 256-256-256,
-// critic 512-512-256, N = 20, observation 78, action 12), normal and augmented, on 1 and 2
-// threads: the figure to compare with shared/bench/torch_mpo_step.py on the same machine.
-//   bench_mpo_step [--batch 256,512] [--threads 1,2] [--steps 30] [--mode normal,augmented]
+// critic 512-512-256, N = 20, observation 78, action 12), per condition (normal, augmented,
+// mirror_loss, equivariant), on 1 and 2 threads: the figure to compare with
+// shared/bench/torch_mpo_step.py on the same machine.
+//   bench_mpo_step [--batch 256,512] [--threads 1,2] [--steps 30]
+//                  [--mode normal,augmented,mirror_loss,equivariant]
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -68,7 +70,7 @@ double cpuSeconds() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string batches = "256,512", threads = "1,2", modes = "normal,augmented";
+  std::string batches = "256,512", threads = "1,2", modes = "normal,augmented,mirror_loss,equivariant";
   int steps = 30;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
@@ -85,6 +87,12 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  for (const std::string& mode : split(modes)) {
+    if (mode != "normal" && mode != "augmented" && mode != "mirror_loss" && mode != "equivariant") {
+      std::fprintf(stderr, "unknown mode '%s': expected normal, augmented, mirror_loss or equivariant\n", mode.c_str());
+      return 2;
+    }
+  }
   std::printf("Eigen %d.%d.%d, SIMD: %s\n", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION,
               Eigen::SimdInstructionSetsInUse());
   for (const std::string& t : split(threads)) {
@@ -97,9 +105,12 @@ int main(int argc, char** argv) {
         config.policy_layers = {256, 256, 256};
         config.critic_layers = {512, 512, 256};
         config.batch_size = std::atoi(b.c_str());
+        // The condition's switch (the agent's applyCondition; the bench links the core only).
         config.augmentation = mode == "augmented";
+        config.mirror_loss = mode == "mirror_loss";
+        config.equivariant = mode == "equivariant";
         std::mt19937_64 rng(0);
-        // Both modes get the mirror, so both report the mirror-error statistic.
+        // Every mode gets the mirror, so each reports the mirror-error statistic.
         const MpoMirror mirror{randomMirror(config.observation_dim, rng), randomMirror(config.action_dim, rng)};
         MpoLearner learner(config, mirror);
         const TransitionBatch batch = randomBatch(config.observation_dim, config.action_dim, config.batch_size, rng);
@@ -110,7 +121,7 @@ int main(int argc, char** argv) {
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double cpu = cpuSeconds() - cpu_start;
         // The CPU-time figure (all threads together) tells how much a busy machine distorted the wall figure.
-        std::printf("threads=%d batch=%d N=%d policy=256,256,256 critic=512,512,256 %-9s: %.1f gradient steps/s "
+        std::printf("threads=%d batch=%d N=%d policy=256,256,256 critic=512,512,256 %-11s: %.1f gradient steps/s "
                     "(%.1f per CPU-second)\n",
                     Eigen::nbThreads(), config.batch_size, config.num_samples, mode.c_str(), steps / seconds,
                     steps / cpu);
