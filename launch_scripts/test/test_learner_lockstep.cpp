@@ -28,6 +28,14 @@ std::string dir() {
 
 std::string file(const char* name) { return dir() + "/" + name; }
 
+// The .test's condition (augmented by default; `rostest ... condition:=equivariant` runs the same
+// checks for another).
+std::string condition() {
+  std::string c = "augmented";
+  ros::NodeHandle("~").getParam("condition", c);
+  return c;
+}
+
 // Equal, or both NaN; relative tolerance for the CSV's 9 significant digits.
 void expectClose(double message, const std::string& csv, const std::string& what) {
   const double value = std::stod(csv);
@@ -55,7 +63,7 @@ TEST(LearnerLockstep, TrainsThroughTheGraphAndCheckpoints) {
   ASSERT_EQ(rows.size(), 4u);
   const std::int64_t expected_steps[] = {100, 200, 200, 300};
   for (size_t i = 0; i < rows.size(); ++i) {
-    EXPECT_EQ(rows[i].condition, "augmented");
+    EXPECT_EQ(rows[i].condition, condition());
     EXPECT_EQ(rows[i].episodes, i + 1);
     EXPECT_EQ(static_cast<std::int64_t>(rows[i].environment_steps), expected_steps[i]) << "row " << i;
     // One n-step transition per training step (the episode's pending ones flushed at its end);
@@ -67,9 +75,10 @@ TEST(LearnerLockstep, TrainsThroughTheGraphAndCheckpoints) {
   EXPECT_GT(rows[3].gradient_steps, rows[1].gradient_steps);  // learning started (min replay 50)
   EXPECT_TRUE(std::isfinite(rows[3].critic_loss));
   EXPECT_TRUE(std::isfinite(rows[3].policy_mirror_error));
-  // Augmented: every sampled transition is learnt from twice, as itself and mirrored.
+  // Augmented: every sampled transition is learnt from twice, as itself and mirrored (the other
+  // conditions learn from the mirror without mirrored transitions).
   EXPECT_EQ(done.at("replay_size"), "300");
-  EXPECT_EQ(done.at("mirrored_transitions"), "300");
+  EXPECT_EQ(done.at("mirrored_transitions"), condition() == "augmented" ? "300" : "0");
   std::cout << "replay_size " << done.at("replay_size") << ", mirrored " << done.at("mirrored_transitions")
             << ", gradient steps " << done.at("gradient_steps") << "\n";
 }
