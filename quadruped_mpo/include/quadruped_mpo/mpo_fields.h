@@ -32,6 +32,9 @@ struct FieldInfo {
   const char* flag;  // train_move's option; nullptr: not an option (set by another one)
   const char* help;  // one line
   FieldCheck check = FieldCheck::kAny;
+  // describe() lists the field at its default too. False for fields added after checkpoints were
+  // written: they are listed only when set, so those checkpoints' fingerprints still match.
+  bool listed_at_default = true;
 };
 
 // Why value fails check ("must be finite and > 0"); empty when it passes.
@@ -85,8 +88,18 @@ void forEachMpoField(Config& m, Visitor&& visit) {
   visit(FieldInfo{"min_replay_size", "--min-replay", "transitions before learning starts"}, m.min_replay_size);
   visit(FieldInfo{"samples_per_insert", "--samples-per-insert", "replay ratio", FieldCheck::kPositive}, m.samples_per_insert);
   visit(FieldInfo{"seed", "--seed", "learner and episode seeds"}, m.seed);
-  // Set by the condition (normal | augmented), not on its own.
+  // Set by the condition (normal | augmented | mirror_loss | equivariant), not on their own.
   visit(FieldInfo{"augmentation", nullptr, "mirrored data (the augmented condition)"}, m.augmentation);
+  visit(FieldInfo{"mirror_loss", nullptr, "the mirror penalty on the policy mean (the mirror_loss condition)",
+                  FieldCheck::kAny, false},
+        m.mirror_loss);
+  visit(FieldInfo{"mirror_loss_weight", "--mirror-loss-weight",
+                  "weight of E||mu(M s) - M mu(s)||^2 in the mirror_loss condition, >= 0",
+                  FieldCheck::kNonNegative, false},
+        m.mirror_loss_weight);
+  visit(FieldInfo{"equivariant", nullptr, "symmetrised policy and critic (the equivariant condition)",
+                  FieldCheck::kAny, false},
+        m.equivariant);
 }
 
 // A field's value as describe() and the command line write it (floats with 9 significant digits,
