@@ -13,6 +13,8 @@ catkin_package()
 install(DIRECTORY launch rviz
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # The README's scripts work on a source checkout (they build it); they are not installed.
+# roslaunch with the exit status of its nodes (roslaunch exits 0 when a required node fails).
+catkin_install_python(PROGRAMS scripts/roslaunch_checked.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
 # rostests of the sim node (sim.launch, record.launch; test nodes drive quadruped_sim's sim_node)
@@ -33,6 +35,23 @@ if(CATKIN_ENABLE_TESTING)
         add_dependencies(test_${sim_test} ${node})
       endif()
     endforeach()
+  endforeach()
+endif()
+
+# The suite without a master, as a user reads it: each node's --help, each launch file's documented
+# arguments (roslaunch --ros-args), what train.launch refuses and passes on (--dump-params, --nodes),
+# and catkin_lint on every package.
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_launch_files test/test_launch_files.cpp TIMEOUT 300)
+  target_link_libraries(test_launch_files ${GTEST_MAIN_LIBRARIES})
+  target_compile_definitions(test_launch_files PRIVATE
+    QUADRUPED_DEVEL_LIB="${CATKIN_DEVEL_PREFIX}/lib"
+    QUADRUPED_LAUNCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}/launch"
+    QUADRUPED_SOURCE_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/..")
+  foreach(node sim_node lockstep_driver symmetry_node train_move)
+    if(TARGET ${node})
+      add_dependencies(test_launch_files ${node})
+    endif()
   endforeach()
 endif()
 

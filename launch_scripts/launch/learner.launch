@@ -2,17 +2,19 @@
   <!-- The MPO learner alone (quadruped_mpo learner_node), for a learner machine of a scale-out
        (the sims run elsewhere under the same master) or under train.launch. Every private
        parameter of the node has the project's default (or preset:=paper's); the arguments below set
-       the common ones, config:=FILE.yaml any of them (e.g. num_samples: 20, epsilon: 0.1). -->
-  <arg name="seed" default="0"/>
-  <arg name="condition" default="augmented"/>       <!-- normal | augmented -->
-  <arg name="batch" default="256"/>
-  <arg name="mode" default="lockstep"/>             <!-- lockstep | free (learner thread) -->
-  <arg name="sim_namespaces" default=""/>           <!-- comma-separated; "" is the root namespace's sim -->
-  <arg name="max_environment_steps" default="0"/>   <!-- 0: until Ctrl-C -->
-  <arg name="max_gradient_steps" default="0"/>
-  <arg name="output_dir" default="$(env HOME)/.ros/quadruped_train"/>
-  <arg name="resume" default=""/>                   <!-- "" | auto | a checkpoint file -->
-  <arg name="checkpoint_every_steps" default="20000"/>
+       the common ones, config:=FILE.yaml any of them (e.g. num_samples: 20, epsilon: 0.1), loaded
+       into the learner's private namespace (the arguments win over it). The defaults are those of
+       train.launch and train_move: rosrun quadruped_mpo train_move with its help option. -->
+  <arg name="seed" default="0" doc="learner and episode seeds"/>
+  <arg name="condition" default="normal" doc="normal (MPO) | augmented (MPO with mirrored data, the paper's)"/>
+  <arg name="batch" default="256" doc="learner batch size"/>
+  <arg name="mode" default="lockstep" doc="lockstep (gradient steps between step and action) | free (a learner thread beside paced sims)"/>
+  <arg name="sim_namespaces" default="root" doc="comma-separated namespaces of the sims; root: the root namespace's sim (e.g. root,sim1)"/>
+  <arg name="max_environment_steps" default="0" doc="stop after the episode that reaches this many env steps; 0: until Ctrl-C"/>
+  <arg name="max_gradient_steps" default="0" doc="stop after this many gradient steps; 0: no limit"/>
+  <arg name="output_dir" default="$(env HOME)/.ros/quadruped_train" doc="checkpoint, learning curve, configuration and done file"/>
+  <arg name="resume" default="none" doc="none: afresh | auto: output_dir's checkpoint if any | a checkpoint file"/>
+  <arg name="checkpoint_every_steps" default="20000" doc="env steps between periodic checkpoints (0: only at the end)"/>
   <!-- The learner's hyper-parameters: "preset" leaves a field at the preset's value (presets.h;
        the defaults are in MpoConfig / AgentConfig and the README). -->
   <arg name="preset" default="default" doc="default (what the walk ablation picked) | paper (the paper's MPO)"/>
@@ -29,25 +31,25 @@
   <arg name="min_replay_size" default="preset" doc="transitions before learning starts (1000)"/>
   <arg name="evaluation_interval" default="preset" doc="training episodes between evaluation blocks (20; 0: none)"/>
   <arg name="evaluation_episodes" default="preset" doc="episodes of a block, the first of one fixed set of start states (20)"/>
-  <arg name="learning" default="true"/>
-  <arg name="threads" default="1"/>
-  <arg name="statistics_period" default="1.0"/>
-  <arg name="required" default="true"/>
-  <arg name="wait_for_subscribers" default="0"/>    <!-- hold the first episode until this many listen to statistics -->
-  <arg name="action_subscribers" default="1"/>      <!-- ... and this many to each sim's actions (2: the sim and a recorder) -->
-  <arg name="config" default=""/>                   <!-- YAML of further learner parameters -->
+  <arg name="learning" default="true" doc="false: act and store only, no gradient steps (benchmarks)"/>
+  <arg name="threads" default="1" doc="threads of the learner's matrix products"/>
+  <arg name="statistics_period" default="1.0" doc="s (wall) between periodic statistics messages; 0: one per episode only"/>
+  <arg name="required" default="true" doc="the learner's exit ends the launch (roslaunch itself exits 0 then; roslaunch_checked.py exits 1 when the learner failed)"/>
+  <arg name="wait_for_subscribers" default="0" doc="hold the first episode until this many listen to statistics"/>
+  <arg name="action_subscribers" default="1" doc="... and this many to each sim's action topic (2: the sim and a recorder)"/>
+  <arg name="config" default="none" doc="YAML file of further learner parameters, loaded into ~ (none: no file)"/>
 
   <node name="learner" pkg="quadruped_mpo" type="learner_node" output="screen" required="$(arg required)">
-    <rosparam if="$(eval arg('config') != '')" command="load" file="$(arg config)"/>
+    <rosparam if="$(eval arg('config') not in ('', 'none'))" command="load" file="$(arg config)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="condition" value="$(arg condition)"/>
     <param name="batch_size" value="$(arg batch)"/>
     <param name="mode" value="$(arg mode)"/>
-    <param name="sim_namespaces" type="str" value="$(arg sim_namespaces)"/>
+    <param name="sim_namespaces" type="str" value="$(eval ','.join(['' if s == 'root' else s for s in arg('sim_namespaces').split(',')]))"/>
     <param name="max_environment_steps" value="$(arg max_environment_steps)"/>
     <param name="max_gradient_steps" value="$(arg max_gradient_steps)"/>
     <param name="checkpoint_dir" value="$(arg output_dir)"/>
-    <param name="resume" type="str" value="$(arg resume)"/>
+    <param name="resume" type="str" value="$(eval '' if arg('resume') in ('', 'none') else arg('resume'))"/>
     <param name="checkpoint_every_steps" value="$(arg checkpoint_every_steps)"/>
     <param name="preset" value="$(arg preset)"/>
     <param if="$(eval arg('policy_layers') != 'preset')" name="policy_layers" type="str" value="$(arg policy_layers)"/>

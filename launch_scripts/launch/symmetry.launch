@@ -2,14 +2,16 @@
   <!-- The robot and its sagittal mirror image side by side: the sim bring-up (sim.launch), the
        symmetry_node (mirror map on mirror_map, mirrored joint states, world -> mirrored/torso) and a
        second robot_state_publisher that draws the mirrored twin under the tf prefix mirrored/.
-       rviz:=true opens rviz/mirror.rviz (both robots, fixed frame world). -->
-  <arg name="task" default="walk"/>           <!-- walk | run -->
-  <arg name="seed" default="0"/>
-  <arg name="mode" default="paced"/>          <!-- paced: moves in real time with no learner attached -->
-  <arg name="driver" default="false"/>        <!-- lockstep: answer every step with random actions -->
-  <arg name="rviz" default="false"/>
-  <arg name="offset_y" default="1.5"/>        <!-- m: the twin stands this far along +y -->
-  <arg name="sim" default="true"/>            <!-- false: robot_description and joint_states come from elsewhere -->
+       rviz:=true opens rviz/mirror.rviz (both robots, fixed frame world). twin:=false keeps only
+       the mirror map (headless training). -->
+  <arg name="task" default="walk" doc="walk | run"/>
+  <arg name="seed" default="0" doc="base of the sim's episode seed sequence"/>
+  <arg name="mode" default="paced" doc="the sim's mode: paced (moves in real time with no learner attached) | lockstep"/>
+  <arg name="driver" default="false" doc="lockstep: answer every step with random actions"/>
+  <arg name="rviz" default="false" doc="open rviz on both robots (rviz/mirror.rviz)"/>
+  <arg name="offset_y" default="1.5" doc="m: the twin stands this far along +y"/>
+  <arg name="sim" default="true" doc="start a sim (sim.launch); false: robot_description and joint_states come from elsewhere"/>
+  <arg name="twin" default="true" doc="publish the mirrored twin (mirrored joint states, tf, its robot_state_publisher); false: the mirror map only"/>
 
   <include if="$(arg sim)" file="$(find quadruped_launch)/launch/sim.launch">
     <arg name="task" value="$(arg task)"/>
@@ -21,10 +23,11 @@
 
   <node name="symmetry" pkg="quadruped_symmetry" type="symmetry_node" output="screen" required="true">
     <param name="offset_y" value="$(arg offset_y)"/>
+    <param name="publish_twin" value="$(arg twin)"/>
   </node>
 
   <!-- Robot_state_publisher 1.15 (Debian's) prefixes its frames with the tf_prefix parameter. -->
-  <node name="mirrored_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
+  <node if="$(arg twin)" name="mirrored_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
     <remap from="joint_states" to="mirrored/joint_states"/>
     <param name="tf_prefix" value="mirrored"/>
   </node>

@@ -10,26 +10,30 @@
        saves its checkpoint and curve and exits, and (required) roslaunch with it.
        Scale-out: num_sims sims here (sim 0 in the root namespace, sim1.. in namespaces), plus
        remote_sims: namespaces of sims launched on other machines under this master, e.g.
-       remote_sims:=sim4,sim5 and there `roslaunch quadruped_launch sim.launch ns:=sim4 publish_clock:=false`. -->
-  <arg name="task" default="walk"/>                 <!-- walk | run -->
-  <arg name="seed" default="0"/>                    <!-- learner and episode seeds -->
-  <arg name="condition" default="augmented"/>       <!-- normal | augmented (mirrored data) -->
-  <arg name="batch" default="256"/>
-  <arg name="mode" default="lockstep"/>             <!-- lockstep | free -->
-  <arg name="pace" default="33.333"/>               <!-- free: sim steps per second (1000 per 30 s) -->
-  <arg name="rviz" default="false"/>                <!-- the robot and its mirror image as they learn -->
-  <arg name="num_sims" default="1"/>                <!-- 1 to 4 sims on this machine -->
-  <arg name="remote_sims" default=""/>              <!-- comma-separated namespaces of sims elsewhere -->
-  <arg name="episode_steps" default="1000"/>
-  <arg name="max_environment_steps" default="20000"/>  <!-- 0: until Ctrl-C -->
-  <arg name="max_gradient_steps" default="0"/>
-  <arg name="output_dir" default="$(env HOME)/.ros/quadruped_train"/>  <!-- checkpoint, curve, config, done -->
-  <arg name="resume" default=""/>                   <!-- "": afresh; auto: output_dir's checkpoint; or a file -->
-  <arg name="checkpoint_every_steps" default="20000"/>
+       remote_sims:=sim4,sim5 and there `roslaunch quadruped_launch sim.launch ns:=sim4 publish_clock:=false`.
+       Headless (the default) starts only what the learner needs: the sims' bundled steps and
+       /clock and the mirror map; rviz:=true (or visual:=true) adds the robot topics, the
+       robot_state_publishers and the mirrored twin.
+       The defaults are the learner's and train_move's (MpoConfig, AgentConfig, presets.h). -->
+  <arg name="task" default="walk" doc="walk | run"/>
+  <arg name="seed" default="0" doc="learner and episode seeds (sim k: seed + k)"/>
+  <arg name="condition" default="normal" doc="normal (MPO) | augmented (MPO with mirrored data, the paper's)"/>
+  <arg name="batch" default="256" doc="learner batch size"/>
+  <arg name="mode" default="lockstep" doc="lockstep (the sim waits for each action: deterministic) | free (paced sims, a learner thread)"/>
+  <arg name="pace" default="33.333" doc="free: sim steps per second (1000 per 30 s)"/>
+  <arg name="rviz" default="false" doc="open rviz on the robot and its mirror image as they learn (implies visual)"/>
+  <arg name="num_sims" default="1" doc="1 to 4 sims on this machine (more: remote_sims)"/>
+  <arg name="remote_sims" default="none" doc="comma-separated namespaces of sims launched elsewhere under this master; none: no remote sims"/>
+  <arg name="episode_steps" default="1000" doc="environment steps per episode"/>
+  <arg name="max_environment_steps" default="20000" doc="stop after the episode that reaches this many env steps; 0: until Ctrl-C"/>
+  <arg name="max_gradient_steps" default="0" doc="stop after this many gradient steps; 0: no limit"/>
+  <arg name="output_dir" default="$(env HOME)/.ros/quadruped_train" doc="checkpoint, learning curve, configuration and done file"/>
+  <arg name="resume" default="none" doc="none: afresh | auto: output_dir's checkpoint if any | a checkpoint file"/>
+  <arg name="checkpoint_every_steps" default="20000" doc="env steps between periodic checkpoints (0: only at the end)"/>
   <!-- The learner's hyper-parameters, as learner.launch documents them: "preset" keeps the
        preset's value; config:=FILE.yaml sets any learner parameter (the arguments win over it). -->
   <arg name="preset" default="default" doc="default (what the walk ablation picked) | paper (the paper's MPO)"/>
-  <arg name="config" default="none" doc="YAML file of learner parameters (none: no file)"/>
+  <arg name="config" default="none" doc="YAML file of learner parameters, loaded into the learner's private namespace (none: no file)"/>
   <arg name="action_space" default="canonical" doc="canonical: the policy's [-1, 1] spans each actuator's range | raw: clipped"/>
   <arg name="policy_layers" default="preset" doc="see learner.launch"/>
   <arg name="critic_layers" default="preset" doc="see learner.launch"/>
@@ -44,20 +48,25 @@
   <arg name="min_replay_size" default="preset" doc="see learner.launch"/>
   <arg name="evaluation_interval" default="preset" doc="see learner.launch"/>
   <arg name="evaluation_episodes" default="preset" doc="see learner.launch"/>
-  <arg name="learning" default="true"/>             <!-- false: act and store only (benchmarks) -->
-  <arg name="threads" default="1"/>
-  <arg name="publish_rate" default="30"/>           <!-- Hz (wall) of the sims' robot topics and tf -->
-  <arg name="statistics_period" default="1.0"/>
-  <arg name="required" default="true"/>             <!-- the learner's exit ends the launch -->
-  <arg name="wait_for_subscribers" default="0"/>    <!-- learner: hold the start until this many listen to statistics -->
+  <arg name="learning" default="true" doc="false: act and store only, no gradient steps (benchmarks)"/>
+  <arg name="threads" default="1" doc="threads of the learner's matrix products"/>
+  <arg name="publish_rate" default="30" doc="visual: Hz (wall) of the sims' robot topics and tf"/>
+  <arg name="statistics_period" default="1.0" doc="s (wall) between periodic statistics messages; 0: one per episode only"/>
+  <arg name="required" default="true" doc="the learner's exit ends the launch (roslaunch itself exits 0 then; roslaunch_checked.py exits 1 when the learner failed)"/>
+  <arg name="wait_for_subscribers" default="0" doc="learner: hold the start until this many listen to statistics"/>
   <!-- record:=true: sim 0's steps and the learner's actions go to a bag (record.launch) from the
        first step on, for train_from_bag (offline training: rosrun quadruped_mpo train_from_bag). -->
-  <arg name="record" default="false"/>
-  <arg name="bag" default="$(arg output_dir)/training.bag"/>
+  <arg name="record" default="false" doc="record sim 0's steps and the learner's actions to bag (record.launch)"/>
+  <arg name="bag" default="$(arg output_dir)/training.bag" doc="record: the bag's path"/>
+  <arg name="visual" default="$(eval arg('rviz') or arg('record'))" doc="the sims' robot topics (joint_states, tf, odom, ...), the robot_state_publishers and the mirrored twin; default: with rviz or record"/>
+
+  <!-- Refused at start-up, naming the argument: this file starts sims 1 to 4 only. -->
+  <arg name="num_sims_is_1_to_4" value="$(eval 1 if 1 &lt;= int(arg('num_sims')) &lt;= 4 else int('num_sims:=%s is not supported: train.launch starts 1 to 4 sims on this machine (more: remote_sims)' % arg('num_sims')))"/>
 
   <arg name="sim_mode" value="$(eval 'lockstep' if arg('mode') == 'lockstep' else 'paced')"/>
-  <!-- sim 0 is in the root namespace (drawn with its mirror image); sim1, sim2, sim3 beside it -->
-  <arg name="sim_namespaces" value="$(eval ','.join([''] + ['sim%d' % i for i in range(1, int(arg('num_sims')))] + [s for s in arg('remote_sims').split(',') if s]))"/>
+  <!-- sim 0 is in the root namespace (drawn with its mirror image); sim1, sim2, sim3 beside it
+       (root: the root namespace, as learner.launch's sim_namespaces has it) -->
+  <arg name="sim_namespaces" value="$(eval ','.join(['root'] + ['sim%d' % i for i in range(1, int(arg('num_sims')))] + [s for s in str(arg('remote_sims')).split(',') if s and s != 'none']))"/>
 
   <include file="$(find quadruped_launch)/launch/sim.launch">
     <arg name="task" value="$(arg task)"/>
@@ -67,6 +76,7 @@
     <arg name="episode_steps" value="$(arg episode_steps)"/>
     <arg name="action_space" value="$(arg action_space)"/>
     <arg name="publish_rate" value="$(arg publish_rate)"/>
+    <arg name="visual" value="$(arg visual)"/>
     <arg name="wait_for_subscribers" value="$(eval 2 if arg('record') else 0)"/>  <!-- learner and recorder -->
   </include>
   <include if="$(arg record)" file="$(find quadruped_launch)/launch/record.launch">
@@ -77,27 +87,28 @@
     <arg name="task" value="$(arg task)"/> <arg name="seed" value="$(eval int(arg('seed')) + 1)"/>
     <arg name="mode" value="$(arg sim_mode)"/> <arg name="pace" value="$(arg pace)"/>
     <arg name="episode_steps" value="$(arg episode_steps)"/> <arg name="publish_rate" value="$(arg publish_rate)"/>
-    <arg name="action_space" value="$(arg action_space)"/>
+    <arg name="action_space" value="$(arg action_space)"/> <arg name="visual" value="$(arg visual)"/>
   </include>
   <include if="$(eval int(arg('num_sims')) >= 3)" file="$(find quadruped_launch)/launch/sim.launch">
     <arg name="ns" value="sim2"/> <arg name="frame_prefix" value="sim2/"/> <arg name="publish_clock" value="false"/>
     <arg name="task" value="$(arg task)"/> <arg name="seed" value="$(eval int(arg('seed')) + 2)"/>
     <arg name="mode" value="$(arg sim_mode)"/> <arg name="pace" value="$(arg pace)"/>
     <arg name="episode_steps" value="$(arg episode_steps)"/> <arg name="publish_rate" value="$(arg publish_rate)"/>
-    <arg name="action_space" value="$(arg action_space)"/>
+    <arg name="action_space" value="$(arg action_space)"/> <arg name="visual" value="$(arg visual)"/>
   </include>
   <include if="$(eval int(arg('num_sims')) >= 4)" file="$(find quadruped_launch)/launch/sim.launch">
     <arg name="ns" value="sim3"/> <arg name="frame_prefix" value="sim3/"/> <arg name="publish_clock" value="false"/>
     <arg name="task" value="$(arg task)"/> <arg name="seed" value="$(eval int(arg('seed')) + 3)"/>
     <arg name="mode" value="$(arg sim_mode)"/> <arg name="pace" value="$(arg pace)"/>
     <arg name="episode_steps" value="$(arg episode_steps)"/> <arg name="publish_rate" value="$(arg publish_rate)"/>
-    <arg name="action_space" value="$(arg action_space)"/>
+    <arg name="action_space" value="$(arg action_space)"/> <arg name="visual" value="$(arg visual)"/>
   </include>
 
-  <!-- The mirror map for the learner; with rviz, the mirrored twin of sim 0 beside it. -->
+  <!-- The mirror map for the learner; visual: the mirrored twin of sim 0 beside it. -->
   <include file="$(find quadruped_launch)/launch/symmetry.launch">
     <arg name="sim" value="false"/>
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="twin" value="$(arg visual)"/>
   </include>
 
   <include file="$(find quadruped_launch)/launch/learner.launch">
@@ -112,7 +123,7 @@
     <arg name="resume" value="$(arg resume)"/>
     <arg name="checkpoint_every_steps" value="$(arg checkpoint_every_steps)"/>
     <arg name="preset" value="$(arg preset)"/>
-    <arg name="config" value="$(eval '' if arg('config') == 'none' else arg('config'))"/>
+    <arg name="config" value="$(arg config)"/>
     <arg name="policy_layers" value="$(arg policy_layers)"/>
     <arg name="critic_layers" value="$(arg critic_layers)"/>
     <arg name="learning_rate" value="$(arg learning_rate)"/>

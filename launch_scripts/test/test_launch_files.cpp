@@ -1,0 +1,214 @@
+// The suite as a ROS user reads it, without a master: each node's --help, each launch file's
+// arguments as `roslaunch --ros-args` documents them, and what the launch files refuse or pass on
+// (roslaunch --dump-params and --nodes load a file without starting anything).
+#include <gtest/gtest.h>
+
+#include <dirent.h>
+
+#include <algorithm>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "shell_command.h"
+
+namespace {
+
+using quadruped_launch_test::runShell;
+using quadruped_launch_test::ShellResult;
+
+// A master nobody runs: a node that contacted it would hang or fail, not print its help.
+const std::string kNoMaster = "ROS_MASTER_URI=http://127.0.0.1:9 ";
+
+struct NodeHelpCase {
+  std::string binary;
+  std::vector<std::string> params;
+};
+
+void expectHelp(const NodeHelpCase& c, const std::string& flag) {
+  const ShellResult r = runShell(kNoMaster + "timeout 20 " + c.binary + " " + flag);
+  EXPECT_EQ(r.status, 0) << c.binary << " " << flag << ":\n" << r.output;
+  EXPECT_EQ(r.output.rfind("usage: rosrun ", 0), 0u) << r.output;
+  for (const std::string& p : c.params) {
+    EXPECT_NE(r.output.find("~" + p + " ("), std::string::npos) << c.binary << " --help does not list ~" << p;
+  }
+}
+
+TEST(NodeHelp, EachNodePrintsItsParametersAndExitsWithoutAMaster) {
+  const std::string lib = QUADRUPED_DEVEL_LIB;
+  const std::vector<NodeHelpCase> cases = {
+      {lib + "/quadruped_sim/sim_node",
+       {"task", "seed", "model", "urdf", "mode", "action_space", "pace", "episode_steps", "publish_rate",
+        "publish_clock", "publish_robot", "idle_rate", "world_frame", "frame_prefix", "wait_for_subscribers"}},
+      {lib + "/quadruped_sim/lockstep_driver",
+       {"seed", "steps", "action_low", "action_high", "wait_for_subscribers", "max_rate", "shutdown_when_done"}},
+      {lib + "/quadruped_symmetry/symmetry_node",
+       {"robot_description_param", "model_path", "world_frame", "base_frame", "source_prefix", "mirrored_prefix",
+        "offset_y", "tf_rate", "publish_twin"}},
+  };
+  for (const NodeHelpCase& c : cases) {
+    expectHelp(c, "--help");
+    expectHelp(c, "-h");
+  }
+  // The defaults are printed, not only the names.
+  const ShellResult sim = runShell(kNoMaster + lib + "/quadruped_sim/sim_node --help");
+  EXPECT_NE(sim.output.find("~mode (lockstep)"), std::string::npos) << sim.output;
+  EXPECT_NE(sim.output.find("~task (walk)"), std::string::npos) << sim.output;
+}
+
+std::vector<std::string> launchFiles() {
+  std::vector<std::string> files;
+  DIR* dir = ::opendir(QUADRUPED_LAUNCH_DIR);
+  if (!dir) return files;
+  while (dirent* e = ::readdir(dir)) {
+    const std::string name = e->d_name;
+    if (name.size() > 7 && name.compare(name.size() - 7, 7, ".launch") == 0) files.push_back(name);
+  }
+  ::closedir(dir);
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST(LaunchFiles, EveryArgumentIsDocumentedAndNoneLooksRequired) {
+  const std::vector<std::string> files = launchFiles();
+  ASSERT_GE(files.size(), 4u) << "no launch files in " << QUADRUPED_LAUNCH_DIR;
+  int checked = 0;
+  for (const std::string& f : files) {
+    // record.launch belongs to the lossless-recording change of issue 13 (item 1), which documents it.
+    if (f == "record.launch") continue;
+    const ShellResult r = runShell("roslaunch --ros-args quadruped_launch " + f);
+    EXPECT_EQ(r.status, 0) << f << ":\n" << r.output;
+    EXPECT_EQ(r.output.find("undocumented"), std::string::npos) << f << ":\n" << r.output;
+    EXPECT_EQ(r.output.find("Required Arguments"), std::string::npos) << f << ":\n" << r.output;
+    EXPECT_NE(r.output.find("Optional Arguments"), std::string::npos) << f << ":\n" << r.output;
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);
+}
+
+TEST(LaunchFiles, TrainRefusesAnUnsupportedNumberOfSimsByName) {
+  for (const std::string n : {"0", "5"}) {
+    const ShellResult r = runShell(kNoMaster + "timeout 60 roslaunch quadruped_launch train.launch num_sims:=" + n);
+    EXPECT_NE(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("num_sims:=" + n + " is not supported"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("started roslaunch server"), std::string::npos) << "it started: " << r.output;
+  }
+  for (const std::string n : {"1", "4"}) {
+    const ShellResult r = runShell("roslaunch --nodes quadruped_launch train.launch num_sims:=" + n);
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("/learner"), std::string::npos) << r.output;
+  }
+}
+
+TEST(LaunchFiles, TrainPassesAConfigFileToTheLearnersPrivateNamespace) {
+  const std::string path = ::testing::TempDir() + "quadruped_train_config.yaml";
+  {
+    std::ofstream out(path);
+    out << "num_samples: 7\nepsilon: 0.125\n";
+  }
+  const ShellResult r = runShell("roslaunch --dump-params quadruped_launch train.launch config:=" + path);
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("/learner/num_samples: 7"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("/learner/epsilon: 0.125"), std::string::npos) << r.output;
+  std::remove(path.c_str());
+}
+
+std::string param(const std::string& dump, const std::string& name) {
+  const size_t at = dump.find(name + ": ");
+  if (at == std::string::npos) return "(unset)";
+  const size_t begin = at + name.size() + 2;
+  return dump.substr(begin, dump.find('\n', begin) - begin);
+}
+
+TEST(LaunchFiles, TrainAndLearnerShareTheLearnersDefaults) {
+  const ShellResult train = runShell("roslaunch --dump-params quadruped_launch train.launch");
+  const ShellResult learner = runShell("roslaunch --dump-params quadruped_launch learner.launch");
+  ASSERT_EQ(train.status, 0) << train.output;
+  ASSERT_EQ(learner.status, 0) << learner.output;
+  for (const std::string name : {"condition", "batch_size", "seed", "preset", "mode", "checkpoint_every_steps",
+                                 "threads", "statistics_period", "learning", "resume", "sim_namespaces"}) {
+    EXPECT_EQ(param(train.output, "/learner/" + name), param(learner.output, "/learner/" + name)) << name;
+  }
+  EXPECT_EQ(param(train.output, "/learner/condition"), "normal");
+  // Hyper-parameters come from the preset (the learner's own defaults, train_move's): no launch
+  // file sets them unless asked.
+  for (const std::string name : {"policy_layers", "critic_layers", "policy_learning_rate", "evaluation_interval",
+                                 "evaluation_episodes", "epsilon_mean", "num_samples"}) {
+    EXPECT_EQ(param(train.output, "/learner/" + name), "(unset)") << name;
+    EXPECT_EQ(param(learner.output, "/learner/" + name), "(unset)") << name;
+  }
+  // train_move's defaults are the same (its --help prints each default in parentheses).
+  const ShellResult help = runShell(std::string(QUADRUPED_DEVEL_LIB) + "/quadruped_mpo/train_move --help");
+  const auto line = [&](const std::string& option) {
+    const size_t at = help.output.find("\n  " + option + " ");
+    return at == std::string::npos ? std::string() : help.output.substr(at + 1, help.output.find('\n', at + 1) - at - 1);
+  };
+  const auto ends = [](const std::string& text, const std::string& tail) {
+    return text.size() >= tail.size() && text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  EXPECT_TRUE(ends(line("--condition"), "(" + param(learner.output, "/learner/condition") + ")")) << line("--condition");
+  EXPECT_TRUE(ends(line("--batch-size"), "(" + param(learner.output, "/learner/batch_size") + ")")) << line("--batch-size");
+  EXPECT_TRUE(ends(line("--seed"), "(" + param(learner.output, "/learner/seed") + ")")) << line("--seed");
+}
+
+TEST(LaunchFiles, HeadlessTrainingStartsNoVisualPart) {
+  const ShellResult headless = runShell("roslaunch --nodes quadruped_launch train.launch num_sims:=2");
+  ASSERT_EQ(headless.status, 0) << headless.output;
+  EXPECT_EQ(headless.output.find("state_publisher"), std::string::npos) << headless.output;
+  const ShellResult params = runShell("roslaunch --dump-params quadruped_launch train.launch num_sims:=2");
+  EXPECT_EQ(param(params.output, "/sim/publish_robot"), "false");
+  EXPECT_EQ(param(params.output, "/sim1/sim/publish_robot"), "false");
+  EXPECT_EQ(param(params.output, "/symmetry/publish_twin"), "false");
+
+  const ShellResult visual = runShell("roslaunch --nodes quadruped_launch train.launch num_sims:=2 visual:=true");
+  ASSERT_EQ(visual.status, 0) << visual.output;
+  EXPECT_NE(visual.output.find("/robot_state_publisher"), std::string::npos) << visual.output;
+  EXPECT_NE(visual.output.find("/sim1/robot_state_publisher"), std::string::npos) << visual.output;
+  EXPECT_NE(visual.output.find("/mirrored_state_publisher"), std::string::npos) << visual.output;
+  const ShellResult visual_params =
+      runShell("roslaunch --dump-params quadruped_launch train.launch num_sims:=2 rviz:=true");
+  EXPECT_EQ(param(visual_params.output, "/sim/publish_robot"), "true");
+  EXPECT_EQ(param(visual_params.output, "/symmetry/publish_twin"), "true");
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Packages, CatkinLintFindsNoProblems) {
+  if (runShell("command -v catkin_lint").status != 0) GTEST_SKIP() << "catkin_lint is not installed (catkin-lint)";
+  const ShellResult r = runShell("catkin_lint " + std::string(QUADRUPED_SOURCE_ROOT));
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("found 0 problems"), std::string::npos) << r.output;
+}
+
+}  // namespace
+
+namespace {
+
+// A training graph on a master of its own (this port), its output in dir.
+std::string trainCommand(const std::string& launcher, const std::string& dir, const std::string& args) {
+  return "ROS_MASTER_URI=http://localhost:11417 timeout 240 " + launcher +
+         " -p 11417 quadruped_launch train.launch output_dir:=" + dir + " " + args;
+}
+
+TEST(LaunchFiles, RoslaunchCheckedExitsNonZeroWhenTheLearnerFails) {
+  const std::string dir = ::testing::TempDir() + "quadruped_roslaunch_checked";
+  const std::string checked = "rosrun quadruped_launch roslaunch_checked.py";
+  // A bad learner parameter: the learner ends at start-up, and with it (required) the launch.
+  const ShellResult failed = runShell(trainCommand(checked, dir + "/failed", "batch:=-5"));
+  EXPECT_EQ(failed.status, 1) << failed.output;
+  EXPECT_NE(failed.output.find("batch_size = -5 is invalid"), std::string::npos) << failed.output;
+  EXPECT_NE(failed.output.find("roslaunch_checked: node learner"), std::string::npos) << failed.output;
+  // Plain roslaunch says 0 for the same run: why the wrapper exists.
+  const ShellResult plain = runShell(trainCommand("roslaunch", dir + "/plain", "batch:=-5"));
+  EXPECT_EQ(plain.status, 0) << plain.output;
+  // A run that reaches its budget: 0, though roslaunch then stops every other node.
+  const ShellResult ok =
+      runShell(trainCommand(checked, dir + "/ok", "max_environment_steps:=200 episode_steps:=100 evaluation_interval:=0"));
+  EXPECT_EQ(ok.status, 0) << ok.output;
+  EXPECT_EQ(runShell("grep -q '^reason=the budget was reached' " + dir + "/ok/done").status, 0) << ok.output;
+  runShell("rm -rf " + dir);
+}
+
+}  // namespace
