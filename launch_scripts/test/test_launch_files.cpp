@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <dirent.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <fstream>
@@ -186,10 +187,12 @@ TEST(Packages, CatkinLintFindsNoProblems) {
 
 namespace {
 
-// A training graph on a master of its own (this port), its output in dir.
+// A training graph on a master of its own (a port of this process's, so that runs side by side
+// do not share a master), its output in dir.
 std::string trainCommand(const std::string& launcher, const std::string& dir, const std::string& args) {
-  return "ROS_MASTER_URI=http://localhost:11417 timeout 240 " + launcher +
-         " -p 11417 quadruped_launch train.launch output_dir:=" + dir + " " + args;
+  const std::string port = std::to_string(20000 + ::getpid() % 10000);
+  return "ROS_MASTER_URI=http://localhost:" + port + " timeout 240 " + launcher + " -p " + port +
+         " quadruped_launch train.launch output_dir:=" + dir + " " + args;
 }
 
 TEST(LaunchFiles, RoslaunchCheckedExitsNonZeroWhenTheLearnerFails) {
