@@ -20,7 +20,8 @@
   <build_depend>roscpp</build_depend>
   <exec_depend>roscpp</exec_depend>
   <depend>rosbag</depend>
-  <depend>std_msgs</depend>
+  <build_depend>std_msgs</build_depend>
+  <exec_depend>std_msgs</exec_depend>
   <build_depend>quadruped_msgs</build_depend>
   <exec_depend>quadruped_msgs</exec_depend>
   <test_depend>rosunit</test_depend>
