@@ -2,7 +2,6 @@
 
 #include <quadruped_msgs/MirrorMap.h>
 
-#include <sstream>
 #include <stdexcept>
 
 #include "mirror_from_message.h"
@@ -21,14 +20,6 @@ void waitForSims(const std::vector<std::unique_ptr<SimChannel>>& sims, std::uint
     waitFor(queue, stop, [&] { return sim->actions().getNumSubscribers() >= action_listeners; }, 5.0,
             std::to_string(action_listeners) + " subscriber(s) to " + sim->actions().getTopic());
   }
-}
-
-std::string scheduleText(bool learning, const quadruped_mpo::AgentConfig& config) {
-  if (!learning) return "no gradient steps";
-  if (config.schedule == quadruped_mpo::LearnerSchedule::kFreeRunning) return "gradient steps on a learner thread";
-  std::ostringstream out;
-  out << config.learnerStepsPerEnvironmentStep() << " gradient steps per env step";
-  return out.str();
 }
 
 std::optional<quadruped_mpo::MpoMirror> waitForMirrorMap(const ros::NodeHandle& parent, const std::string& topic_name,

@@ -12,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/agent_config.h"
 #include "quadruped_mpo/mirror_augmentation.h"
 #include "sim_channel.h"
 
@@ -39,9 +38,6 @@ bool waitFor(ros::CallbackQueue* queue, const std::atomic<bool>& stop, Done done
 // (a lockstep sim would wait forever for a lost first answer). Returns early when stop is set.
 void waitForSims(const std::vector<std::unique_ptr<SimChannel>>& sims, std::uint32_t action_listeners,
                  const std::atomic<bool>& stop);
-
-// "0.125 gradient steps per env step", "gradient steps on a learner thread" or "no gradient steps".
-std::string scheduleText(bool learning, const quadruped_mpo::AgentConfig& config);
 
 // Waits on topic (relative to nh) for a mirror map that fits the learner's sizes; a map that does
 // not is refused with an error naming its publisher, and the wait goes on. Empty when ROS stopped

@@ -162,8 +162,7 @@ class LearnerNode {
     if (!config_.record_bag.empty()) {
       std::string robot_description;
       nh_.getParam("robot_description", robot_description);
-      recorder_ = std::make_unique<BagRecorder>(config_.record_bag, run_->config().arguments,
-                                                run_->config().description + quadruped_mpo::describe(agent_->config()),
+      recorder_ = std::make_unique<BagRecorder>(config_.record_bag, run_->config().arguments, run_->configText(),
                                                 robot_description);
     }
     return true;

@@ -86,6 +86,14 @@ constexpr const char* kUsage =
     "  ~answer_timeout 10.0, ~shutdown_grace 5.0, ~record_bag '' (learner_params.h says what each does)\n"
     "  and the agent's hyper-parameters (agent_fields.h; defaults of the preset default):\n";
 
+std::string scheduleText(bool learning, const quadruped_mpo::AgentConfig& config) {
+  if (!learning) return "no gradient steps";
+  if (config.schedule == quadruped_mpo::LearnerSchedule::kFreeRunning) return "gradient steps on a learner thread";
+  std::ostringstream out;
+  out << config.learnerStepsPerEnvironmentStep() << " gradient steps per env step";
+  return out.str();
+}
+
 std::string learnerUsage() { return kUsage + quadruped_mpo::fieldParameterUsage(quadruped_mpo::AgentConfig()); }
 
 LearnerNodeConfig readNodeConfig(ParamReader* reader) {

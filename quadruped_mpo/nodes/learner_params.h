@@ -46,6 +46,9 @@ struct LearnerNodeConfig {
   void validate() const;
 };
 
+// "0.125 gradient steps per env step", "gradient steps on a learner thread" or "no gradient steps".
+std::string scheduleText(bool learning, const quadruped_mpo::AgentConfig& config);
+
 // --help: the node's parameters, then the agent's (the field table's names, defaults, help).
 std::string learnerUsage();
 

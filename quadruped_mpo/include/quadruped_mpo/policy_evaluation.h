@@ -23,12 +23,15 @@
 
 #include "quadruped_mpo/agent.h"
 #include "quadruped_mpo/experiment.h"
+#include "quadruped_symmetry/sagittal_mirror.h"
 
 namespace quadruped_mpo {
 
-// A run's agent as its checkpoint left it, with the config it was trained with.
+// A run's agent as its checkpoint left it, with the config it was trained with and the mirror
+// its agent was built with (derived once: evaluatePolicy needs its joint pairs too).
 struct LoadedRun {
   ExperimentConfig config;
+  quadruped_symmetry::SagittalMirror mirror;
   std::unique_ptr<Agent> agent;
 };
 

@@ -125,6 +125,9 @@ class TrainingRun {
   RunSummary finish(const std::string& reason, const std::vector<std::pair<std::string, std::string>>& extra = {});
 
   const TrainingRunConfig& config() const { return config_; }
+  // What config.txt holds: the driver's lines, then the agent's describe().
+  std::string configText() const;
+  const RunSummary& summary() const { return summary_; }
   const std::string& checkpointPath() const { return checkpoint_path_; }
   const std::string& curvePath() const { return curve_path_; }
   bool resumed() const { return summary_.resumed; }

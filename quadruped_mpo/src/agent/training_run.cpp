@@ -118,8 +118,7 @@ bool TrainingRun::open() {
   std::remove(done_path_.c_str());
 
   // config.txt, arguments.txt, the curve (appended after the checkpoint's rows).
-  quadruped_common::writeFileAtomically(config_.output_dir + "/" + RunFiles::kConfig,
-                                        config_.description + describe(agent_->config()));
+  quadruped_common::writeFileAtomically(config_.output_dir + "/" + RunFiles::kConfig, configText());
   if (!config_.arguments.empty()) {
     std::string arguments;
     for (const std::string& argument : config_.arguments) arguments += argument + "\n";
@@ -134,6 +133,8 @@ bool TrainingRun::open() {
   open_ = true;
   return true;
 }
+
+std::string TrainingRun::configText() const { return config_.description + describe(agent_->config()); }
 
 void TrainingRun::startClock() {
   start_gradient_steps_ = agent_->gradientSteps();

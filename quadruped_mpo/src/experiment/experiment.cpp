@@ -78,11 +78,7 @@ RunSummary runExperiment(const ExperimentConfig& config_in, std::ostream& progre
   TrainingRun::LineSink lines;
   if (config.progress) lines = [&progress](const std::string& line) { progress << line << '\n' << std::flush; };
   TrainingRun run(trainingRunConfig(config), &agent, lines);
-  if (!run.open()) {
-    RunSummary done;
-    done.already_done = true;
-    return done;
-  }
+  if (!run.open()) return run.summary();  // done already
   if (config.progress) {
     progress << "train_move: " << quadruped_sim::toString(config.task) << ", " << toString(config.condition)
              << ", batch " << config.agent.mpo.batch_size << ", seed " << config.agent.mpo.seed << ", "

@@ -58,18 +58,17 @@ LoadedRun loadRun(const std::string& checkpoint_path, std::optional<quadruped_si
   if (task) run.config.task = *task;
   if (episode_steps) run.config.episode_steps = *episode_steps;
   quadruped_sim::MoveEnv env(envConfig(run.config));
-  const quadruped_symmetry::SagittalMirror mirror = quadruped_symmetry::deriveMoveMirror(env);
-  run.agent = std::make_unique<Agent>(run.config.agent, MpoMirror{mirror.observation, mirror.action});
+  run.mirror = quadruped_symmetry::deriveMoveMirror(env);
+  run.agent = std::make_unique<Agent>(run.config.agent, MpoMirror{run.mirror.observation, run.mirror.action});
   run.agent->load(checkpoint_path);
   return run;
 }
 
 PolicyEvaluation evaluatePolicy(const LoadedRun& run, const std::vector<std::uint64_t>& seeds) {
   quadruped_sim::MoveEnv env(envConfig(run.config));
-  const quadruped_symmetry::SagittalMirror mirror = quadruped_symmetry::deriveMoveMirror(env);
-  const MpoMirror mpo_mirror{mirror.observation, mirror.action};
+  const MpoMirror mpo_mirror{run.mirror.observation, run.mirror.action};
   const GaussianPolicy<float>& policy = run.agent->learner().policy();
-  const std::vector<HingePair> pairs = hingePairs(env.model(), mirror);
+  const std::vector<HingePair> pairs = hingePairs(env.model(), run.mirror);
   const int upright = run.config.agent.upright_index;
 
   // Mean-policy episodes: returns and uprightness for the block, states for the mirror error,
