@@ -16,7 +16,10 @@ set +u; source devel/setup.bash; set -u
 
 results=${QUADRUPED_RESULTS_DIR:-$repo/results/main_job}
 env_steps=${QUADRUPED_TRAIN_ENV_STEPS:-40000}
-echo "train: walk, augmented, batch 256, seed 0, ${env_steps} environment steps -> ${results}"
+# One learner thread: two were slower here (the lockstep sim waits on each step either way, and at
+# these network sizes a step is too short to gain from a second thread; README, Benchmarks).
+threads=${QUADRUPED_TRAIN_THREADS:-1}
+echo "train: walk, augmented, batch 256, seed 0, ${env_steps} environment steps, ${threads} learner threads -> ${results}"
 
 # A fresh run each time (resume:=auto would continue an earlier one instead), through the ROS
 # graph: roslaunch starts a master if none runs, the sim in lockstep, the symmetry node and the
@@ -27,7 +30,7 @@ echo "train: walk, augmented, batch 256, seed 0, ${env_steps} environment steps 
 # steps, canonical actions, and an evaluation block of 20 fixed start states every 20 episodes.
 rm -rf "$results"
 roslaunch quadruped_launch train.launch task:=walk condition:=augmented batch:=256 seed:=0 \
-  max_environment_steps:="$env_steps" checkpoint_every_steps:=10000 threads:=1 output_dir:="$results"
+  max_environment_steps:="$env_steps" checkpoint_every_steps:=10000 threads:="$threads" output_dir:="$results"
 if ! grep -q "^reason=the budget was reached" "$results/done" 2>/dev/null; then
   echo "train: the learner did not finish its budget (see the log above and $results/done)" >&2
   exit 1

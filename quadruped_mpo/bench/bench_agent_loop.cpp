@@ -1,10 +1,12 @@
 // Speed of the in-process training loop, the figures a study's budget is sized from:
 //   bench_agent_loop [--policy-layers 64,64] [--critic-layers 128,128] [--updates N] [--env-steps N]
+//                    [--threads 1]
 // For batch 256 and 512, normal and augmented: gradient steps per second of Agent::learnerStep()
 // alone (a filled replay), and environment steps per second of the lockstep loop with learning
 // (MoveEnv walk + Agent::observe at the default ratio samples_per_insert / batch_size). Rates over
 // wall time and over this thread's CPU time (steadier when other processes share the cores), with
-// the load average before and after (the machine may be shared). One thread (as run_study runs).
+// the load average before and after (the machine may be shared). One learner thread by default (as
+// run_study runs); --threads 2 is the main job's question (is train.launch threads:=2 faster?).
 #include <Eigen/Core>
 #include <time.h>
 
@@ -72,18 +74,24 @@ int main(int argc, char** argv) {
   std::vector<int> policy_layers{64, 64}, critic_layers{128, 128};
   int updates = 100;
   std::int64_t env_steps = 4000;
+  int threads = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string arg = argv[i];
     if (arg == "--policy-layers") policy_layers = layers(argv[i + 1]);
     else if (arg == "--critic-layers") critic_layers = layers(argv[i + 1]);
     else if (arg == "--updates") updates = std::atoi(argv[i + 1]);
     else if (arg == "--env-steps") env_steps = std::atoll(argv[i + 1]);
+    else if (arg == "--threads") threads = std::atoi(argv[i + 1]);
     else {
       std::fprintf(stderr, "bench_agent_loop: unknown argument %s\n", arg.c_str());
       return 2;
     }
   }
-  Eigen::setNbThreads(1);
+  if (threads < 1) {
+    std::fprintf(stderr, "bench_agent_loop: --threads must be >= 1, got %d\n", threads);
+    return 2;
+  }
+  Eigen::setNbThreads(threads);
   std::printf("command:");
   for (int i = 0; i < argc; ++i) std::printf(" %s", argv[i]);
   std::printf("\nload average before: %s\n", loadAverage().c_str());

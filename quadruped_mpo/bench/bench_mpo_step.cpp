@@ -4,6 +4,8 @@
 // shared/bench/torch_mpo_step.py on the same machine.
 //   bench_mpo_step [--batch 256,512] [--threads 1,2] [--steps 30]
 //                  [--mode normal,augmented,mirror_loss,equivariant]
+//   bench_mpo_step --gemm-peak   (Eigen's float GEMM on one thread, 2048^3, best of 5: the
+//                                 core's peak that bench_vs_pytorch.py compares the step with)
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -69,7 +71,28 @@ double cpuSeconds() {
 
 }  // namespace
 
+// Eigen's float GEMM on one thread at 2048^3, best of five, in GFLOP/s.
+double gemmPeak() {
+  Eigen::setNbThreads(1);
+  const int n = 2048;
+  const Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n), b = Eigen::MatrixXf::Random(n, n);
+  Eigen::MatrixXf c(n, n);
+  c.noalias() = a * b;
+  double best = 0;
+  for (int k = 0; k < 5; ++k) {
+    const auto start = std::chrono::steady_clock::now();
+    c.noalias() = a * b;
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    best = std::max(best, 2.0 * n * n * double(n) / seconds / 1e9);
+  }
+  return best + 0 * c(0, 0);
+}
+
 int main(int argc, char** argv) {
+  if (argc == 2 && std::string(argv[1]) == "--gemm-peak") {
+    std::printf("Eigen float GEMM, one thread, 2048^3: %.1f GFLOP/s\n", gemmPeak());
+    return 0;
+  }
   std::string batches = "256,512", threads = "1,2", modes = "normal,augmented,mirror_loss,equivariant";
   int steps = 30;
   for (int i = 1; i + 1 < argc; i += 2) {

@@ -1,0 +1,182 @@
+#!/usr/bin/python3
+"""The speed table of the README's Benchmarks, in one command: the MPO learner step against
+PyTorch's (shared/bench/torch_mpo_step.py), interleaved, with every thread pool pinned.
+
+    bench_vs_pytorch.py [--runs 10] [--batches 256,512] [--steps 20] [--cpus 0,1]
+                        [--bench devel/lib/quadruped_mpo/bench_mpo_step]
+                        [--torch-script ../shared/bench/torch_mpo_step.py] [--markdown FILE]
+
+What it measures, each figure as min / median / max over --runs runs:
+- one thread, per batch size: bench_mpo_step (normal) and the PyTorch step, alternately (run r of
+  one right after run r of the other, the order swapped every run, so that a slow spell of the
+  machine falls on both), each pinned to the first of --cpus with OMP_NUM_THREADS,
+  OPENBLAS_NUM_THREADS and MKL_NUM_THREADS at 1 (PyTorch also torch.set_num_threads(1) through the
+  script's --threads 1);
+- the kernel OpenBLAS picked for PyTorch (OPENBLAS_VERBOSE=2 makes it say so as it loads);
+- the core's GEMM peak: OpenBLAS sgemm (numpy, 2048^3, one thread, best of 5) and Eigen's, as
+  bench_mpo_step --gemm-peak measures it; the step's GFLOP/s against it (FLOPs counted from the
+  layer sizes, see step_gflop);
+- two threads: bench_mpo_step --threads 2 on both --cpus against --threads 1, interleaved, and the
+  ceiling two threads could reach here: two one-thread processes at once, one per core (the sum of
+  their rates over one process's alone).
+The machine should be otherwise idle: the script cannot tell a busy machine from a slow one, but it
+prints the load average before and after.
+"""
+
+import argparse
+import os
+import re
+import statistics
+import subprocess
+import sys
+import time
+
+RATE = re.compile(r"([0-9.]+) gradient steps/s")
+PINNED_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
+def step_gflop(batch, samples=20, obs=78, act=12, policy=(256, 256, 256), critic=(512, 512, 256)):
+    """GFLOP of one normal step (2 per multiply-add), counting the products of MpoLearner::update:
+    the target policy at s', the target critic at N samples per state (its observation share of
+    the first layer once per state), the critic fit (forward, weight and input gradients; no input
+    gradient for the first layer), the policy's forward and backward likewise, and the policy
+    mirror error statistic (two policy passes). Elementwise work is left out."""
+    def macs(sizes):
+        return sum(a * b for a, b in zip(sizes[:-1], sizes[1:]))
+    pol = (obs,) + tuple(policy) + (2 * act,)
+    cri = (obs + act,) + tuple(critic) + (1,)
+    pol_macs, cri_macs = macs(pol), macs(cri)
+    first_pol, first_cri = pol[0] * pol[1], cri[0] * cri[1]
+    target_policy = batch * pol_macs
+    target_critic = batch * obs * cri[1] + samples * batch * (cri_macs - obs * cri[1])
+    critic_fit = batch * (3 * cri_macs - first_cri)
+    policy_fit = batch * (3 * pol_macs - first_pol)
+    mirror_error = 2 * batch * pol_macs
+    return 2.0 * (target_policy + target_critic + critic_fit + policy_fit + mirror_error) / 1e9
+
+
+def run(cmd, cpus, extra_env=None):
+    env = dict(os.environ)
+    env.update(PINNED_ENV)
+    env.update(extra_env or {})
+    out = subprocess.run(["taskset", "-c", cpus] + cmd, capture_output=True, text=True, env=env, check=False)
+    if out.returncode != 0:
+        sys.exit("bench_vs_pytorch: %s failed (exit %d):\n%s" % (" ".join(cmd), out.returncode, out.stderr))
+    return out.stdout + out.stderr
+
+
+def rate(text, what):
+    found = RATE.findall(text)
+    if not found:
+        sys.exit("bench_vs_pytorch: no 'gradient steps/s' in the output of %s:\n%s" % (what, text))
+    return float(found[-1])
+
+
+def spread(values):
+    return min(values), statistics.median(values), max(values)
+
+
+def fmt(values):
+    lo, med, hi = spread(values)
+    return "%.1f / %.1f / %.1f" % (lo, med, hi)
+
+
+def openblas_sgemm_peak(cpu):
+    code = ("import numpy as np, time\n"
+            "a = np.random.rand(2048, 2048).astype(np.float32); b = a.copy(); a @ b\n"
+            "best = 0.0\n"
+            "for _ in range(5):\n"
+            "    t = time.perf_counter(); a @ b; best = max(best, 2 * 2048 ** 3 / (time.perf_counter() - t) / 1e9)\n"
+            "print('%.1f' % best)\n")
+    return float(run(["/usr/bin/python3", "-c", code], cpu).split()[-1])
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    repo = os.path.abspath(os.path.join(here, "..", ".."))
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--runs", type=int, default=10)
+    parser.add_argument("--batches", default="256,512")
+    parser.add_argument("--steps", type=int, default=20, help="timed gradient steps per run (each side)")
+    parser.add_argument("--cpus", default="0,1", help="two CPUs: the first for one-thread runs, both for two")
+    parser.add_argument("--bench", default=os.path.join(repo, "devel", "lib", "quadruped_mpo", "bench_mpo_step"))
+    parser.add_argument("--torch-script", default=os.path.join(repo, "..", "shared", "bench", "torch_mpo_step.py"))
+    parser.add_argument("--markdown", help="also write the table to this file")
+    args = parser.parse_args()
+    cpus = args.cpus.split(",")
+    if args.runs < 1 or len(cpus) != 2:
+        parser.error("--runs must be >= 1 and --cpus two CPUs, got %d and %r" % (args.runs, args.cpus))
+    for path, flag in ((args.bench, "--bench"), (args.torch_script, "--torch-script")):
+        if not os.path.exists(path):
+            parser.error("%s: %s does not exist" % (flag, path))
+    batches = [int(b) for b in args.batches.split(",")]
+    ours = lambda b, t: [args.bench, "--mode", "normal", "--batch", str(b), "--threads", str(t), "--steps", str(args.steps)]
+    theirs = lambda b: ["/usr/bin/python3", args.torch_script, "--batch", str(b), "--threads", "1", "--steps", str(args.steps)]
+    load_before = os.getloadavg()
+
+    # The kernel OpenBLAS picked, and the GEMM peaks of one core.
+    verbose = run(theirs(batches[0])[:2] + ["--batch", "16", "--threads", "1", "--steps", "1"], cpus[0], {"OPENBLAS_VERBOSE": "2"})
+    core = re.search(r"Core: (\S+)", verbose)
+    kernel = core.group(1) if core else "not reported (is PyTorch using OpenBLAS?)"
+    blas_peak = openblas_sgemm_peak(cpus[0])
+    eigen_peak = float(re.search(r"([0-9.]+) GFLOP/s", run([args.bench, "--gemm-peak"], cpus[0])).group(1))
+    peak = max(blas_peak, eigen_peak)
+
+    rows, two = [], []
+    for b in batches:
+        mine, torch_rates = [], []
+        for r in range(args.runs):
+            pair = [("mine", ours(b, 1)), ("torch", theirs(b))]
+            for who, cmd in (pair if r % 2 == 0 else pair[::-1]):
+                (mine if who == "mine" else torch_rates).append(rate(run(cmd, cpus[0]), " ".join(cmd)))
+        rows.append((b, mine, torch_rates))
+        print("batch %d, 1 thread: project %s, PyTorch %s gradient steps/s (min / median / max of %d)" %
+              (b, fmt(mine), fmt(torch_rates), args.runs), flush=True)
+    for b in batches:
+        one, both, pair_sum = [], [], []
+        for r in range(args.runs):
+            one.append(rate(run(ours(b, 1), cpus[0]), "1 thread"))
+            both.append(rate(run(ours(b, 2), args.cpus), "2 threads"))
+            # The ceiling: two one-thread processes at once, one per core.
+            procs = [subprocess.Popen(["taskset", "-c", c] + ours(b, 1), stdout=subprocess.PIPE, text=True,
+                                      env=dict(os.environ, **PINNED_ENV)) for c in cpus]
+            pair_sum.append(sum(rate(p.communicate()[0], "pair") for p in procs))
+        two.append((b, one, both, pair_sum))
+        print("batch %d: 1 thread %s, 2 threads %s, two 1-thread processes together %s" %
+              (b, fmt(one), fmt(both), fmt(pair_sum)), flush=True)
+
+    lines = [
+        "Measured %s by `quadruped_mpo/bench/bench_vs_pytorch.py --runs %d --steps %d` (load average %.2f before, "
+        "%.2f after). Reference networks (policy 256-256-256, critic 512-512-256), N 20, normal MPO; "
+        "min / median / max of %d interleaved runs each; threads pinned (taskset, OMP/OPENBLAS/MKL_NUM_THREADS=1, "
+        "torch.set_num_threads(1))." % (time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), args.runs, args.steps,
+                                        load_before[0], os.getloadavg()[0], args.runs),
+        "",
+        "OpenBLAS kernel (PyTorch's BLAS): %s. One core's sgemm peak: OpenBLAS %.1f GFLOP/s, Eigen %.1f GFLOP/s." %
+        (kernel, blas_peak, eigen_peak),
+        "",
+        "| batch | project, steps/s | PyTorch, steps/s | ratio to PyTorch's median | ratio to PyTorch's best | "
+        "GFLOP per step | project GFLOP/s (median) | share of the sgemm peak |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for b, mine, torch_rates in rows:
+        g = step_gflop(b)
+        med = statistics.median(mine)
+        lines.append("| %d | %s | %s | %.2fx | %.2fx | %.2f | %.0f | %.0f%% |" %
+                     (b, fmt(mine), fmt(torch_rates), med / statistics.median(torch_rates), med / max(torch_rates),
+                      g, med * g, 100 * med * g / peak))
+    lines += ["", "| batch | 1 thread | 2 threads | speed-up (medians) | two 1-thread processes at once (sum) | "
+              "ceiling (sum / 1 thread, medians) |", "|---|---|---|---|---|---|"]
+    for b, one, both, pair_sum in two:
+        lines.append("| %d | %s | %s | %.2fx | %s | %.2fx |" %
+                     (b, fmt(one), fmt(both), statistics.median(both) / statistics.median(one), fmt(pair_sum),
+                      statistics.median(pair_sum) / statistics.median(one)))
+    table = "\n".join(lines) + "\n"
+    print("\n" + table)
+    if args.markdown:
+        with open(args.markdown, "w") as out:
+            out.write(table)
+
+
+if __name__ == "__main__":
+    main()
