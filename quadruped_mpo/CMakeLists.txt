@@ -139,6 +139,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_agent_loop.cpp)
 endif()
 # The grid of runs (train_move in parallel processes) and the figures (Debian's matplotlib).
 catkin_install_python(PROGRAMS scripts/run_study.py scripts/plot_study.py scripts/gait_study.py scripts/plot_runs.py
+  scripts/paired_study.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

@@ -31,6 +31,7 @@ const std::string kGaitSymmetry = QUADRUPED_MPO_GAIT_SYMMETRY;
 const std::string kRunStudy = QUADRUPED_MPO_SCRIPTS "/run_study.py";
 const std::string kPlotStudy = QUADRUPED_MPO_SCRIPTS "/plot_study.py";
 const std::string kGaitStudy = QUADRUPED_MPO_SCRIPTS "/gait_study.py";
+const std::string kPairedStudy = QUADRUPED_MPO_SCRIPTS "/paired_study.py";
 const std::string kPython = QUADRUPED_MPO_PYTHON;
 
 std::string shellQuote(const std::string& s) {
@@ -251,6 +252,60 @@ TEST_F(StudyEndToEnd, TheSmallGridRunsPlotsAndResumesWithoutRedoingFinishedRuns)
     }
   }
   EXPECT_EQ(rows, 8);
+}
+
+// paired_study.py on curves whose answer is known: normal returns 100 for every seed, augmented
+// 100 + 10 s for seeds 1, 2, 3, so the paired AUC differences are 10, 20, 30: mean 20, sd 10, and
+// a smallest detectable difference of (t_0.975 + t_0.8 at 2 degrees of freedom) * 10 / sqrt 3 = 31.0.
+TEST_F(StudyEndToEnd, PairedStudyGivesTheKnownDifferenceItsIntervalAndTheDetectableEffect) {
+  const std::string study = dir_ + "/paired";
+  ASSERT_EQ(::mkdir(study.c_str(), 0755), 0);
+  const std::vector<std::string>& columns = quadruped_mpo::statisticsColumns();
+  auto column = [&](const char* name) {
+    return static_cast<size_t>(std::find(columns.begin(), columns.end(), name) - columns.begin());
+  };
+  for (const char* condition : {"normal", "augmented"}) {
+    for (int seed = 1; seed <= 3; ++seed) {
+      const std::string run_dir = study + "/walk_" + condition + "_b256_s" + std::to_string(seed);
+      ASSERT_EQ(::mkdir(run_dir.c_str(), 0755), 0);
+      std::ofstream(run_dir + "/config.txt") << "task=walk\nmpo.batch_size=256\ncondition=" << condition
+                                             << "\nmpo.seed=" << seed << "\n";
+      const double value = std::string(condition) == "normal" ? 100.0 : 100.0 + 10.0 * seed;
+      std::ofstream csv(run_dir + "/learning_curve.csv");
+      csv << header() << "\n";
+      // One evaluation row at each of gradient steps 0, 100, 200 (righting rate 0.5, upright 900).
+      for (int step = 0; step <= 200; step += 100) {
+        std::vector<std::string> row(columns.size(), "");
+        row[column("gradient_step")] = std::to_string(step);
+        row[column("evaluation_return")] = std::to_string(value);
+        row[column("righting_rate")] = "0.5";
+        row[column("upright_return")] = "900";
+        std::string line;
+        for (size_t i = 0; i < row.size(); ++i) line += (i ? "," : "") + row[i];
+        csv << line << "\n";
+      }
+    }
+  }
+  ASSERT_EQ(run(kPython + " " + shellQuote(kPairedStudy) + " " + shellQuote(study), dir_ + "/paired.log"), 0)
+      << quadruped_common::readWholeFile(dir_ + "/paired.log");
+  const std::string text = quadruped_common::readWholeFile(study + "/comparison.md");
+  EXPECT_NE(text.find("3 paired seeds: normal 100.0, augmented 120.0; **augmented - normal = 20.0 ["), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("sd of the paired differences 10.0"), std::string::npos) << text;
+  EXPECT_NE(text.find("80% power): 31.0."), std::string::npos) << text;
+  // The interval of a mean over three seeds lies within their range.
+  const size_t at = text.find("= 20.0 [");
+  ASSERT_NE(at, std::string::npos);
+  const double low = std::atof(text.c_str() + at + 8);
+  EXPECT_GE(low, 10.0);
+  EXPECT_LT(low, 20.0);
+  EXPECT_NE(text.find("| normal | righting rate | 0.50 [0.50, 0.50]"), std::string::npos) << text;
+  EXPECT_NE(text.find("| augmented | return | 120.0 [110.0, 130.0]"), std::string::npos) << text;
+  // A directory without runs is refused.
+  const std::string empty = dir_ + "/empty";
+  ASSERT_EQ(::mkdir(empty.c_str(), 0755), 0);
+  EXPECT_EQ(run(kPython + " " + shellQuote(kPairedStudy) + " " + shellQuote(empty), dir_ + "/empty.log"), 1);
+  EXPECT_NE(quadruped_common::readWholeFile(dir_ + "/empty.log").find("no runs"), std::string::npos);
 }
 
 TEST_F(StudyEndToEnd, TrainMoveRefusesBadArgumentsNamingThem) {
