@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "quadruped_common/seeds.h"
+#include "quadruped_mpo/mpo_fields.h"
 #include "quadruped_mpo/policy_evaluation.h"
 
 int main(int argc, char** argv) {
@@ -33,11 +34,17 @@ int main(int argc, char** argv) {
       return 2;
     }
     const std::string value = argv[++i];
-    if (arg == "--run-dir") run_dir = value;
-    else if (arg == "--episodes") episodes = std::atoi(value.c_str());
-    else if (arg == "--seed") seed = std::strtoull(value.c_str(), nullptr, 10);
-    else {
-      std::cerr << "gait_symmetry: unknown argument '" << arg << "'\n";
+    // Numbers are parsed whole (a value like "10x" or "ten" is refused, naming the flag).
+    try {
+      if (arg == "--run-dir") run_dir = value;
+      else if (arg == "--episodes") quadruped_mpo::parseField(arg, value, &episodes);
+      else if (arg == "--seed") quadruped_mpo::parseField(arg, value, &seed);
+      else {
+        std::cerr << "gait_symmetry: unknown argument '" << arg << "'\n";
+        return 2;
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "gait_symmetry: " << e.what() << "\n";
       return 2;
     }
   }

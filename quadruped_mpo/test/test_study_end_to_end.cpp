@@ -317,6 +317,12 @@ TEST_F(StudyEndToEnd, TrainMoveRefusesBadArgumentsNamingThem) {
   EXPECT_EQ(run(shellQuote(kTrainMove) + " --output-dir " + shellQuote(dir_ + "/x") + " --env-steps 10 --batch-size 0", log), 2);
   EXPECT_NE(quadruped_common::readWholeFile(log).find("batch_size"), std::string::npos);
   EXPECT_FALSE(exists(dir_ + "/x"));
+  // gait_symmetry parses its numbers whole: "ten" and "3x" are refused naming the flag.
+  for (const char* episodes : {"ten", "3x"}) {
+    EXPECT_EQ(run(shellQuote(kGaitSymmetry) + " --run-dir " + shellQuote(dir_) + " --episodes " + episodes, log), 2);
+    EXPECT_NE(quadruped_common::readWholeFile(log).find("--episodes"), std::string::npos)
+        << quadruped_common::readWholeFile(log);
+  }
 }
 
 }  // namespace
