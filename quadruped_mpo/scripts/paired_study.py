@@ -3,7 +3,7 @@
 help?), with intervals over seeds, written to STUDY_DIR/comparison.md.
 
     paired_study.py STUDY_DIR [--baseline normal] [--treatment augmented] [--marks G1,G2,...]
-                    [--threshold R] [--resamples 10000] [--seed 0]
+                    [--threshold R] [--resamples 10000] [--seed 0] [--output FILE]
 
 Per panel (task, batch) and condition: the mean over seeds and its 95% bootstrap interval
 (percentile, seeds resampled with replacement) of the evaluation return, the righting rate and the
@@ -131,6 +131,7 @@ def main(argv):
     parser.add_argument("--threshold", type=float, help="return threshold (default: half-way to the best mean)")
     parser.add_argument("--resamples", type=int, default=10000)
     parser.add_argument("--seed", type=int, default=0, help="of the bootstrap")
+    parser.add_argument("--output", help="the markdown file to write (default STUDY_DIR/comparison.md)")
     args = parser.parse_args(argv)
     if args.resamples < 100:
         parser.error("--resamples must be at least 100, got %d" % args.resamples)
@@ -145,7 +146,7 @@ def main(argv):
     for (task, batch) in sorted(panels):
         lines += panel_text(task, batch, panels[(task, batch)], args, rng)
     text = "\n".join(lines) + "\n"
-    with open(os.path.join(args.study_dir, "comparison.md"), "w") as out:
+    with open(args.output or os.path.join(args.study_dir, "comparison.md"), "w") as out:
         out.write(text)
     print(text)
     return 0
