@@ -278,9 +278,10 @@ def main(argv):
                                           for rs in p.values() for _, c in rs):
         metric = "episode"
     draw_grid(panels, lambda c: points(c, metric), "%s return" % metric, os.path.join(path, "returns.png"),
-              "Move: MPO normal (blue) vs. augmented with mirrored data (pink)" +
-              ("" if set(c for p in panels.values() for c in p) <= {"normal", "augmented"}
-               else ", mirror_loss (green), equivariant (orange)"))
+              # Four conditions: a shorter title, so that it fits over a single panel.
+              "Move: MPO normal (blue) vs. augmented with mirrored data (pink)"
+              if set(c for p in panels.values() for c in p) <= {"normal", "augmented"}
+              else "Move: normal (blue), augmented (pink),\nmirror_loss (green), equivariant (orange)")
 
     def mirror_series(curve):
         y = curve["policy_mirror_error"]
