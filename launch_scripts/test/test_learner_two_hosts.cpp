@@ -44,7 +44,9 @@ namespace {
 const char* kAddressA = "10.213.7.1";
 const char* kAddressB = "10.213.7.2";
 const int kEpisodeSteps = 50;
-const int kBudget = 300;
+// Long enough for the remote sim to join: the local sim alone runs 300 steps in about 0.6 s, and on a
+// loaded machine the remote sim's first reset over the veth pair once came after that (simb 0 steps).
+const int kBudget = 1500;
 
 std::string shellQuote(const std::string& s) {
   std::string out = "'";
