@@ -5,6 +5,7 @@
 #include <random>
 
 #include "finite_difference.h"
+#include "network_gradient_checks.h"
 #include "quadruped_mpo/critic.h"
 #include "quadruped_mpo/gaussian_policy.h"
 #include "quadruped_mpo/layers.h"
@@ -13,7 +14,10 @@
 namespace quadruped_mpo {
 namespace {
 
+using testing::criticGradientError;
 using testing::numericalGradient;
+using testing::policyGradientError;
+using testing::probe;
 using testing::relativeError;
 using Md = Eigen::MatrixXd;
 using Vd = Eigen::VectorXd;
@@ -21,9 +25,6 @@ using Vd = Eigen::VectorXd;
 constexpr double kTolerance = 1e-6;
 
 using testing::randomMatrix;
-
-// The probe loss sum(probe .* out): its gradient w.r.t. out is probe.
-double probe(const Md& out, const Md& weights) { return (out.array() * weights.array()).sum(); }
 
 TEST(Layers, LinearGradientsMatchFiniteDifferences) {
   Md w = randomMatrix(4, 3, 1), x = randomMatrix(3, 5, 2), r = randomMatrix(4, 5, 3);
@@ -213,17 +214,9 @@ TEST(GaussianPolicy, GradientsMatchFiniteDifferencesAndStddevStartsAtInit) {
   policy.network().initialize(rng, 0.333, 0.5);
   Md x = randomMatrix(4, 5, 19), rm = randomMatrix(3, 5, 20), rs = randomMatrix(3, 5, 21);
   GaussianPolicy<double>::Workspace ws;
-  auto loss = [&]() {
-    policy.forward(ws, x);
-    return probe(ws.mean, rm) + probe(ws.stddev, rs);
-  };
-  loss();
-  Vd grad = Vd::Zero(policy.network().numParameters());
-  policy.backward(grad, ws, x, rm, rs);
-  Vd& p = policy.network().parameters();
-  EXPECT_LT(relativeError(grad, numericalGradient(loss, p.data(), p.size())), kTolerance);
+  EXPECT_LT(policyGradientError(policy, ws, x, rm, rs), kTolerance);
   // A zero output layer gives the initial stddev exactly.
-  auto w_out = policy.network().weight(p, 2);
+  auto w_out = policy.network().weight(policy.network().parameters(), 2);
   w_out.setZero();
   policy.forward(ws, x);
   EXPECT_NEAR(ws.stddev.maxCoeff(), 0.7 + 1e-6, 1e-12);
@@ -237,12 +230,7 @@ TEST(Critic, GradientsMatchFiniteDifferencesAndActionsAreClipped) {
   critic.network().initialize(rng, 0.333, 0.5);
   Md s = randomMatrix(4, 5, 22), a = randomMatrix(2, 5, 23, -0.9, 0.9), r = randomMatrix(1, 5, 24);
   Critic<double>::Workspace ws;
-  auto loss = [&]() { return probe(critic.forward(ws, s, a), r); };
-  loss();
-  Vd grad = Vd::Zero(critic.network().numParameters());
-  critic.backward(grad, ws, r);
-  Vd& p = critic.network().parameters();
-  EXPECT_LT(relativeError(grad, numericalGradient(loss, p.data(), p.size())), kTolerance);
+  EXPECT_LT(criticGradientError(critic, ws, s, a, r), kTolerance);
   // Actions beyond [-1, 1] count as the bound.
   Md wide = a * 3.0;
   const Md q_wide = critic.forward(ws, s, wide);

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "finite_difference.h"
+#include "network_gradient_checks.h"
 #include "quadruped_mpo/equivariant_networks.h"
 #include "quadruped_mpo/mirror_augmentation.h"
 #include "quadruped_mpo/mirror_loss.h"
@@ -19,15 +20,16 @@ namespace quadruped_mpo {
 namespace {
 
 using quadruped_symmetry::SignedPermutation;
+using testing::criticGradientError;
 using testing::numericalGradient;
+using testing::policyGradientError;
+using testing::probe;
 using testing::randomMatrix;
 using testing::relativeError;
 using Md = Eigen::MatrixXd;
 using Vd = Eigen::VectorXd;
 
 constexpr double kTolerance = 1e-6;
-
-double probe(const Md& out, const Md& weights) { return (out.array() * weights.array()).sum(); }
 
 // A random signed involution of size n (pairs swapped, a pair sharing its sign; fixed points with
 // either sign), as the quadruped's mirrors are.
@@ -138,16 +140,8 @@ TEST(EquivariantNetworks, PolicyGradientsMatchFiniteDifferences) {
   policy.setMirror(MpoMirror{randomInvolution(4, 13), randomInvolution(3, 14)});
   const Md x = randomMatrix(4, 5, 15), rm = randomMatrix(3, 5, 16), rs = randomMatrix(3, 5, 17);
   GaussianPolicy<double>::Workspace ws;
-  auto loss = [&]() {
-    policy.forward(ws, x);
-    return probe(ws.mean, rm) + probe(ws.stddev, rs);
-  };
-  loss();
+  EXPECT_LT(policyGradientError(policy, ws, x, rm, rs), kTolerance);
   ASSERT_EQ(ws.mean.cols(), 5);
-  Vd grad = Vd::Zero(policy.network().numParameters());
-  policy.backward(grad, ws, x, rm, rs);
-  Vd& p = policy.network().parameters();
-  EXPECT_LT(relativeError(grad, numericalGradient(loss, p.data(), p.size())), kTolerance);
 }
 
 TEST(EquivariantNetworks, CriticGradientsMatchFiniteDifferencesAndSampledEqualsForward) {
@@ -157,12 +151,7 @@ TEST(EquivariantNetworks, CriticGradientsMatchFiniteDifferencesAndSampledEqualsF
   critic.setMirror(MpoMirror{randomInvolution(4, 19), randomInvolution(3, 20)});
   const Md s = randomMatrix(4, 5, 21), a = randomMatrix(3, 5, 22, -0.9, 0.9), r = randomMatrix(1, 5, 23);
   Critic<double>::Workspace ws;
-  auto loss = [&]() { return probe(critic.forward(ws, s, a), r); };
-  loss();
-  Vd grad = Vd::Zero(critic.network().numParameters());
-  critic.backward(grad, ws, r);
-  Vd& p = critic.network().parameters();
-  EXPECT_LT(relativeError(grad, numericalGradient(loss, p.data(), p.size())), kTolerance);
+  EXPECT_LT(criticGradientError(critic, ws, s, a, r), kTolerance);
   // The per-state shortcut of the target evaluations gives the symmetrised Q too.
   const int samples = 3;
   const Md actions = randomMatrix(3, 5 * samples, 24, -1.5, 1.5);
