@@ -55,11 +55,17 @@ def step_gflop(batch, samples=20, obs=78, act=12, policy=(256, 256, 256), critic
     return 2.0 * (target_policy + target_critic + critic_fit + policy_fit + mirror_error) / 1e9
 
 
-def run(cmd, cpus, extra_env=None):
+def pinned_env(extra_env=None):
+    """This process's environment with every thread pool at one thread (and extra_env)."""
     env = dict(os.environ)
     env.update(PINNED_ENV)
     env.update(extra_env or {})
-    out = subprocess.run(["taskset", "-c", cpus] + cmd, capture_output=True, text=True, env=env, check=False)
+    return env
+
+
+def run(cmd, cpus, extra_env=None):
+    out = subprocess.run(["taskset", "-c", cpus] + cmd, capture_output=True, text=True, env=pinned_env(extra_env),
+                         check=False)
     if out.returncode != 0:
         sys.exit("bench_vs_pytorch: %s failed (exit %d):\n%s" % (" ".join(cmd), out.returncode, out.stderr))
     return out.stdout + out.stderr
@@ -139,7 +145,7 @@ def main():
             both.append(rate(run(ours(b, 2), args.cpus), "2 threads"))
             # The ceiling: two one-thread processes at once, one per core.
             procs = [subprocess.Popen(["taskset", "-c", c] + ours(b, 1), stdout=subprocess.PIPE, text=True,
-                                      env=dict(os.environ, **PINNED_ENV)) for c in cpus]
+                                      env=pinned_env()) for c in cpus]
             pair_sum.append(sum(rate(p.communicate()[0], "pair") for p in procs))
         two.append((b, one, both, pair_sum))
         print("batch %d: 1 thread %s, 2 threads %s, two 1-thread processes together %s" %

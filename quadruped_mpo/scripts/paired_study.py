@@ -76,8 +76,7 @@ def cell(stats, digits):
 def panel_text(task, batch, conditions, args, rng):
     names = [c for c in (args.baseline, args.treatment) if c in conditions]
     runs = {c: dict(conditions[c]) for c in names}  # seed -> curve
-    ends = [series(curve, "return")[0][-1] for c in names for curve in runs[c].values()
-            if len(series(curve, "return")[0])]
+    ends = [x[-1] for x in (series(curve, "return")[0] for c in names for curve in runs[c].values()) if len(x)]
     if not ends:
         return []
     end = min(ends)
@@ -110,9 +109,7 @@ def panel_text(task, batch, conditions, args, rng):
         grid = np.linspace(0, end, 400)
         means = {c: plot_study.mean_curve([series(curve, "return") for curve in runs[c].values()], grid)[0]
                  for c in names}
-        start = min(m[~np.isnan(m)][0] for m in means.values())
-        peak = max(np.nanmax(m) for m in means.values())
-        threshold = args.threshold if args.threshold is not None else start + 0.5 * (peak - start)
+        threshold = args.threshold if args.threshold is not None else plot_study.half_way_threshold(means.values())
         reach = {c: plot_study.steps_to_threshold(grid[~np.isnan(m)], m[~np.isnan(m)], threshold)
                  for c, m in means.items()}
         text = ", ".join("%s %s" % (c, "not reached" if reach[c] is None else "%d" % reach[c]) for c in names)

@@ -159,6 +159,15 @@ def draw_grid(panels, series, ylabel, path, title):
     plt.close(fig)
 
 
+def half_way_threshold(means):
+    """Half-way from where the untrained policies stand (the first evaluation of the lowest mean
+    curve) to the highest mean either condition reaches: half the peak alone is met before any
+    learning when the start is already above it."""
+    start = min(m[~np.isnan(m)][0] for m in means if np.any(~np.isnan(m)))
+    peak = max(np.nanmax(m) for m in means if np.any(~np.isnan(m)))
+    return start + 0.5 * (peak - start)
+
+
 def steps_to_threshold(grid, mean, threshold):
     reached = np.nonzero(mean >= threshold)[0]
     return grid[reached[0]] if len(reached) else None
@@ -187,11 +196,7 @@ def summary(panels, metric, marks_arg, threshold_arg):
             marks = [float(m) for m in marks_arg.split(",")] if marks_arg else [end / 4, end / 2, end]
             grid = np.linspace(0, end, 400)
             means = {c: mean_curve(rs, grid)[0] for c, rs in runs.items() if rs}
-            peak = max(np.nanmax(m) for m in means.values() if np.any(~np.isnan(m)))
-            # Where the untrained policies stand (the first evaluation): a threshold of half the
-            # peak alone is met before any learning when the start is already above it.
-            start = min(m[~np.isnan(m)][0] for m in means.values() if np.any(~np.isnan(m)))
-            threshold = threshold_arg if threshold_arg is not None else start + 0.5 * (peak - start)
+            threshold = threshold_arg if threshold_arg is not None else half_way_threshold(means.values())
             lines += ["## %s, batch %d" % (task, batch), "",
                       "| condition | seeds | " + " | ".join("return at %d steps" % m for m in marks) +
                       " | AUC | steps to %.1f |" % threshold,
