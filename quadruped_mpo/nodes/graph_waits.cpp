@@ -37,7 +37,8 @@ std::optional<quadruped_mpo::MpoMirror> waitForMirrorMap(const ros::NodeHandle& 
           mirror = mirrorFromMessage(*event.getMessage(), observation_dim, action_dim,
                                      topic + " (published by " + event.getPublisherName() + ")");
         } catch (const std::invalid_argument& e) {
-          ROS_ERROR("learner: refused the %s; still waiting for a mirror map that fits", e.what());
+          ROS_ERROR("%s: refused the %s; still waiting for a mirror map that fits", ros::this_node::getName().c_str(),
+                    e.what());
         }
       };
   ros::Subscriber sub = nh.subscribe<quadruped_msgs::MirrorMap, const ros::MessageEvent<quadruped_msgs::MirrorMap const>&>(
@@ -45,7 +46,8 @@ std::optional<quadruped_mpo::MpoMirror> waitForMirrorMap(const ros::NodeHandle& 
   waitFor(&queue, stop, [&] { return mirror.has_value(); }, 5.0,
           "the mirror map on " + topic + " (start the symmetry node: roslaunch quadruped_launch symmetry.launch sim:=false)");
   if (mirror) {
-    ROS_INFO("learner: mirror map from %s: %d observation and %d action entries", topic.c_str(),
+    ROS_INFO("%s: mirror map from %s: %d observation and %d action entries", ros::this_node::getName().c_str(),
+             topic.c_str(),
              static_cast<int>(mirror->observation.size()), static_cast<int>(mirror->action.size()));
   }
   return mirror;

@@ -18,7 +18,7 @@
 namespace quadruped_mpo_node {
 
 // Spins queue until done() holds, ROS stops or stop is set; every period seconds (wall) logs
-// "learner: waiting for <what>". Returns done().
+// "<node name>: waiting for <what>". Returns done().
 template <typename Done>
 bool waitFor(ros::CallbackQueue* queue, const std::atomic<bool>& stop, Done done, double period,
              const std::string& what) {
@@ -26,7 +26,7 @@ bool waitFor(ros::CallbackQueue* queue, const std::atomic<bool>& stop, Done done
   while (!done() && ros::ok() && !stop) {
     queue->callAvailable(ros::WallDuration(0.05));
     if (ros::WallTime::now() >= next_message && !done()) {
-      ROS_INFO("learner: waiting for %s", what.c_str());
+      ROS_INFO("%s: waiting for %s", ros::this_node::getName().c_str(), what.c_str());
       next_message = ros::WallTime::now() + ros::WallDuration(period);
     }
   }

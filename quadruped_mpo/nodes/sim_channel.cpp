@@ -26,8 +26,8 @@ bool SimChannel::reset(bool use_seed, std::uint64_t seed, quadruped_msgs::EnvSte
   srv.request.seed = seed;
   awaiting_ = false;
   if (!reset_.call(srv)) {
-    ROS_ERROR_THROTTLE(5.0, "learner: the reset service %s failed (is the sim running?); trying again",
-                       reset_.getService().c_str());
+    ROS_ERROR_THROTTLE(5.0, "%s: the reset service %s failed (is the sim running?); trying again",
+                       ros::this_node::getName().c_str(), reset_.getService().c_str());
     active_ = false;
     return false;
   }
@@ -53,11 +53,12 @@ bool SimChannel::checkAnswer(double timeout) {
   if (!awaiting_ || timeout <= 0) return true;
   if ((ros::WallTime::now() - answered_at_).toSec() < timeout) return true;
   if (resent_) {
-    ROS_WARN("learner: still no step from %s; starting a new episode", name_.c_str());
+    ROS_WARN("%s: still no step from %s; starting a new episode", ros::this_node::getName().c_str(), name_.c_str());
     return false;
   }
-  ROS_WARN("learner: no step from %s for %.1f s after the answer to step %u of episode %lu; sending it again",
-           name_.c_str(), timeout, answer_.step_index, static_cast<unsigned long>(answer_.episode_id));
+  ROS_WARN("%s: no step from %s for %.1f s after the answer to step %u of episode %lu; sending it again",
+           ros::this_node::getName().c_str(), name_.c_str(), timeout, answer_.step_index,
+           static_cast<unsigned long>(answer_.episode_id));
   action_pub_.publish(answer_);
   resent_ = true;
   answered_at_ = ros::WallTime::now();
