@@ -42,6 +42,7 @@ set(quadruped_mpo_core_sources
     src/core/learner_checkpoint.cpp
     src/core/replay_buffer.cpp
     src/core/n_step_adder.cpp
+    src/core/product_precision.cpp
     )
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
@@ -52,6 +53,18 @@ target_link_libraries(quadruped_mpo_core PUBLIC quadruped_common quadruped_mirro
 target_compile_features(quadruped_mpo_core PUBLIC cxx_std_17)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(quadruped_mpo_core PUBLIC OpenMP::OpenMP_CXX)
+endif()
+# oneDNN (Debian: libdnnl-dev), optional: the bfloat16 matrix products behind --matmul-precision
+# (product_precision.h). Found by its header and library, not its CMake config, which would
+# require the OpenCL headers of its GPU runtime. Without it bfloat16 is refused by name.
+find_path(DNNL_INCLUDE_DIR oneapi/dnnl/dnnl.hpp)
+find_library(DNNL_LIBRARY dnnl)
+if(DNNL_INCLUDE_DIR AND DNNL_LIBRARY)
+  target_include_directories(quadruped_mpo_core PRIVATE ${DNNL_INCLUDE_DIR})
+  target_link_libraries(quadruped_mpo_core PRIVATE ${DNNL_LIBRARY})
+  target_compile_definitions(quadruped_mpo_core PRIVATE QUADRUPED_HAVE_ONEDNN)
+else()
+  message(STATUS "quadruped_mpo: oneDNN not found (libdnnl-dev): no bfloat16 matrix products")
 endif()
 
 # Gradient steps per second of the learner at the reference sizes (a program, not a test).
@@ -154,6 +167,10 @@ if(CATKIN_ENABLE_TESTING)
   # The hyper-parameter table: describe(), train_move's options, a run's saved arguments.
   catkin_add_gtest(test_agent_fields test/test_agent_fields.cpp)
   target_link_libraries(test_agent_fields quadruped_mpo_experiment ${GTEST_MAIN_LIBRARIES})
+  # The bfloat16 matrix products: the switch, its refusals, agreement with float32 (train_move's
+  # --matmul-precision too, hence the experiment library).
+  catkin_add_gtest(test_product_precision test/test_product_precision.cpp)
+  target_link_libraries(test_product_precision quadruped_mpo_experiment ${GTEST_MAIN_LIBRARIES})
   # The learner's config and the named presets (presets.cpp lives beside AgentConfig).
   catkin_add_gtest(test_mpo_config test/test_mpo_config.cpp)
   target_link_libraries(test_mpo_config quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "quadruped_mpo/eigen_types.h"
+#include "quadruped_mpo/product_precision.h"
 
 namespace quadruped_mpo {
 
@@ -13,13 +14,14 @@ namespace quadruped_mpo {
 constexpr double kLayerNormEpsilon = 1e-5;
 
 // out = weight * in + bias (bias added to every column). The bias is written first and the
-// product accumulated onto it: one pass less than adding it after, and no zeroing of out.
+// product accumulated onto it: one pass less than adding it after, and no zeroing of out. Each
+// product goes to bfloat16 when that precision is set (product_precision.h), else to Eigen.
 template <typename S>
 void linearForward(MatrixX<S>& out, const ConstMatrixRef<S>& weight, const ConstVectorRef<S>& bias,
                    const ConstMatrixRef<S>& in) {
   out.resize(weight.rows(), in.cols());
   out.colwise() = bias;
-  out.noalias() += weight * in;
+  if (!reducedPrecisionProduct<S>(out, weight, false, in, false, true)) out.noalias() += weight * in;
 }
 
 // grad_weight += grad_out * in^T, grad_bias += row sums of grad_out; grad_in = weight^T grad_out
@@ -28,11 +30,15 @@ template <typename S>
 void linearBackward(MatrixRef<S> grad_weight, VectorRef<S> grad_bias, MatrixX<S>* grad_in,
                     const ConstMatrixRef<S>& weight, const ConstMatrixRef<S>& in,
                     const ConstMatrixRef<S>& grad_out) {
-  grad_weight.noalias() += grad_out * in.transpose();
+  if (!reducedPrecisionProduct<S>(grad_weight, grad_out, false, in, true, true)) {
+    grad_weight.noalias() += grad_out * in.transpose();
+  }
   grad_bias.noalias() += grad_out.rowwise().sum();
   if (grad_in != nullptr) {
     grad_in->resize(weight.cols(), grad_out.cols());
-    grad_in->noalias() = weight.transpose() * grad_out;
+    if (!reducedPrecisionProduct<S>(*grad_in, weight, true, grad_out, false, false)) {
+      grad_in->noalias() = weight.transpose() * grad_out;
+    }
   }
 }
 

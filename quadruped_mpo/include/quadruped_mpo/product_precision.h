@@ -1,0 +1,54 @@
+// The precision of the networks' large matrix products: float32 (Eigen's, the default) or
+// bfloat16 (inputs rounded to bfloat16, products accumulated in float32: the avx512_bf16
+// dot-product instructions, through oneDNN's matmul). A process-wide setting, as
+// Eigen::setNbThreads is: train_move --matmul-precision, the learner node's matmul_precision,
+// bench_mpo_step --precision. Only the linear layers' products with every side at least
+// kMinBf16ProductSide go to bfloat16; everything else (LayerNorm, activations, losses, Adam,
+// the acting policy's single columns) stays float32.
+#pragma once
+
+#include <string>
+
+#include "quadruped_mpo/eigen_types.h"
+
+namespace quadruped_mpo {
+
+enum class ProductPrecision { kFloat32, kBfloat16 };
+
+// "float32" | "bfloat16"; anything else throws std::invalid_argument naming the value.
+ProductPrecision parseProductPrecision(const std::string& text);
+const char* productPrecisionName(ProductPrecision precision);
+
+// Why bfloat16 products cannot run here ("" when they can): a build without oneDNN, or a CPU
+// without avx512_bf16 (oneDNN would emulate it, slower than float32).
+std::string bf16Unavailable();
+
+// Sets the process-wide precision; bfloat16 where bf16Unavailable() is not empty throws
+// std::runtime_error with that reason (the setting is left as it was).
+void setProductPrecision(ProductPrecision precision);
+ProductPrecision productPrecision();
+
+// Products smaller than this on any side stay float32: oneDNN's per-call cost and the
+// conversions outweigh the gain there.
+constexpr Eigen::Index kMinBf16ProductSide = 32;
+
+// out (+)= op(a) * op(b) in bfloat16 (op: transpose when the flag is set; accumulate: add to out,
+// else overwrite it), on the calling thread's OpenMP team size outside parallel regions and one
+// thread inside. Returns false, touching nothing, when the precision is float32, the product is
+// small or out is not contiguous: the caller then does it in float32.
+bool bf16Product(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool transpose_a,
+                 const ConstMatrixRef<float>& b, bool transpose_b, bool accumulate);
+
+// The layers' entry point: the double instantiation (finite-difference tests) is never bfloat16.
+template <typename S>
+bool reducedPrecisionProduct(MatrixRef<S>, const ConstMatrixRef<S>&, bool, const ConstMatrixRef<S>&, bool, bool) {
+  return false;
+}
+template <>
+inline bool reducedPrecisionProduct<float>(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool transpose_a,
+                                           const ConstMatrixRef<float>& b, bool transpose_b, bool accumulate) {
+  return productPrecision() == ProductPrecision::kBfloat16 &&
+         bf16Product(out, a, transpose_a, b, transpose_b, accumulate);
+}
+
+}  // namespace quadruped_mpo
