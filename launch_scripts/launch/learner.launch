@@ -33,6 +33,7 @@
   <arg name="evaluation_episodes" default="preset" doc="episodes of a block, the first of one fixed set of start states (20)"/>
   <arg name="learning" default="true" doc="false: act and store only, no gradient steps (benchmarks)"/>
   <arg name="threads" default="1" doc="threads of the learner's matrix products"/>
+  <arg name="matmul_precision" default="float32" doc="float32 | bfloat16: the learner's large matrix products (bfloat16 needs a CPU with avx512_bf16)"/>
   <arg name="statistics_period" default="1.0" doc="s (wall) between periodic statistics messages; 0: one per episode only"/>
   <arg name="required" default="true" doc="the learner's exit ends the launch (roslaunch itself exits 0 then; roslaunch_checked.py exits 1 when the learner failed)"/>
   <arg name="wait_for_subscribers" default="0" doc="hold the first episode until this many listen to statistics"/>
@@ -73,6 +74,7 @@
     <param if="$(eval arg('mirror_loss_weight') != 'preset')" name="mirror_loss_weight" type="double" value="$(arg mirror_loss_weight)"/>
     <param name="learning" value="$(arg learning)"/>
     <param name="threads" value="$(arg threads)"/>
+    <param name="matmul_precision" value="$(arg matmul_precision)"/>
     <param name="statistics_period" type="double" value="$(arg statistics_period)"/>
     <param name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
     <param name="action_subscribers" value="$(arg action_subscribers)"/>

@@ -50,6 +50,7 @@
   <arg name="evaluation_episodes" default="preset" doc="see learner.launch"/>
   <arg name="learning" default="true" doc="false: act and store only, no gradient steps (benchmarks)"/>
   <arg name="threads" default="1" doc="threads of the learner's matrix products"/>
+  <arg name="matmul_precision" default="float32" doc="float32 | bfloat16: the learner's large matrix products (bfloat16 needs a CPU with avx512_bf16)"/>
   <arg name="publish_rate" default="30" doc="visual: Hz (wall) of the sims' robot topics and tf"/>
   <arg name="statistics_period" default="1.0" doc="s (wall) between periodic statistics messages; 0: one per episode only"/>
   <arg name="required" default="true" doc="the learner's exit ends the launch (roslaunch itself exits 0 then; roslaunch_checked.py exits 1 when the learner failed)"/>
@@ -139,6 +140,7 @@
     <arg name="mirror_loss_weight" value="$(arg mirror_loss_weight)"/>
     <arg name="learning" value="$(arg learning)"/>
     <arg name="threads" value="$(arg threads)"/>
+    <arg name="matmul_precision" value="$(arg matmul_precision)"/>
     <arg name="statistics_period" value="$(arg statistics_period)"/>
     <arg name="required" value="$(arg required)"/>
     <arg name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>

@@ -125,7 +125,8 @@ TEST(LaunchFiles, TrainAndLearnerShareTheLearnersDefaults) {
   ASSERT_EQ(train.status, 0) << train.output;
   ASSERT_EQ(learner.status, 0) << learner.output;
   for (const std::string name : {"condition", "batch_size", "seed", "preset", "mode", "checkpoint_every_steps",
-                                 "threads", "statistics_period", "learning", "resume", "sim_namespaces"}) {
+                                 "threads", "matmul_precision", "statistics_period", "learning", "resume",
+                                 "sim_namespaces"}) {
     EXPECT_EQ(param(train.output, "/learner/" + name), param(learner.output, "/learner/" + name)) << name;
   }
   EXPECT_EQ(param(train.output, "/learner/condition"), "normal");

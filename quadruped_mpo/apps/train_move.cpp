@@ -31,6 +31,12 @@ int main(int argc, char** argv) {
   // Parallel runs of a grid each take one core: the learner's products follow --threads.
   Eigen::setNbThreads(parsed.threads);
   try {
+    quadruped_mpo::setProductPrecision(parsed.matmul_precision);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "train_move: --matmul-precision bfloat16: " << e.what() << "\n";
+    return 2;
+  }
+  try {
     quadruped_mpo::runExperiment(parsed.config, std::cout);
   } catch (const std::exception& e) {
     std::cerr << "train_move: " << e.what() << "\n";

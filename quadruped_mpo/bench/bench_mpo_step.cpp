@@ -3,7 +3,7 @@
 // mirror_loss, equivariant), on 1 and 2 threads: the figure to compare with
 // shared/bench/torch_mpo_step.py on the same machine.
 //   bench_mpo_step [--batch 256,512] [--threads 1,2] [--steps 30]
-//                  [--mode normal,augmented,mirror_loss,equivariant]
+//                  [--mode normal,augmented,mirror_loss,equivariant] [--precision float32,bfloat16]
 //   bench_mpo_step --gemm-peak   (Eigen's float GEMM on one thread, 2048^3, best of 5: the
 //                                 core's peak that bench_vs_pytorch.py compares the step with)
 #include <Eigen/Core>
@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "quadruped_mpo/mpo_learner.h"
+#include "quadruped_mpo/product_precision.h"
 
 namespace {
 
@@ -94,6 +95,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::string batches = "256,512", threads = "1,2", modes = "normal,augmented,mirror_loss,equivariant";
+  std::string precisions = "float32";
   int steps = 30;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
@@ -103,6 +105,8 @@ int main(int argc, char** argv) {
       threads = argv[i + 1];
     } else if (flag == "--mode") {
       modes = argv[i + 1];
+    } else if (flag == "--precision") {
+      precisions = argv[i + 1];
     } else if (flag == "--steps") {
       steps = std::atoi(argv[i + 1]);
     } else {
@@ -116,8 +120,22 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  for (const std::string& precision : split(precisions)) {
+    try {
+      const quadruped_mpo::ProductPrecision p = quadruped_mpo::parseProductPrecision(precision);
+      if (p == quadruped_mpo::ProductPrecision::kBfloat16 && !quadruped_mpo::bf16Unavailable().empty()) {
+        std::fprintf(stderr, "--precision bfloat16: %s\n", quadruped_mpo::bf16Unavailable().c_str());
+        return 2;
+      }
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "--precision: %s\n", e.what());
+      return 2;
+    }
+  }
   std::printf("Eigen %d.%d.%d, SIMD: %s\n", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION,
               Eigen::SimdInstructionSetsInUse());
+  for (const std::string& precision : split(precisions)) {
+  quadruped_mpo::setProductPrecision(quadruped_mpo::parseProductPrecision(precision));
   for (const std::string& t : split(threads)) {
     Eigen::setNbThreads(std::atoi(t.c_str()));
     for (const std::string& b : split(batches)) {
@@ -144,13 +162,14 @@ int main(int argc, char** argv) {
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double cpu = cpuSeconds() - cpu_start;
         // The CPU-time figure (all threads together) tells how much a busy machine distorted the wall figure.
-        std::printf("threads=%d batch=%d N=%d policy=256,256,256 critic=512,512,256 %-11s: %.1f gradient steps/s "
-                    "(%.1f per CPU-second)\n",
-                    Eigen::nbThreads(), config.batch_size, config.num_samples, mode.c_str(), steps / seconds,
-                    steps / cpu);
+        std::printf("threads=%d batch=%d N=%d policy=256,256,256 critic=512,512,256 %-11s %s: %.1f gradient "
+                    "steps/s (%.1f per CPU-second)\n",
+                    Eigen::nbThreads(), config.batch_size, config.num_samples, mode.c_str(), precision.c_str(),
+                    steps / seconds, steps / cpu);
         std::fflush(stdout);
       }
     }
+  }
   }
   return 0;
 }

@@ -5,6 +5,7 @@ PyTorch's (shared/bench/torch_mpo_step.py), interleaved, with every thread pool 
     bench_vs_pytorch.py [--runs 10] [--batches 256,512] [--steps 20] [--cpus 0,1]
                         [--bench devel/lib/quadruped_mpo/bench_mpo_step]
                         [--torch-script ../shared/bench/torch_mpo_step.py] [--markdown FILE]
+                        [--bfloat16] [--no-torch]
 
 What it measures, each figure as min / median / max over --runs runs:
 - one thread, per batch size: bench_mpo_step (normal) and the PyTorch step, alternately (run r of
@@ -18,7 +19,10 @@ What it measures, each figure as min / median / max over --runs runs:
   layer sizes, see step_gflop);
 - two threads: bench_mpo_step --threads 2 on both --cpus against --threads 1, interleaved, and the
   ceiling two threads could reach here: two one-thread processes at once, one per core (the sum of
-  their rates over one process's alone).
+  their rates over one process's alone);
+- with --bfloat16: bench_mpo_step --precision bfloat16 against float32, interleaved, on 1 and 2
+  threads (the avx512_bf16 products of product_precision.h; needs such a CPU);
+- --no-torch leaves out PyTorch and the two-thread table (the bfloat16 table alone, quickly).
 The machine should be otherwise idle: the script cannot tell a busy machine from a slow one, but it
 prints the load average before and after.
 """
@@ -108,28 +112,46 @@ def main():
     parser.add_argument("--bench", default=os.path.join(repo, "devel", "lib", "quadruped_mpo", "bench_mpo_step"))
     parser.add_argument("--torch-script", default=os.path.join(repo, "..", "shared", "bench", "torch_mpo_step.py"))
     parser.add_argument("--markdown", help="also write the table to this file")
+    parser.add_argument("--bfloat16", action="store_true", help="also bfloat16 products against float32")
+    parser.add_argument("--no-torch", action="store_true", help="no PyTorch rows and no two-thread table")
     args = parser.parse_args()
     cpus = args.cpus.split(",")
     if args.runs < 1 or len(cpus) != 2:
         parser.error("--runs must be >= 1 and --cpus two CPUs, got %d and %r" % (args.runs, args.cpus))
     for path, flag in ((args.bench, "--bench"), (args.torch_script, "--torch-script")):
+        if flag == "--torch-script" and args.no_torch:
+            continue
         if not os.path.exists(path):
             parser.error("%s: %s does not exist" % (flag, path))
     batches = [int(b) for b in args.batches.split(",")]
-    ours = lambda b, t: [args.bench, "--mode", "normal", "--batch", str(b), "--threads", str(t), "--steps", str(args.steps)]
+    ours = lambda b, t, p="float32": [args.bench, "--mode", "normal", "--batch", str(b), "--threads", str(t),
+                                      "--steps", str(args.steps), "--precision", p]
     theirs = lambda b: ["/usr/bin/python3", args.torch_script, "--batch", str(b), "--threads", "1", "--steps", str(args.steps)]
     load_before = os.getloadavg()
 
     # The kernel OpenBLAS picked, and the GEMM peaks of one core.
-    verbose = run(theirs(batches[0])[:2] + ["--batch", "16", "--threads", "1", "--steps", "1"], cpus[0], {"OPENBLAS_VERBOSE": "2"})
-    core = re.search(r"Core: (\S+)", verbose)
-    kernel = core.group(1) if core else "not reported (is PyTorch using OpenBLAS?)"
-    blas_peak = openblas_sgemm_peak(cpus[0])
+    if not args.no_torch:
+        verbose = run(theirs(batches[0])[:2] + ["--batch", "16", "--threads", "1", "--steps", "1"], cpus[0],
+                      {"OPENBLAS_VERBOSE": "2"})
+        core = re.search(r"Core: (\S+)", verbose)
+        kernel = core.group(1) if core else "not reported (is PyTorch using OpenBLAS?)"
+        blas_peak = openblas_sgemm_peak(cpus[0])
     eigen_peak = float(re.search(r"([0-9.]+) GFLOP/s", run([args.bench, "--gemm-peak"], cpus[0])).group(1))
-    peak = max(blas_peak, eigen_peak)
+    peak = eigen_peak if args.no_torch else max(blas_peak, eigen_peak)
 
-    rows, two = [], []
-    for b in batches:
+    rows, two, low = [], [], []
+    for b in batches if args.bfloat16 else []:
+        # float32 and bfloat16 alternately, the order swapped every run, on 1 thread and on 2.
+        for t, where in ((1, cpus[0]), (2, args.cpus)):
+            f32, bf16 = [], []
+            for r in range(args.runs):
+                pair = [(f32, ours(b, t)), (bf16, ours(b, t, "bfloat16"))]
+                for into, cmd in (pair if r % 2 == 0 else pair[::-1]):
+                    into.append(rate(run(cmd, where), " ".join(cmd)))
+            low.append((b, t, f32, bf16))
+            print("batch %d, %d thread(s): float32 %s, bfloat16 %s gradient steps/s" % (b, t, fmt(f32), fmt(bf16)),
+                  flush=True)
+    for b in [] if args.no_torch else batches:
         mine, torch_rates = [], []
         for r in range(args.runs):
             pair = [("mine", ours(b, 1)), ("torch", theirs(b))]
@@ -138,7 +160,7 @@ def main():
         rows.append((b, mine, torch_rates))
         print("batch %d, 1 thread: project %s, PyTorch %s gradient steps/s (min / median / max of %d)" %
               (b, fmt(mine), fmt(torch_rates), args.runs), flush=True)
-    for b in batches:
+    for b in [] if args.no_torch else batches:
         one, both, pair_sum = [], [], []
         for r in range(args.runs):
             one.append(rate(run(ours(b, 1), cpus[0]), "1 thread"))
@@ -151,32 +173,46 @@ def main():
         print("batch %d: 1 thread %s, 2 threads %s, two 1-thread processes together %s" %
               (b, fmt(one), fmt(both), fmt(pair_sum)), flush=True)
 
+    flags = " ".join(f for f, on in (("--bfloat16", args.bfloat16), ("--no-torch", args.no_torch)) if on)
     lines = [
-        "Measured %s by `quadruped_mpo/bench/bench_vs_pytorch.py --runs %d --steps %d` (load average %.2f before, "
+        "Measured %s by `quadruped_mpo/bench/bench_vs_pytorch.py --runs %d --steps %d%s` (load average %.2f before, "
         "%.2f after). Reference networks (policy 256-256-256, critic 512-512-256), N 20, normal MPO; "
         "min / median / max of %d interleaved runs each; threads pinned (taskset, OMP/OPENBLAS/MKL_NUM_THREADS=1, "
         "torch.set_num_threads(1))." % (time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), args.runs, args.steps,
-                                        load_before[0], os.getloadavg()[0], args.runs),
+                                        " " + flags if flags else "", load_before[0], os.getloadavg()[0], args.runs),
         "",
-        "OpenBLAS kernel (PyTorch's BLAS): %s. One core's sgemm peak: OpenBLAS %.1f GFLOP/s, Eigen %.1f GFLOP/s." %
-        (kernel, blas_peak, eigen_peak),
-        "",
-        "| batch | project, steps/s | PyTorch, steps/s | ratio to PyTorch's median | ratio to PyTorch's best | "
-        "GFLOP per step | project GFLOP/s (median) | share of the sgemm peak |",
-        "|---|---|---|---|---|---|---|---|",
     ]
+    if args.no_torch:
+        lines += ["One core's sgemm peak: Eigen %.1f GFLOP/s." % eigen_peak]
+    else:
+        lines += [
+            "OpenBLAS kernel (PyTorch's BLAS): %s. One core's sgemm peak: OpenBLAS %.1f GFLOP/s, Eigen %.1f GFLOP/s." %
+            (kernel, blas_peak, eigen_peak),
+            "",
+            "| batch | project, steps/s | PyTorch, steps/s | ratio to PyTorch's median | ratio to PyTorch's best | "
+            "GFLOP per step | project GFLOP/s (median) | share of the sgemm peak |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
     for b, mine, torch_rates in rows:
         g = step_gflop(b)
         med = statistics.median(mine)
         lines.append("| %d | %s | %s | %.2fx | %.2fx | %.2f | %.0f | %.0f%% |" %
                      (b, fmt(mine), fmt(torch_rates), med / statistics.median(torch_rates), med / max(torch_rates),
                       g, med * g, 100 * med * g / peak))
-    lines += ["", "| batch | 1 thread | 2 threads | speed-up (medians) | two 1-thread processes at once (sum) | "
-              "ceiling (sum / 1 thread, medians) |", "|---|---|---|---|---|---|"]
+    if two:
+        lines += ["", "| batch | 1 thread | 2 threads | speed-up (medians) | two 1-thread processes at once (sum) | "
+                  "ceiling (sum / 1 thread, medians) |", "|---|---|---|---|---|---|"]
     for b, one, both, pair_sum in two:
         lines.append("| %d | %s | %s | %.2fx | %s | %.2fx |" %
                      (b, fmt(one), fmt(both), statistics.median(both) / statistics.median(one), fmt(pair_sum),
                       statistics.median(pair_sum) / statistics.median(one)))
+    if low:
+        lines += ["", "| batch | threads | float32, steps/s | bfloat16, steps/s | bfloat16 / float32 (medians) | "
+                  "bfloat16 step GFLOP/s (median) | per core, against one core's float32 sgemm peak |", "|---|---|---|---|---|---|---|"]
+    for b, t, f32, bf16 in low:
+        g, med = step_gflop(b), statistics.median(bf16)
+        lines.append("| %d | %d | %s | %s | %.2fx | %.0f | %.0f%% |" %
+                     (b, t, fmt(f32), fmt(bf16), med / statistics.median(f32), med * g, 100 * med * g / t / peak))
     table = "\n".join(lines) + "\n"
     print("\n" + table)
     if args.markdown:

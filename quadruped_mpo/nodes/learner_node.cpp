@@ -42,6 +42,7 @@
 #include "quadruped_mpo/agent.h"
 #include "quadruped_mpo/agent_fields.h"
 #include "quadruped_mpo/learner_thread.h"
+#include "quadruped_mpo/product_precision.h"
 #include "quadruped_mpo/training_run.h"
 #include "statistics_message.h"
 #include "sim_channel.h"
@@ -69,6 +70,11 @@ class LearnerNode {
   LearnerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh) {
     readParameters(pnh);
     Eigen::setNbThreads(config_.threads);
+    try {
+      quadruped_mpo::setProductPrecision(quadruped_mpo::parseProductPrecision(config_.matmul_precision));
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument("parameter ~matmul_precision = bfloat16: " + std::string(e.what()));
+    }
     statistics_pub_ = nh_.advertise<quadruped_msgs::LearnerStatistics>("statistics", 100);
     // One channel per sim: its step topic (subscribed first: a paced sim steps on while it
     // connects, and the connection must be up by the first reset), action topic, reset service.

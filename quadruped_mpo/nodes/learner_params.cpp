@@ -66,6 +66,9 @@ void LearnerNodeConfig::validate() const {
     bad("statistics_period", std::to_string(statistics_period), "is not a period >= 0");
   }
   if (threads < 1) bad("threads", std::to_string(threads), "is below 1");
+  if (matmul_precision != "float32" && matmul_precision != "bfloat16") {
+    bad("matmul_precision", "'" + matmul_precision + "'", "is not float32 or bfloat16");
+  }
   if (!(std::isfinite(shutdown_grace) && shutdown_grace >= 0)) {
     bad("shutdown_grace", std::to_string(shutdown_grace), "is not a time >= 0");
   }
@@ -82,8 +85,8 @@ constexpr const char* kUsage =
     "  ~preset default|paper, ~condition normal|augmented, ~mode lockstep|free, ~sim_namespaces '',\n"
     "  ~mirror_map_topic mirror_map, ~use_mirror true, ~checkpoint_dir learner, ~csv_path '',\n"
     "  ~resume ''|auto|FILE, ~checkpoint_every_steps 20000, ~max_environment_steps 0, ~max_gradient_steps 0,\n"
-    "  ~learning true, ~statistics_period 1.0, ~threads 1, ~wait_for_subscribers 0, ~action_subscribers 1,\n"
-    "  ~answer_timeout 10.0, ~shutdown_grace 5.0, ~record_bag '' (learner_params.h says what each does)\n"
+    "  ~learning true, ~statistics_period 1.0, ~threads 1, ~matmul_precision float32, ~wait_for_subscribers 0,\n"
+    "  ~action_subscribers 1, ~answer_timeout 10.0, ~shutdown_grace 5.0, ~record_bag '' (learner_params.h says what each does)\n"
     "  and the agent's hyper-parameters (agent_fields.h; defaults of the preset default):\n";
 
 std::string scheduleText(bool learning, const quadruped_mpo::AgentConfig& config) {
@@ -110,6 +113,7 @@ LearnerNodeConfig readNodeConfig(ParamReader* reader) {
   reader->read("learning", &config.learning);
   reader->read("statistics_period", &config.statistics_period);
   reader->read("threads", &config.threads);
+  reader->read("matmul_precision", &config.matmul_precision);
   reader->read("wait_for_subscribers", &config.wait_for_subscribers);
   reader->read("action_subscribers", &config.action_subscribers);
   reader->read("answer_timeout", &config.answer_timeout);

@@ -36,6 +36,7 @@ struct LearnerNodeConfig {
   bool learning = true;                    // false: act and store only (benchmarks)
   double statistics_period = 1.0;          // s (wall) between periodic statistics; 0: one per episode only
   int threads = 1;                         // Eigen/OpenMP threads of the learner's products
+  std::string matmul_precision = "float32";  // float32 | bfloat16 (product_precision.h; needs avx512_bf16)
   int wait_for_subscribers = 0;            // hold the first episode until this many listen to statistics
   int action_subscribers = 1;              // ... and until this many listen to each sim's actions (+1: a recorder)
   double shutdown_grace = 5.0;             // s (wall) a signal waits for the running episode to end

@@ -154,6 +154,12 @@ int main(int argc, char** argv) {
   }
   Eigen::setNbThreads(parsed.experiment.threads);
   try {
+    quadruped_mpo::setProductPrecision(parsed.experiment.matmul_precision);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "train_from_bag: --matmul-precision bfloat16: " << e.what() << "\n";
+    return 2;
+  }
+  try {
     return run(parsed);
   } catch (const std::exception& e) {
     std::cerr << "train_from_bag: " << e.what() << "\n";

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "quadruped_mpo/experiment.h"
+#include "quadruped_mpo/product_precision.h"
 
 namespace quadruped_mpo {
 
@@ -16,6 +17,7 @@ std::string experimentUsage();
 struct ExperimentArguments {
   ExperimentConfig config;
   int threads = 1;     // Eigen/OpenMP threads of the learner
+  ProductPrecision matmul_precision = ProductPrecision::kFloat32;  // of the networks' large products
   bool help = false;   // --help was given
 };
 

@@ -31,6 +31,8 @@ constexpr const char* kRunUsage =
     "  --action-space canonical|raw policy [-1, 1] mapped onto each actuator's range (canonical), or clipped (raw)\n"
     "  --learning-rate X            Adam rate of policy and critic alike (3e-4)\n"
     "  --threads T                  Eigen/OpenMP threads of the learner (1)\n"
+    "  --matmul-precision P         float32|bfloat16: the networks' large matrix products (float32;\n"
+    "                               bfloat16 needs oneDNN and a CPU with avx512_bf16)\n"
     "  --quiet                      no progress lines\n"
     "  --help                       this text\n"
     "the agent's hyper-parameters (agent_fields.h; defaults of the preset default):\n";
@@ -90,6 +92,13 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
     }
     else if (arg == "--action-space") config.action_space = quadruped_sim::parseActionSpace(value.c_str());
     else if (arg == "--threads") parseField(arg, value, &parsed.threads);
+    else if (arg == "--matmul-precision") {
+      try {
+        parsed.matmul_precision = parseProductPrecision(value);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("--matmul-precision: " + std::string(e.what()));
+      }
+    }
     else {
       // An agent field by its flag (agent_fields.h).
       bool known = false;
