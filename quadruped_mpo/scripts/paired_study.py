@@ -138,9 +138,11 @@ def main(argv):
     if not panels:
         print("paired_study: no runs in %s" % args.study_dir, file=sys.stderr)
         return 1
-    rng = np.random.default_rng(args.seed)
     lines = ["# Paired comparison: %s against %s" % (args.treatment, args.baseline), ""]
     for (task, batch) in sorted(panels):
+        # Each panel's bootstrap draws from its own stream of --seed, so that a panel's intervals do
+        # not depend on which other panels the directory holds.
+        rng = np.random.default_rng(args.seed)
         lines += panel_text(task, batch, panels[(task, batch)], args, rng)
     text = "\n".join(lines) + "\n"
     with open(args.output or os.path.join(args.study_dir, "comparison.md"), "w") as out:
