@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The README's main job: set up and build, then a short visible training run of MPO with mirrored
 # data on the quadruped's walk task through the ROS graph (roslaunch train.launch: sim, symmetry
-# node, learner in lockstep, one core for learning), and its learning curve.
+# node, learner in lockstep, two learner threads), and its learning curve.
 # Leaves learning_curve.csv, learning_curve.png and checkpoint.bin in the results directory it
 # names at the end (default results/main_job/ in the repository; QUADRUPED_RESULTS_DIR overrides).
 # QUADRUPED_TRAIN_ENV_STEPS sets the budget (default 40000 environment steps: a few minutes on 2
@@ -16,9 +16,9 @@ set +u; source devel/setup.bash; set -u
 
 results=${QUADRUPED_RESULTS_DIR:-$repo/results/main_job}
 env_steps=${QUADRUPED_TRAIN_ENV_STEPS:-40000}
-# One learner thread: two were slower here (the lockstep sim waits on each step either way, and at
-# these network sizes a step is too short to gain from a second thread; README, Benchmarks).
-threads=${QUADRUPED_TRAIN_THREADS:-1}
+# Two learner threads: 1.1-1.4x faster than one on a 2-core Zen 5, 8% slower on a 2-core Skylake
+# whose sim shared the second core (README, Benchmarks); the curve is the same for any count.
+threads=${QUADRUPED_TRAIN_THREADS:-2}
 echo "train: walk, augmented, batch 256, seed 0, ${env_steps} environment steps, ${threads} learner threads -> ${results}"
 
 # A fresh run each time (resume:=auto would continue an earlier one instead), through the ROS
