@@ -120,56 +120,59 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // Every precision parsed, and bfloat16 checked to run here, before any measurement.
+  std::vector<quadruped_mpo::ProductPrecision> precision_list;
   for (const std::string& precision : split(precisions)) {
     try {
-      const quadruped_mpo::ProductPrecision p = quadruped_mpo::parseProductPrecision(precision);
-      if (p == quadruped_mpo::ProductPrecision::kBfloat16 && !quadruped_mpo::bf16Unavailable().empty()) {
-        std::fprintf(stderr, "--precision bfloat16: %s\n", quadruped_mpo::bf16Unavailable().c_str());
-        return 2;
-      }
+      precision_list.push_back(quadruped_mpo::parseProductPrecision(precision));
     } catch (const std::invalid_argument& e) {
       std::fprintf(stderr, "--precision: %s\n", e.what());
+      return 2;
+    }
+    const std::string why = quadruped_mpo::bf16Unavailable();
+    if (precision_list.back() == quadruped_mpo::ProductPrecision::kBfloat16 && !why.empty()) {
+      std::fprintf(stderr, "--precision bfloat16: %s\n", why.c_str());
       return 2;
     }
   }
   std::printf("Eigen %d.%d.%d, SIMD: %s\n", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION,
               Eigen::SimdInstructionSetsInUse());
-  for (const std::string& precision : split(precisions)) {
-  quadruped_mpo::setProductPrecision(quadruped_mpo::parseProductPrecision(precision));
-  for (const std::string& t : split(threads)) {
-    Eigen::setNbThreads(std::atoi(t.c_str()));
-    for (const std::string& b : split(batches)) {
-      for (const std::string& mode : split(modes)) {
-        MpoConfig config;
-        // The reference sizes (the project's defaults are smaller; the comparison with PyTorch's
-        // step is made at these).
-        config.policy_layers = {256, 256, 256};
-        config.critic_layers = {512, 512, 256};
-        config.batch_size = std::atoi(b.c_str());
-        // The condition's switch (the agent's applyCondition; the bench links the core only).
-        config.augmentation = mode == "augmented";
-        config.mirror_loss = mode == "mirror_loss";
-        config.equivariant = mode == "equivariant";
-        std::mt19937_64 rng(0);
-        // Every mode gets the mirror, so each reports the mirror-error statistic.
-        const MpoMirror mirror{randomMirror(config.observation_dim, rng), randomMirror(config.action_dim, rng)};
-        MpoLearner learner(config, mirror);
-        const TransitionBatch batch = randomBatch(config.observation_dim, config.action_dim, config.batch_size, rng);
-        for (int k = 0; k < 3; ++k) learner.update(batch);
-        const auto start = std::chrono::steady_clock::now();
-        const double cpu_start = cpuSeconds();
-        for (int k = 0; k < steps; ++k) learner.update(batch);
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const double cpu = cpuSeconds() - cpu_start;
-        // The CPU-time figure (all threads together) tells how much a busy machine distorted the wall figure.
-        std::printf("threads=%d batch=%d N=%d policy=256,256,256 critic=512,512,256 %-11s %s: %.1f gradient "
-                    "steps/s (%.1f per CPU-second)\n",
-                    Eigen::nbThreads(), config.batch_size, config.num_samples, mode.c_str(), precision.c_str(),
-                    steps / seconds, steps / cpu);
-        std::fflush(stdout);
+  for (const quadruped_mpo::ProductPrecision precision : precision_list) {
+    quadruped_mpo::setProductPrecision(precision);
+    for (const std::string& t : split(threads)) {
+      Eigen::setNbThreads(std::atoi(t.c_str()));
+      for (const std::string& b : split(batches)) {
+        for (const std::string& mode : split(modes)) {
+          MpoConfig config;
+          // The reference sizes (the project's defaults are smaller; the comparison with PyTorch's
+          // step is made at these).
+          config.policy_layers = {256, 256, 256};
+          config.critic_layers = {512, 512, 256};
+          config.batch_size = std::atoi(b.c_str());
+          // The condition's switch (the agent's applyCondition; the bench links the core only).
+          config.augmentation = mode == "augmented";
+          config.mirror_loss = mode == "mirror_loss";
+          config.equivariant = mode == "equivariant";
+          std::mt19937_64 rng(0);
+          // Every mode gets the mirror, so each reports the mirror-error statistic.
+          const MpoMirror mirror{randomMirror(config.observation_dim, rng), randomMirror(config.action_dim, rng)};
+          MpoLearner learner(config, mirror);
+          const TransitionBatch batch = randomBatch(config.observation_dim, config.action_dim, config.batch_size, rng);
+          for (int k = 0; k < 3; ++k) learner.update(batch);
+          const auto start = std::chrono::steady_clock::now();
+          const double cpu_start = cpuSeconds();
+          for (int k = 0; k < steps; ++k) learner.update(batch);
+          const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          const double cpu = cpuSeconds() - cpu_start;
+          // The CPU-time figure (all threads together) tells how much a busy machine distorted the wall figure.
+          std::printf("threads=%d batch=%d N=%d policy=256,256,256 critic=512,512,256 %-11s %s: %.1f gradient "
+                      "steps/s (%.1f per CPU-second)\n",
+                      Eigen::nbThreads(), config.batch_size, config.num_samples, mode.c_str(),
+                      quadruped_mpo::productPrecisionName(precision), steps / seconds, steps / cpu);
+          std::fflush(stdout);
+        }
       }
     }
-  }
   }
   return 0;
 }

@@ -8,6 +8,7 @@
 
 #include "quadruped_mpo/agent_fields.h"
 #include "quadruped_mpo/presets.h"
+#include "quadruped_mpo/product_precision.h"
 
 namespace quadruped_mpo_node {
 
@@ -66,7 +67,10 @@ void LearnerNodeConfig::validate() const {
     bad("statistics_period", std::to_string(statistics_period), "is not a period >= 0");
   }
   if (threads < 1) bad("threads", std::to_string(threads), "is below 1");
-  if (matmul_precision != "float32" && matmul_precision != "bfloat16") {
+  // The library's own parser decides which names exist.
+  try {
+    quadruped_mpo::parseProductPrecision(matmul_precision);
+  } catch (const std::invalid_argument&) {
     bad("matmul_precision", "'" + matmul_precision + "'", "is not float32 or bfloat16");
   }
   if (!(std::isfinite(shutdown_grace) && shutdown_grace >= 0)) {
