@@ -3,10 +3,12 @@
 // skipped, checkpoints at the cadence in environment steps, one done marker, one progress line,
 // a failing checkpoint reported while the run goes on, bad settings refused by name; and the
 // free-running schedule's learner thread.
+#include <chrono>
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -306,8 +308,13 @@ TEST(LearnerThread, StepsAFreeRunningAgentUntilStoppedAndRefusesALockstepOne) {
   ToyEnv env(kEpisodeSteps);
   {
     LearnerThread thread(&agent);
-    // Acting fills the replay; the thread learns from it meanwhile.
-    for (int e = 0; e < 200 && agent.gradientSteps() < 20; ++e) testing::runEpisodes(agent, env, 1);
+    // Acting fills the replay; the thread learns from it meanwhile. Acting is bounded by a deadline
+    // rather than a count of episodes: on a fast core 200 toy episodes end inside the thread's first
+    // 5 ms nap, before it has looked at the replay once.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (agent.gradientSteps() < 20 && std::chrono::steady_clock::now() < deadline) {
+      testing::runEpisodes(agent, env, 1);
+    }
     thread.stop();
   }
   EXPECT_GE(agent.gradientSteps(), 1);
