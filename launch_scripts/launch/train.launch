@@ -55,6 +55,7 @@
   <arg name="statistics_period" default="1.0" doc="s (wall) between periodic statistics messages; 0: one per episode only"/>
   <arg name="required" default="true" doc="the learner's exit ends the launch (roslaunch itself exits 0 then; roslaunch_checked.py exits 1 when the learner failed)"/>
   <arg name="wait_for_subscribers" default="0" doc="learner: hold the start until this many listen to statistics"/>
+  <arg name="action_subscribers" default="1" doc="learner: ... and until this many listen to each sim's action topic (the sim itself, +1 for each recorder or echo of it)"/>
   <!-- record:=true: the learner itself writes every step it trains on and every action it sends to
        the bag (lossless under load), with its options and robot_description, for train_from_bag
        (offline training: rosrun quadruped_mpo train_from_bag with the bag and an output directory). -->
@@ -144,6 +145,7 @@
     <arg name="statistics_period" value="$(arg statistics_period)"/>
     <arg name="required" value="$(arg required)"/>
     <arg name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
+    <arg name="action_subscribers" value="$(arg action_subscribers)"/>
     <arg name="record_bag" value="$(eval arg('bag') if arg('record') else 'none')"/>
   </include>
 </launch>

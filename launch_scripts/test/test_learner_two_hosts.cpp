@@ -44,8 +44,7 @@ namespace {
 const char* kAddressA = "10.213.7.1";
 const char* kAddressB = "10.213.7.2";
 const int kEpisodeSteps = 50;
-// Long enough for the remote sim to join: the local sim alone runs 300 steps in about 0.6 s, and on a
-// loaded machine the remote sim's first reset over the veth pair once came after that (simb 0 steps).
+// Both sims share it; the learner starts only when both listen to its actions (see action_subscribers).
 const int kBudget = 1500;
 
 std::string shellQuote(const std::string& s) {
@@ -130,6 +129,10 @@ class HostBWatch {
     sim0_steps_ = nh_.subscribe<quadruped_msgs::EnvStep>("/step", 5000, [this](const quadruped_msgs::EnvStep::ConstPtr& m) {
       sim0_stepped += m->step_index > 0;
     });
+    // Sim 0's actions too: the learner waits for the same number of action listeners on every sim.
+    sim0_actions_ = nh_.subscribe<quadruped_msgs::Action>("/action", 5000, [this](const quadruped_msgs::Action::ConstPtr&) {
+      ++sim0_actions;
+    });
     refused_ = nh_.subscribe<quadruped_msgs::RefusedActions>(
         "/simb/refused_actions", 10, [this](const quadruped_msgs::RefusedActions::ConstPtr& m) { refused = m; });
   }
@@ -140,10 +143,11 @@ class HostBWatch {
   std::vector<quadruped_msgs::Action::ConstPtr> actions;
   quadruped_msgs::RefusedActions::ConstPtr refused;
   int sim0_stepped = 0;  // steps of sim 0 (host A) after a reset
+  int sim0_actions = 0;  // the learner's actions to sim 0
 
  private:
   ros::NodeHandle nh_;
-  ros::Subscriber steps_, actions_, refused_, sim0_steps_;
+  ros::Subscriber steps_, actions_, refused_, sim0_steps_, sim0_actions_;
 };
 
 // A node's XML-RPC URI as the master has it.
@@ -289,10 +293,13 @@ TEST_F(LearnerTwoHosts, ARemoteSimsStepsReachTheLearnerAndItsActionsComeBack) {
                           "max_environment_steps:=" + std::to_string(kBudget), "episode_steps:=" + std::to_string(kEpisodeSteps),
                           "condition:=augmented", "batch:=16", "policy_layers:=16", "critic_layers:=16",
                           "min_replay_size:=50", "evaluation_interval:=0", "statistics_period:=0", "publish_rate:=10",
-                          "wait_for_subscribers:=1",
+                          "wait_for_subscribers:=1", "action_subscribers:=2",
                           "output_dir:=" + out});
   // The learner holds its start until the statistics have a listener: sim 0 is heard here first,
-  // so that none of its steps goes by unheard.
+  // so that none of its steps goes by unheard. It also holds it until two listen to each sim's
+  // actions: the sim and this test's watch. With one, the watch alone let it start before simb had joined, and
+  // simb waited for a first action that had gone out before its subscription connected, while sim 0
+  // ran the whole budget in less than the 10 s before an answer is sent again (simb 0 steps).
   ASSERT_TRUE(spinUntil([&] { return watch.hearsSim0(); }, 60.0)) << "sim 0 not heard on host B\n" << logs();
   StatisticsLog statistics;
   ASSERT_TRUE(spinUntil([&] { return fileExists(out + "/done"); }, 120.0)) << "the learner wrote no done marker\n" << logs();
@@ -331,6 +338,7 @@ TEST_F(LearnerTwoHosts, ARemoteSimsStepsReachTheLearnerAndItsActionsComeBack) {
   EXPECT_GE(stepped, kEpisodeSteps) << "simb ran less than an episode";
   EXPECT_GE(episodes, 1) << "simb finished no episode";
   EXPECT_GE(seeds.size(), 1u);
+  EXPECT_GT(watch.sim0_actions, 0) << "no action of the learner to sim 0 heard on host B";
   EXPECT_FALSE(statistics.all().empty()) << "no statistics of the learner heard on host B";
   ASSERT_TRUE(watch.refused) << "simb's refusal count not heard";
   EXPECT_EQ(watch.refused->count, 0u) << "simb refused actions";
