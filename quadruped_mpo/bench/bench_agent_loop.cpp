@@ -12,13 +12,13 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
-#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "quadruped_mpo/experiment.h"
+#include "quadruped_mpo/mpo_fields.h"
 #include "quadruped_sim/seed_sequence.h"
 
 namespace {
@@ -44,13 +44,6 @@ std::string loadAverage() {
   return a + " " + b + " " + c;
 }
 
-std::vector<int> layers(const char* text) {
-  std::vector<int> out;
-  std::stringstream parts(text);
-  for (std::string part; std::getline(parts, part, ',');) out.push_back(std::atoi(part.c_str()));
-  return out;
-}
-
 // Runs `steps` environment steps through the agent (resetting as episodes end).
 void drive(Agent& agent, MoveEnv& env, std::int64_t steps, quadruped_sim::TimeStep& step, std::uint64_t& episode) {
   std::vector<double> action(MoveEnv::kActionSize);
@@ -73,22 +66,26 @@ void drive(Agent& agent, MoveEnv& env, std::int64_t steps, quadruped_sim::TimeSt
 int main(int argc, char** argv) {
   std::vector<int> policy_layers{64, 64}, critic_layers{128, 128};
   int updates = 100;
-  std::int64_t env_steps = 4000;
+  std::uint64_t env_steps = 4000;
   int threads = 1;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string arg = argv[i];
-    if (arg == "--policy-layers") policy_layers = layers(argv[i + 1]);
-    else if (arg == "--critic-layers") critic_layers = layers(argv[i + 1]);
-    else if (arg == "--updates") updates = std::atoi(argv[i + 1]);
-    else if (arg == "--env-steps") env_steps = std::atoll(argv[i + 1]);
-    else if (arg == "--threads") threads = std::atoi(argv[i + 1]);
-    else {
-      std::fprintf(stderr, "bench_agent_loop: unknown argument %s\n", arg.c_str());
-      return 2;
+  // Each value parsed whole (parseField: "12x" or "1.5" for a count is refused by its flag), and
+  // every count at least 1, before anything is measured.
+  try {
+    for (int i = 1; i + 1 < argc; i += 2) {
+      const std::string arg = argv[i], value = argv[i + 1];
+      if (arg == "--policy-layers") quadruped_mpo::parseField(arg, value, &policy_layers);
+      else if (arg == "--critic-layers") quadruped_mpo::parseField(arg, value, &critic_layers);
+      else if (arg == "--updates") quadruped_mpo::parseField(arg, value, &updates);
+      else if (arg == "--env-steps") quadruped_mpo::parseField(arg, value, &env_steps);
+      else if (arg == "--threads") quadruped_mpo::parseField(arg, value, &threads);
+      else throw std::invalid_argument("unknown argument " + arg);
     }
-  }
-  if (threads < 1) {
-    std::fprintf(stderr, "bench_agent_loop: --threads must be >= 1, got %d\n", threads);
+    if (argc % 2 == 0) throw std::invalid_argument(std::string(argv[argc - 1]) + " has no value");
+    if (updates < 1) throw std::invalid_argument("--updates must be >= 1, got " + std::to_string(updates));
+    if (env_steps < 1) throw std::invalid_argument("--env-steps must be >= 1, got 0");
+    if (threads < 1) throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(threads));
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "bench_agent_loop: %s\n", e.what());
     return 2;
   }
   Eigen::setNbThreads(threads);
@@ -130,7 +127,7 @@ int main(int argc, char** argv) {
       wall = wallSeconds();
       cpu = cpuSeconds();
       const std::int64_t before = agent.gradientSteps();
-      drive(agent, env2, env_steps, step, episode);
+      drive(agent, env2, static_cast<std::int64_t>(env_steps), step, episode);
       const double loop_wall = env_steps / (wallSeconds() - wall), loop_cpu = env_steps / (cpuSeconds() - cpu);
       std::printf("%-6d %-10s | %13.1f %14.1f | %13.1f %14.1f   (%lld updates in the loop)\n", batch,
                   augmented ? "augmented" : "normal", learner_wall, learner_cpu, loop_wall, loop_cpu,

@@ -15,9 +15,11 @@
 #include <cstdlib>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "quadruped_mpo/mpo_fields.h"
 #include "quadruped_mpo/mpo_learner.h"
 #include "quadruped_mpo/product_precision.h"
 
@@ -34,6 +36,14 @@ std::vector<std::string> split(const std::string& list) {
   std::stringstream in(list);
   for (std::string item; std::getline(in, item, ',');) items.push_back(item);
   return items;
+}
+
+// Appends text, a whole integer of at least 1, to counts; std::invalid_argument naming flag otherwise.
+void parseCount(const std::string& flag, const std::string& text, std::vector<int>* counts) {
+  int count = 0;
+  quadruped_mpo::parseField(flag, text, &count);
+  if (count < 1) throw std::invalid_argument(flag + " must be >= 1, got " + text);
+  counts->push_back(count);
 }
 
 // A stand-in mirror like the PyTorch script's: a random signed permutation, here an involution
@@ -108,11 +118,26 @@ int main(int argc, char** argv) {
     } else if (flag == "--precision") {
       precisions = argv[i + 1];
     } else if (flag == "--steps") {
-      steps = std::atoi(argv[i + 1]);
+      try {
+        quadruped_mpo::parseField(flag, argv[i + 1], &steps);
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 2;
+      }
     } else {
       std::fprintf(stderr, "unknown flag %s\n", flag.c_str());
       return 2;
     }
+  }
+  // Every count parsed whole and at least 1 before any measurement.
+  std::vector<int> thread_list, batch_list;
+  try {
+    for (const std::string& t : split(threads)) parseCount("--threads", t, &thread_list);
+    for (const std::string& b : split(batches)) parseCount("--batch", b, &batch_list);
+    if (steps < 1) throw std::invalid_argument("--steps must be >= 1, got " + std::to_string(steps));
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
   }
   for (const std::string& mode : split(modes)) {
     if (mode != "normal" && mode != "augmented" && mode != "mirror_loss" && mode != "equivariant") {
@@ -139,16 +164,16 @@ int main(int argc, char** argv) {
               Eigen::SimdInstructionSetsInUse());
   for (const quadruped_mpo::ProductPrecision precision : precision_list) {
     quadruped_mpo::setProductPrecision(precision);
-    for (const std::string& t : split(threads)) {
-      Eigen::setNbThreads(std::atoi(t.c_str()));
-      for (const std::string& b : split(batches)) {
+    for (const int t : thread_list) {
+      Eigen::setNbThreads(t);
+      for (const int b : batch_list) {
         for (const std::string& mode : split(modes)) {
           MpoConfig config;
           // The reference sizes (the project's defaults are smaller; the comparison with PyTorch's
           // step is made at these).
           config.policy_layers = {256, 256, 256};
           config.critic_layers = {512, 512, 256};
-          config.batch_size = std::atoi(b.c_str());
+          config.batch_size = b;
           // The condition's switch (the agent's applyCondition; the bench links the core only).
           config.augmentation = mode == "augmented";
           config.mirror_loss = mode == "mirror_loss";
