@@ -27,7 +27,7 @@
   <arg name="init_stddev" default="preset" doc="initial policy stddev (0.7)"/>
   <arg name="n_step" default="preset" doc="n-step return length (5)"/>
   <arg name="exploration_correlation" default="preset" doc="AR(1) correlation of the exploration noise in [0, 1) (0: white)"/>
-  <arg name="learner_steps_per_env_step" default="preset" doc="gradient steps per env step (0: samples_per_insert / batch = 1/8)"/>
+  <arg name="learner_steps_per_env_step" default="preset" doc="gradient steps per env step (0: samples_per_insert / batch: 1/2 at batch 256)"/>
   <arg name="min_replay_size" default="preset" doc="transitions before learning starts (1000)"/>
   <arg name="evaluation_interval" default="preset" doc="training episodes between evaluation blocks (20; 0: none)"/>
   <arg name="evaluation_episodes" default="preset" doc="episodes of a block, the first of one fixed set of start states (20)"/>

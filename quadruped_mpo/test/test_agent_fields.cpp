@@ -51,7 +51,7 @@ TEST(AgentFields, TheDefaultDescriptionIsStable) {
             "policy_learning_rate=0.000300000014\ncritic_learning_rate=0.000300000014\ndual_learning_rate=0.00999999978\n"
             "adam_beta1=0.899999976\nadam_beta2=0.999000013\nadam_epsilon=9.99999994e-09\nmax_gradient_norm=40\n"
             "target_update_period=100\nbatch_size=256\ndiscount=0.99000001\nn_step=5\nreplay_size=1000000\n"
-            "min_replay_size=1000\nsamples_per_insert=32\nseed=0\naugmentation=0\n");
+            "min_replay_size=1000\nsamples_per_insert=128\nseed=0\naugmentation=0\n");
   // The fields of the conditions beyond the paper follow when set, in the table's order.
   const std::string head = describe(MpoConfig());
   MpoConfig mirror_loss;

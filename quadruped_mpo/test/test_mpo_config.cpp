@@ -23,6 +23,7 @@ TEST(MpoConfig, DefaultsAreTheChosenOnesAndThePaperPresetTheReference) {
   EXPECT_FLOAT_EQ(d.policy_learning_rate, 3e-4f);
   EXPECT_FLOAT_EQ(d.critic_learning_rate, 3e-4f);
   EXPECT_EQ(d.target_update_period, 100);
+  EXPECT_DOUBLE_EQ(d.learnerStepsPerEnvironmentStep(), 0.5);  // one gradient step per 2 env steps
   // The paper's MPO: Acme's control-suite defaults with the paper's target period.
   const MpoConfig c = presetConfig("paper").mpo;
   EXPECT_NO_THROW(c.validate());

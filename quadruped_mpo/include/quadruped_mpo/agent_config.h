@@ -41,8 +41,8 @@ struct AgentConfig {
   MpoConfig mpo;
 
   // Gradient steps per environment step once the replay holds mpo.min_replay_size transitions;
-  // 0 takes mpo.learnerStepsPerEnvironmentStep() = samples_per_insert / batch_size (1/8 at batch
-  // 256, 1/16 at 512: every transition is sampled about samples_per_insert times). The paper's
+  // 0 takes mpo.learnerStepsPerEnvironmentStep() = samples_per_insert / batch_size (1/2 at batch
+  // 256, 1/4 at 512: every transition is sampled about samples_per_insert times). The paper's
   // learner was data-limited (an actor slowed to a few thousand steps per 30 s, the learner
   // free-running); a fixed ratio reproduces that regime deterministically: the learner never sees
   // more data per gradient step than the ratio allows, whatever the machine's speed.
