@@ -62,8 +62,8 @@ struct MpoConfig {
   int replay_size = 1000000;
   int min_replay_size = 1000;
   // One learner step per batch_size / samples_per_insert env steps: 1/2 at batch 256. With 1/8
-  // (32, the project's value to 2026-12-18) no walk run righted itself by 1M env steps; with 1/2
-  // most did (README, "Learning the whole task").
+  // (32, Acme's value and the project's to 2026-12-18) no walk run righted itself by 1M env
+  // steps; with 1/2 five of six did (README, "Learning the whole task").
   float samples_per_insert = 128.0f;
 
   std::uint64_t seed = 0;

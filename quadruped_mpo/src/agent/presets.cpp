@@ -17,8 +17,8 @@ AgentConfig paperConfig() {
   mpo.epsilon_mean = 2.5e-3f;
   mpo.divide_epsilon_mean_by_action_dim = false;
   mpo.target_update_period = 250;
-  // The replay ratio the project ran before its righting runs (1/8 at batch 256): the paper's own
-  // learner was free-running, data-limited by its actor's pace, not at a fixed ratio.
+  // Acme's samples_per_insert (1/8 at batch 256), the project's default until 2026-12-18. The
+  // paper's own learner ran free, data-limited by its actor's pace, at no fixed ratio.
   mpo.samples_per_insert = 32.0f;
   return config;
 }
