@@ -297,9 +297,10 @@ TEST_F(LearnerTwoHosts, ARemoteSimsStepsReachTheLearnerAndItsActionsComeBack) {
                           "output_dir:=" + out});
   // The learner holds its start until the statistics have a listener: sim 0 is heard here first,
   // so that none of its steps goes by unheard. It also holds it until two listen to each sim's
-  // actions: the sim and this test's watch. With one, the watch alone let it start before simb had joined, and
-  // simb waited for a first action that had gone out before its subscription connected, while sim 0
-  // ran the whole budget in less than the 10 s before an answer is sent again (simb 0 steps).
+  // actions: the sim and this test's watch. With one, the watch alone let it start before simb had
+  // joined, and simb waited for a first action that had gone out before its subscription
+  // connected, while sim 0 ran the whole budget in less than the 10 s before an answer is sent
+  // again (simb 0 steps).
   ASSERT_TRUE(spinUntil([&] { return watch.hearsSim0(); }, 60.0)) << "sim 0 not heard on host B\n" << logs();
   StatisticsLog statistics;
   ASSERT_TRUE(spinUntil([&] { return fileExists(out + "/done"); }, 120.0)) << "the learner wrote no done marker\n" << logs();

@@ -38,12 +38,12 @@ std::vector<std::string> split(const std::string& list) {
   return items;
 }
 
-// Appends text, a whole integer of at least 1, to counts; std::invalid_argument naming flag otherwise.
-void parseCount(const std::string& flag, const std::string& text, std::vector<int>* counts) {
+// text as a whole integer of at least 1; std::invalid_argument naming flag otherwise.
+int parseCount(const std::string& flag, const std::string& text) {
   int count = 0;
   quadruped_mpo::parseField(flag, text, &count);
   if (count < 1) throw std::invalid_argument(flag + " must be >= 1, got " + text);
-  counts->push_back(count);
+  return count;
 }
 
 // A stand-in mirror like the PyTorch script's: a random signed permutation, here an involution
@@ -105,8 +105,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::string batches = "256,512", threads = "1,2", modes = "normal,augmented,mirror_loss,equivariant";
-  std::string precisions = "float32";
-  int steps = 30;
+  std::string precisions = "float32", steps_text = "30";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--batch") {
@@ -118,12 +117,7 @@ int main(int argc, char** argv) {
     } else if (flag == "--precision") {
       precisions = argv[i + 1];
     } else if (flag == "--steps") {
-      try {
-        quadruped_mpo::parseField(flag, argv[i + 1], &steps);
-      } catch (const std::invalid_argument& e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        return 2;
-      }
+      steps_text = argv[i + 1];
     } else {
       std::fprintf(stderr, "unknown flag %s\n", flag.c_str());
       return 2;
@@ -131,10 +125,11 @@ int main(int argc, char** argv) {
   }
   // Every count parsed whole and at least 1 before any measurement.
   std::vector<int> thread_list, batch_list;
+  int steps = 0;
   try {
-    for (const std::string& t : split(threads)) parseCount("--threads", t, &thread_list);
-    for (const std::string& b : split(batches)) parseCount("--batch", b, &batch_list);
-    if (steps < 1) throw std::invalid_argument("--steps must be >= 1, got " + std::to_string(steps));
+    for (const std::string& t : split(threads)) thread_list.push_back(parseCount("--threads", t));
+    for (const std::string& b : split(batches)) batch_list.push_back(parseCount("--batch", b));
+    steps = parseCount("--steps", steps_text);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;

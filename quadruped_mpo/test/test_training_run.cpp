@@ -3,7 +3,6 @@
 // skipped, checkpoints at the cadence in environment steps, one done marker, one progress line,
 // a failing checkpoint reported while the run goes on, bad settings refused by name; and the
 // free-running schedule's learner thread.
-#include <chrono>
 #include <gtest/gtest.h>
 
 #include <unistd.h>
