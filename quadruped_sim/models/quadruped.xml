@@ -39,8 +39,10 @@
         <geom type="sphere" size="0.08" friction="1.5" rgba="0.7 0.4 0.2 1"/>
         <site type="sphere" size="0.084" group="4"/>
       </default>
+      <!-- The eyes collide like every other geom (the suite's contype/conaffinity 1): with the floor
+           when the robot lies on its face, and with the shins. -->
       <default class="eye">
-        <geom type="cylinder" size="0.05" mass="0" contype="0" conaffinity="0" group="1" rgba="1 1 1 1"/>
+        <geom type="cylinder" size="0.05" mass="0" group="1" rgba="1 1 1 1"/>
       </default>
     </default>
     <!-- Filtered position servos: force = 1000 act - 1000 length, act' = (ctrl - act) / 0.1. -->

@@ -94,6 +94,69 @@ TEST(MoveEnvModel, SizesAndNames) {
   EXPECT_EQ(m->neq, 4);
 }
 
+// Every geom collides as in the control suite's quadruped.xml (dm_control/suite): contype and
+// conaffinity 1 (its defaults; the eyes too), condim 1 for the robot's geoms (the "body" class) and
+// 3 for the floor, MuJoCo's default friction but for the toes' 1.5, no margin or gap, no contact
+// pairs or exclusions. A geom added, renamed or filtered out of contacts fails here by name.
+TEST(MoveEnvModel, CollisionPropertiesAreTheSuites) {
+  struct Expected {
+    std::string name;
+    int condim;
+    double sliding_friction;
+  };
+  std::vector<Expected> expected{{"floor", 3, 1.0}, {"torso", 1, 1.0}, {"eye_left", 1, 1.0}, {"eye_right", 1, 1.0}};
+  for (const char* leg : {"front_left", "front_right", "back_right", "back_left"}) {
+    for (const char* part : {"thigh_", "shin_", "foot_"}) expected.push_back({std::string(part) + leg, 1, 1.0});
+    expected.push_back({std::string("toe_") + leg, 1, 1.5});
+  }
+  MoveEnv env(MoveEnvConfig{});
+  const mjModel* m = env.model();
+  EXPECT_EQ(m->ngeom, static_cast<int>(expected.size()));
+  EXPECT_EQ(m->npair, 0);
+  EXPECT_EQ(m->nexclude, 0);
+  for (const Expected& e : expected) {
+    const int g = mj_name2id(m, mjOBJ_GEOM, e.name.c_str());
+    ASSERT_GE(g, 0) << e.name;
+    EXPECT_EQ(m->geom_contype[g], 1) << e.name;
+    EXPECT_EQ(m->geom_conaffinity[g], 1) << e.name;
+    EXPECT_EQ(m->geom_condim[g], e.condim) << e.name;
+    EXPECT_DOUBLE_EQ(m->geom_friction[3 * g], e.sliding_friction) << e.name;
+    EXPECT_DOUBLE_EQ(m->geom_friction[3 * g + 1], 0.005) << e.name;
+    EXPECT_DOUBLE_EQ(m->geom_friction[3 * g + 2], 0.0001) << e.name;
+    EXPECT_DOUBLE_EQ(m->geom_margin[g], 0.0) << e.name;
+    EXPECT_DOUBLE_EQ(m->geom_gap[g], 0.0) << e.name;
+    EXPECT_EQ(m->geom_priority[g], 0) << e.name;
+    EXPECT_DOUBLE_EQ(m->geom_solref[mjNREF * g], 0.01) << e.name;
+    EXPECT_DOUBLE_EQ(m->geom_solref[mjNREF * g + 1], 1.0) << e.name;
+    EXPECT_DOUBLE_EQ(m->geom_solimp[mjNIMP * g], 0.9) << e.name;
+    EXPECT_DOUBLE_EQ(m->geom_solimp[mjNIMP * g + 1], 0.99) << e.name;
+    EXPECT_DOUBLE_EQ(m->geom_solimp[mjNIMP * g + 2], 0.003) << e.name;
+  }
+}
+
+// A robot lying on its face touches the floor with its eyes, as the suite's does.
+TEST(MoveEnvModel, EyesTouchTheFloorFaceDown) {
+  MoveEnv env(MoveEnvConfig{});
+  PhysicsState s = uprightState(env, 0.0);
+  // Pitched 90 degrees nose down about y (w, x, y, z), torso centre 0.29 m up: the eyes' front ends
+  // (x = 0.31 in the torso frame) sink 2 cm into the floor.
+  s.qpos[3] = std::cos(M_PI / 4);
+  s.qpos[5] = std::sin(M_PI / 4);
+  s.qpos[2] = 0.29;
+  env.setState(s);
+  const mjModel* m = env.model();
+  const mjData* d = env.data();
+  const int floor = mj_name2id(m, mjOBJ_GEOM, "floor");
+  std::set<std::string> touching;
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    const int other = con.geom1 == floor ? con.geom2 : con.geom2 == floor ? con.geom1 : -1;
+    if (other >= 0) touching.insert(mj_id2name(m, mjOBJ_GEOM, other));
+  }
+  EXPECT_TRUE(touching.count("eye_left")) << "eye_left does not touch the floor";
+  EXPECT_TRUE(touching.count("eye_right")) << "eye_right does not touch the floor";
+}
+
 TEST(MoveEnvModel, FloorGrowsWithTheTaskSpeed) {
   MoveEnvConfig config;
   MoveEnv walk(config);
