@@ -318,6 +318,32 @@ TEST(StatisticsAccumulator, SetStateRefusesANonFiniteCountBeforeConvertingIt) {
   EXPECT_EQ(accumulator.count(), 0);
 }
 
+// policy_stddev is the mean of the updates' mean_policy_stddev; a state without its sum (an agent
+// checkpoint written before the column) loads, and only that column of the next row is NaN.
+TEST(StatisticsAccumulator, PolicyStddevIsAveragedAndAShorterStateLoads) {
+  StatisticsAccumulator accumulator;
+  MpoStatistics stats;
+  stats.critic_loss = 2.0f;
+  stats.mean_policy_stddev = 0.5f;
+  accumulator.add(stats);
+  stats.mean_policy_stddev = 0.7f;
+  accumulator.add(stats);
+  std::vector<double> state = accumulator.state();
+  StatisticsRow row;
+  accumulator.take(&row);
+  EXPECT_NEAR(row.policy_stddev, 0.6, 1e-7);
+  EXPECT_DOUBLE_EQ(row.critic_loss, 2.0);
+
+  state.pop_back();
+  accumulator.setState(state);
+  EXPECT_EQ(accumulator.count(), 2);
+  accumulator.take(&row);
+  EXPECT_TRUE(std::isnan(row.policy_stddev));
+  EXPECT_DOUBLE_EQ(row.critic_loss, 2.0);
+  state.pop_back();
+  EXPECT_THROW(accumulator.setState(state), std::invalid_argument);
+}
+
 TEST(Agent, EvaluationActionsAreThePolicyMeanAndTrainingActionsAreSamples) {
   AgentConfig config = tinyConfig();
   config.evaluation_interval = 1;

@@ -45,6 +45,9 @@ struct StatisticsRow {
   double evaluation_mean_return = std::numeric_limits<double>::quiet_NaN();
   double righting_rate = std::numeric_limits<double>::quiet_NaN();
   double upright_return = std::numeric_limits<double>::quiet_NaN();
+  // Mean over the updates since the previous row of the online policy's stddev (all action
+  // dimensions, the batch's next states); NaN like the other means.
+  double policy_stddev = 0;
   std::int64_t replay_size = 0;
   std::int64_t skipped_updates = 0;      // updates the learner refused (non-finite loss) so far
 };
@@ -94,12 +97,16 @@ class StatisticsAccumulator {
 
   // The sums as doubles, for checkpoints: count, then one sum per mean field.
   std::vector<double> state() const;
-  // Throws std::invalid_argument when the size differs from state()'s, or when the count is not a
-  // non-negative integer; nothing changes then.
+  // Throws std::invalid_argument when isStateSize(state.size()) is false, or when the count is not
+  // a non-negative integer; nothing changes then.
   void setState(const std::vector<double>& state);
+  // state()'s size, or that of a state without the policy stddev's sum (agent checkpoints of
+  // version 2 and before), which loads with that sum NaN.
+  static bool isStateSize(std::size_t size);
 
  private:
-  static constexpr int kFields = 10;
+  static constexpr int kFieldsWithoutPolicyStddev = 10;
+  static constexpr int kFields = 11;
   std::int64_t count_ = 0;
   double sums_[kFields] = {};
 };

@@ -143,7 +143,7 @@ void Agent::load(const std::string& path) {
   }
   // The count is checked before it sizes anything: a forged one must not allocate (or throw length_error).
   const auto sum_count = r.get<std::uint64_t>("statistics sums");
-  if (sum_count != accumulator_.state().size()) fail("has " + std::to_string(sum_count) + " statistics sums");
+  if (!StatisticsAccumulator::isStateSize(sum_count)) fail("has " + std::to_string(sum_count) + " statistics sums");
   std::vector<double> sums(sum_count);
   for (double& value : sums) value = r.get<double>("statistics sums");
   StatisticsAccumulator accumulator;

@@ -12,7 +12,7 @@ const std::vector<std::string>& statisticsColumns() {
       "critic_loss",   "policy_loss",       "kl_mean",   "kl_stddev",      "temperature",
       "q_mean",        "policy_mirror_error", "gradient_steps_per_second",
       "alpha_mean",    "alpha_stddev",      "start_upright", "end_upright",  "evaluation_mean_return",
-      "righting_rate", "upright_return"};
+      "righting_rate", "upright_return", "policy_stddev"};
   return columns;
 }
 
@@ -36,14 +36,16 @@ std::vector<double> statisticsValues(const StatisticsRow& row) {
           row.end_upright,
           row.evaluation_mean_return,
           row.righting_rate,
-          row.upright_return};
+          row.upright_return,
+          row.policy_stddev};
 }
 
 void StatisticsAccumulator::add(const MpoStatistics& s) {
   // A refused update measured nothing worth averaging (its loss was not finite).
   if (s.skipped) return;
-  const double values[kFields] = {s.critic_loss, s.policy_loss, s.kl_mean,      s.kl_stddev,    s.kl_e_step,
-                                  s.temperature, s.alpha_mean,  s.alpha_stddev, s.q_mean,       s.policy_mirror_error};
+  const double values[kFields] = {s.critic_loss, s.policy_loss, s.kl_mean, s.kl_stddev,
+                                  s.kl_e_step,   s.temperature, s.alpha_mean, s.alpha_stddev,
+                                  s.q_mean,      s.policy_mirror_error,       s.mean_policy_stddev};
   for (int i = 0; i < kFields; ++i) sums_[i] += values[i];
   ++count_;
 }
@@ -61,6 +63,7 @@ void StatisticsAccumulator::take(StatisticsRow* row) {
   row->alpha_stddev = mean(7);
   row->q_mean = mean(8);
   row->policy_mirror_error = mean(9);
+  row->policy_stddev = mean(10);
   count_ = 0;
   for (double& sum : sums_) sum = 0;
 }
@@ -89,15 +92,23 @@ void requireFiniteState(const char* what, double value) {
 
 }  // namespace
 
+bool StatisticsAccumulator::isStateSize(std::size_t size) {
+  return size == kFields + 1 || size == kFieldsWithoutPolicyStddev + 1;
+}
+
 void StatisticsAccumulator::setState(const std::vector<double>& state) {
-  if (state.size() != kFields + 1) {
+  if (!isStateSize(state.size())) {
     throw std::invalid_argument("statistics accumulator state has " + std::to_string(state.size()) +
                                 " values, expected " + std::to_string(kFields + 1));
   }
   // The count is converted, so it is checked; the sums are only averaged into the next row, and a
-  // NaN among them is what an unmeasured statistic sums to (the mirror error without a mirror).
+  // NaN among them is what an unmeasured statistic sums to (the mirror error without a mirror, the
+  // policy stddev of a state that lacks its sum: the next row's policy_stddev is NaN).
   count_ = countFromState("statistics accumulator count", state[0]);
-  for (int i = 0; i < kFields; ++i) sums_[i] = state[static_cast<size_t>(i) + 1];
+  for (int i = 0; i < kFields; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i) + 1;
+    sums_[i] = k < state.size() ? state[k] : std::numeric_limits<double>::quiet_NaN();
+  }
 }
 
 void EvaluationBlock::add(double episode_return, double start_upright, double end_upright) {
