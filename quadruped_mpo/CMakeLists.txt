@@ -117,6 +117,7 @@ add_library(quadruped_mpo_agent
   src/agent/training_statistics.cpp
   src/agent/agent.cpp
   src/agent/agent_checkpoint.cpp
+  src/agent/checkpoint_config.cpp
   src/agent/training_run.cpp
   src/agent/learner_thread.cpp
 )
@@ -161,6 +162,11 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(test_agent test/test_agent.cpp)
     target_link_libraries(test_agent quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
   endif()
+  # A checkpoint's settings rebuilt from the file: resumes whatever today's defaults are; a
+  # checkpoint written by this code is committed in test/fixtures and must keep loading.
+  catkin_add_gtest(test_checkpoint_config test/test_checkpoint_config.cpp)
+  target_link_libraries(test_checkpoint_config quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
+  target_compile_definitions(test_checkpoint_config PRIVATE FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/fixtures")
   # The run shell of every driver (files, resume, cadence, done marker, progress line).
   catkin_add_gtest(test_training_run test/test_training_run.cpp)
   target_link_libraries(test_training_run quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})

@@ -41,6 +41,7 @@
 #include "mirror_from_message.h"
 #include "quadruped_mpo/agent.h"
 #include "quadruped_mpo/agent_fields.h"
+#include "quadruped_mpo/checkpoint_config.h"
 #include "quadruped_mpo/learner_thread.h"
 #include "quadruped_mpo/product_precision.h"
 #include "quadruped_mpo/training_run.h"
@@ -152,9 +153,17 @@ class LearnerNode {
                                 agent_config_.mpo.action_dim, g_shutdown_requested);
     }
     if (g_shutdown_requested || !ros::ok()) throw std::runtime_error("shut down while waiting for the mirror map");
-    agent_ = std::make_unique<quadruped_mpo::Agent>(agent_config_, mirror);
     std::string sim_names;
     for (std::size_t k = 0; k < sims_.size(); ++k) sim_names += (k ? "," : "") + sims_[k]->ns();
+    // A resumed run goes on with the settings its checkpoint was made with.
+    const std::string resume_from =
+        quadruped_mpo::TrainingRun::resumeSource(nodeRunConfig(config_, agent_config_, sim_names));
+    if (!resume_from.empty()) {
+      std::vector<std::string> taken;
+      agent_config_ = quadruped_mpo::checkpointConfig(resume_from, agent_config_, &taken);
+      for (const std::string& field : taken) ROS_INFO("%s: the checkpoint's %s", kNode, field.c_str());
+    }
+    agent_ = std::make_unique<quadruped_mpo::Agent>(agent_config_, mirror);
     run_ = std::make_unique<quadruped_mpo::TrainingRun>(
         nodeRunConfig(config_, agent_config_, sim_names), agent_.get(),
         [](const std::string& line) { ROS_INFO("%s: %s", kNode, line.c_str()); });

@@ -96,6 +96,9 @@ class TrainingRun {
   // arguments.txt and the curve. Throws std::runtime_error naming the file when one cannot be
   // read or written (the agent is then as it was).
   bool open();
+  // The checkpoint open() would load for config ("" for a fresh start): the driver builds its agent
+  // from checkpointConfig() of it (checkpoint_config.h), so that the run resumes with its settings.
+  static std::string resumeSource(const TrainingRunConfig& config);
   void setRowHook(RowHook hook) { row_hook_ = std::move(hook); }
   // The rates of the done marker count from here (open() starts the clock; a driver that then
   // waits for its graph restarts it when the steps begin).

@@ -15,6 +15,7 @@
 #include "quadruped_common/byte_codec.h"
 #include "quadruped_common/crc32.h"
 #include "quadruped_mpo/agent.h"
+#include "quadruped_mpo/checkpoint_config.h"
 
 namespace quadruped_mpo {
 
@@ -36,17 +37,27 @@ quadruped_common::ByteReader checkpointReader(const std::string& bytes, std::siz
   });
 }
 
-// What a checkpoint must agree on: every hyper-parameter except who runs the gradient steps (a
-// lockstep run may resume free-running and back).
-std::string fingerprint(const AgentConfig& config) {
-  std::ostringstream out;
-  out.precision(17);
-  out << describe(config.mpo) << "learner_steps_per_env_step=" << config.learnerStepsPerEnvironmentStep() << '\n'
-      << "evaluation_interval=" << config.evaluation_interval << '\n'
-      << "evaluation_episodes=" << config.evaluation_episodes << '\n';
-  // Named only when set, so that checkpoints from before the knob (white noise) still match.
-  if (config.exploration_correlation != 0.0f) out << "exploration_correlation=" << config.exploration_correlation << '\n';
-  return out.str();
+// The envelope of the checkpoint in bytes (size, magic, version, byte order, CRC-32), checked; a
+// reader at the first section (the fingerprint) and the file's version. fail throws.
+template <typename Fail>
+quadruped_common::ByteReader openEnvelope(const std::string& bytes, const std::string& path, const Fail& fail,
+                                          std::uint32_t* version) {
+  const std::size_t header = sizeof(kMagic) + 2 * sizeof(std::uint32_t);
+  if (bytes.size() < header + sizeof(std::uint32_t)) fail("is truncated (" + std::to_string(bytes.size()) + " bytes)");
+  if (std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) fail("is not an agent checkpoint (bad magic)");
+  const std::size_t body = bytes.size() - sizeof(std::uint32_t);
+  std::uint32_t stored_crc;
+  std::memcpy(&stored_crc, bytes.data() + body, sizeof(stored_crc));
+  quadruped_common::ByteReader r = checkpointReader(bytes, body, path);
+  r.get<std::uint64_t>("magic");
+  *version = r.get<std::uint32_t>("version");
+  if (*version < kOldestVersion || *version > kVersion) {
+    fail("has version " + std::to_string(*version) + ", expected " + std::to_string(kOldestVersion) + " to " +
+         std::to_string(kVersion));
+  }
+  if (r.get<std::uint32_t>("byte-order mark") != kByteOrderMark) fail("was written with another byte order");
+  if (quadruped_common::crc32(bytes.data(), body) != stored_crc) fail("is corrupt (CRC-32 mismatch)");
+  return r;
 }
 
 // The first line where two fingerprints differ, for the error message.
@@ -68,6 +79,25 @@ std::string learnerScratchPath(const std::string& path) { return path + ".learne
 
 }  // namespace
 
+std::string agentCheckpointFingerprint(const AgentConfig& config) {
+  std::ostringstream out;
+  out.precision(17);
+  out << describe(config.mpo) << "learner_steps_per_env_step=" << config.learnerStepsPerEnvironmentStep() << '\n'
+      << "evaluation_interval=" << config.evaluation_interval << '\n'
+      << "evaluation_episodes=" << config.evaluation_episodes << '\n';
+  // Named only when set (white noise is the default and lists nothing).
+  if (config.exploration_correlation != 0.0f) out << "exploration_correlation=" << config.exploration_correlation << '\n';
+  return out.str();
+}
+
+std::string readAgentCheckpointFingerprint(const std::string& path) {
+  const std::string bytes = quadruped_common::readWholeFile(path);
+  auto fail = [&path](const std::string& what) { throw std::runtime_error("agent checkpoint '" + path + "' " + what); };
+  std::uint32_t version = 0;
+  quadruped_common::ByteReader r = openEnvelope(bytes, path, fail, &version);
+  return r.getString("config fingerprint");
+}
+
 void Agent::save(const std::string& path) const {
   std::lock_guard<std::mutex> learner_lock(learner_mutex_);
   std::lock_guard<std::mutex> lock(mutex_);
@@ -84,7 +114,7 @@ void Agent::save(const std::string& path) const {
   w.bytes().append(kMagic, sizeof(kMagic));
   w.put(kVersion);
   w.put(kByteOrderMark);
-  w.putString(fingerprint(config_));
+  w.putString(agentCheckpointFingerprint(config_));
   const Counters& c = counters_;
   for (std::int64_t value : {c.environment_steps, c.evaluation_steps, c.episodes, c.training_episodes,
                              c.evaluation_episodes, c.interrupted_episodes, c.training_since_evaluation,
@@ -114,26 +144,14 @@ void Agent::load(const std::string& path) {
   auto fail = [&path](const std::string& what) { throw std::runtime_error("agent checkpoint '" + path + "' " + what); };
 
   // Envelope: size, checksum, magic, version, byte order.
-  const std::size_t header = sizeof(kMagic) + 2 * sizeof(std::uint32_t);
-  if (bytes.size() < header + sizeof(std::uint32_t)) fail("is truncated (" + std::to_string(bytes.size()) + " bytes)");
-  if (std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) fail("is not an agent checkpoint (bad magic)");
-  const std::size_t body = bytes.size() - sizeof(std::uint32_t);
-  std::uint32_t stored_crc;
-  std::memcpy(&stored_crc, bytes.data() + body, sizeof(stored_crc));
-  quadruped_common::ByteReader r = checkpointReader(bytes, body, path);
-  r.get<std::uint64_t>("magic");
-  const auto version = r.get<std::uint32_t>("version");
-  if (version < kOldestVersion || version > kVersion) {
-    fail("has version " + std::to_string(version) + ", expected " + std::to_string(kOldestVersion) + " to " +
-         std::to_string(kVersion));
-  }
-  if (r.get<std::uint32_t>("byte-order mark") != kByteOrderMark) fail("was written with another byte order");
-  if (quadruped_common::crc32(bytes.data(), body) != stored_crc) fail("is corrupt (CRC-32 mismatch)");
+  std::uint32_t version = 0;
+  quadruped_common::ByteReader r = openEnvelope(bytes, path, fail, &version);
 
   // Config, counters, statistics sums, replay stream: parsed into temporaries first.
   const std::string saved_fingerprint = r.getString("config fingerprint");
-  if (saved_fingerprint != fingerprint(config_)) {
-    fail("was saved with another config: " + firstDifference(saved_fingerprint, fingerprint(config_)));
+  const std::string own_fingerprint = agentCheckpointFingerprint(config_);
+  if (saved_fingerprint != own_fingerprint) {
+    fail("was saved with another config: " + firstDifference(saved_fingerprint, own_fingerprint));
   }
   Counters c;
   for (std::int64_t* value : {&c.environment_steps, &c.evaluation_steps, &c.episodes, &c.training_episodes,

@@ -85,6 +85,13 @@ void TrainingRun::say(const std::string& line) const {
   if (lines_) lines_(line);
 }
 
+std::string TrainingRun::resumeSource(const TrainingRunConfig& config) {
+  if (config.start == RunStart::kFile) return config.resume_file;
+  const std::string checkpoint = config.output_dir + "/" + RunFiles::kCheckpoint;
+  if (config.start == RunStart::kResume && fileExists(checkpoint)) return checkpoint;
+  return "";
+}
+
 bool TrainingRun::open() {
   // The directory; a finished run is not run again.
   makeDirectories(config_.output_dir, "output");
@@ -102,9 +109,7 @@ bool TrainingRun::open() {
   }
 
   // The agent from a checkpoint when resuming; a fresh run replaces the directory's files.
-  std::string resume_from;
-  if (config_.start == RunStart::kFile) resume_from = config_.resume_file;
-  if (config_.start == RunStart::kResume && fileExists(checkpoint_path_)) resume_from = checkpoint_path_;
+  const std::string resume_from = resumeSource(config_);
   if (!resume_from.empty()) {
     agent_->load(resume_from);  // names the file and the problem, and leaves the agent as it was
     truncateCurve(curve_path_, agent_->episodes());

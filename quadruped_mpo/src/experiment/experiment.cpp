@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "quadruped_mpo/checkpoint_config.h"
 #include "quadruped_symmetry/move_mirror.h"
 
 namespace quadruped_mpo {
@@ -74,6 +75,15 @@ RunSummary runExperiment(const ExperimentConfig& config_in, std::ostream& progre
   env_config.episode_steps = config.episode_steps;
   env_config.action_space = config.action_space;
   quadruped_sim::MoveEnv env(env_config);
+  // A resumed run goes on with the settings its checkpoint was made with.
+  const std::string resume_from = TrainingRun::resumeSource(trainingRunConfig(config));
+  if (!resume_from.empty()) {
+    std::vector<std::string> taken;
+    config.agent = checkpointConfig(resume_from, config.agent, &taken);
+    for (const std::string& field : taken) {
+      if (config.progress) progress << "train_move: the checkpoint's " << field << '\n';
+    }
+  }
   Agent agent(config.agent, moveMirror(env));
   TrainingRun::LineSink lines;
   if (config.progress) lines = [&progress](const std::string& line) { progress << line << '\n' << std::flush; };

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "quadruped_mpo/checkpoint_config.h"
 #include "quadruped_mpo/experiment_arguments.h"
 #include "quadruped_symmetry/move_mirror.h"
 
@@ -59,6 +60,8 @@ LoadedRun loadRun(const std::string& checkpoint_path, std::optional<quadruped_si
   if (episode_steps) run.config.episode_steps = *episode_steps;
   quadruped_sim::MoveEnv env(envConfig(run.config));
   run.mirror = quadruped_symmetry::deriveMoveMirror(env);
+  // The settings the checkpoint was made with, whatever today's defaults are.
+  run.config.agent = checkpointConfig(checkpoint_path, run.config.agent);
   run.agent = std::make_unique<Agent>(run.config.agent, MpoMirror{run.mirror.observation, run.mirror.action});
   run.agent->load(checkpoint_path);
   return run;
