@@ -32,6 +32,7 @@ const std::string kRunStudy = QUADRUPED_MPO_SCRIPTS "/run_study.py";
 const std::string kPlotStudy = QUADRUPED_MPO_SCRIPTS "/plot_study.py";
 const std::string kGaitStudy = QUADRUPED_MPO_SCRIPTS "/gait_study.py";
 const std::string kPairedStudy = QUADRUPED_MPO_SCRIPTS "/paired_study.py";
+const std::string kRightingAnalysis = QUADRUPED_MPO_SCRIPTS "/righting_analysis.py";
 const std::string kPython = QUADRUPED_MPO_PYTHON;
 
 std::string shellQuote(const std::string& s) {
@@ -306,6 +307,54 @@ TEST_F(StudyEndToEnd, PairedStudyGivesTheKnownDifferenceItsIntervalAndTheDetecta
   ASSERT_EQ(::mkdir(empty.c_str(), 0755), 0);
   EXPECT_EQ(run(kPython + " " + shellQuote(kPairedStudy) + " " + shellQuote(empty), dir_ + "/empty.log"), 1);
   EXPECT_NE(quadruped_common::readWholeFile(dir_ + "/empty.log").find("no runs"), std::string::npos);
+}
+
+// righting_analysis.py on a curve whose answer is known: 20 training episodes of 1000 steps, the
+// odd ones upright starts, the even ones back starts that end on the back (episodes 2-6), on the
+// side (8-12) and upright (14-20, the first at 14,000 env steps); temperature 0.1 in the first
+// 10,000 steps and 0.3 after. Windows of 10,000 steps.
+TEST_F(StudyEndToEnd, RightingAnalysisCountsWhereBackStartsEnd) {
+  const std::string run_dir = dir_ + "/righting_run";
+  ASSERT_EQ(::mkdir(run_dir.c_str(), 0755), 0);
+  const std::vector<std::string>& columns = quadruped_mpo::statisticsColumns();
+  auto column = [&](const char* name) {
+    return static_cast<size_t>(std::find(columns.begin(), columns.end(), name) - columns.begin());
+  };
+  std::ofstream csv(run_dir + "/learning_curve.csv");
+  csv << header() << "\n";
+  for (int episode = 1; episode <= 20; ++episode) {
+    std::vector<std::string> row(columns.size(), "nan");
+    row[column("gradient_step")] = std::to_string(episode * 100);
+    row[column("environment_steps")] = std::to_string(episode * 1000);
+    row[column("episode")] = std::to_string(episode);
+    row[column("episode_return")] = "100";
+    row[column("temperature")] = episode <= 10 ? "0.1" : "0.3";
+    const bool back = episode % 2 == 0;
+    row[column("start_upright")] = back ? "-0.9" : "0.9";
+    row[column("end_upright")] = !back ? "0.9" : episode <= 6 ? "-0.9" : episode <= 12 ? "0.1" : "0.8";
+    std::string line;
+    for (size_t i = 0; i < row.size(); ++i) line += (i ? "," : "") + row[i];
+    csv << line << "\n";
+  }
+  csv.close();
+  const std::string out = dir_ + "/righting_out";
+  ASSERT_EQ(run(kPython + " " + shellQuote(kRightingAnalysis) + " --output " + shellQuote(out) + " --window 10000 r=" +
+                    shellQuote(run_dir),
+                dir_ + "/righting.log"),
+            0)
+      << quadruped_common::readWholeFile(dir_ + "/righting.log");
+  const std::string text = quadruped_common::readWholeFile(out + "/righting_analysis.md");
+  EXPECT_NE(text.find("| r | 14000 | never | 4 of 10 | 3 of 10 |"), std::string::npos) << text;
+  // Window 0-10k: back starts 2, 4, 6 (back), 8, 10 (side); 10k-20k: 12 (side), 14-20 (upright).
+  EXPECT_NE(text.find("| r | 0k-10k | 5 | 0.60 / 0.40 / 0.00 | 100 | 0.100 |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| r | 10k-20k | 5 | 0.00 / 0.20 / 0.80 | 100 | 0.300 |"), std::string::npos) << text;
+  EXPECT_TRUE(exists(out + "/righting_analysis.png"));
+  // A run directory without a curve is refused naming it.
+  EXPECT_EQ(run(kPython + " " + shellQuote(kRightingAnalysis) + " --output " + shellQuote(out) + " r=" +
+                    shellQuote(dir_ + "/nothing"),
+                dir_ + "/righting_bad.log"),
+            2);
+  EXPECT_NE(quadruped_common::readWholeFile(dir_ + "/righting_bad.log").find("nothing"), std::string::npos);
 }
 
 TEST_F(StudyEndToEnd, TrainMoveRefusesBadArgumentsNamingThem) {
