@@ -6,7 +6,7 @@
        into the learner's private namespace (the arguments win over it). The defaults are those of
        train.launch and train_move: rosrun quadruped_mpo train_move with its help option. -->
   <arg name="seed" default="0" doc="learner and episode seeds"/>
-  <arg name="condition" default="normal" doc="normal (MPO) | augmented (MPO with mirrored data, the paper's)"/>
+  <arg name="condition" default="normal" doc="normal (MPO) | augmented (mirrored data, the paper's) | mirror_loss (a mirror penalty on the policy mean) | equivariant (a symmetrised policy and critic)"/>
   <arg name="batch" default="256" doc="learner batch size"/>
   <arg name="mode" default="lockstep" doc="lockstep (gradient steps between step and action) | free (a learner thread beside paced sims)"/>
   <arg name="sim_namespaces" default="root" doc="comma-separated namespaces of the sims; root: the root namespace's sim (e.g. root,sim1)"/>

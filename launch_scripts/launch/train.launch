@@ -17,7 +17,7 @@
        The defaults are the learner's and train_move's (MpoConfig, AgentConfig, presets.h). -->
   <arg name="task" default="walk" doc="walk | run"/>
   <arg name="seed" default="0" doc="learner and episode seeds (sim k: seed + k)"/>
-  <arg name="condition" default="normal" doc="normal (MPO) | augmented (MPO with mirrored data, the paper's)"/>
+  <arg name="condition" default="normal" doc="normal (MPO) | augmented (mirrored data, the paper's) | mirror_loss (a mirror penalty on the policy mean) | equivariant (a symmetrised policy and critic)"/>
   <arg name="batch" default="256" doc="learner batch size"/>
   <arg name="mode" default="lockstep" doc="lockstep (the sim waits for each action: deterministic) | free (paced sims, a learner thread)"/>
   <arg name="pace" default="33.333" doc="free: sim steps per second (1000 per 30 s)"/>

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
     std::cout << quadruped_mpo::experimentUsage();
     return 0;
   }
+  for (const std::string& warning : parsed.warnings) std::cerr << "train_move: " << warning << "\n";
   parsed.config.arguments = arguments;
 
   // Parallel runs of a grid each take one core: the learner's products follow --threads.

@@ -65,7 +65,7 @@ printf '3. free, sim paced 33.3/s:  %8.1f env steps/s, %7.2f gradient steps/s on
 # The in-process runner with run 2's settings.
 start=$(date +%s.%N)
 rosrun quadruped_mpo train_move --condition augmented --batch-size "$batch" --env-steps "$steps" \
-  --eval-interval 0 --policy-layers "$policy" --critic-layers "$critic" --output-dir "$work/inprocess" --quiet
+  --evaluation-interval 0 --policy-layers "$policy" --critic-layers "$critic" --output-dir "$work/inprocess" --quiet
 end=$(date +%s.%N)
 awk -v a="$start" -v b="$end" -v n="$steps" -v g="$(field "$work/lockstep" gradient_steps)" \
   'BEGIN { printf "4. in-process (train_move): %8.1f env steps/s, %7.2f gradient steps/s (incl. start-up)\n", n / (b - a), g / (b - a) }'

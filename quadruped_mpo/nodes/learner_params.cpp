@@ -86,7 +86,8 @@ void LearnerNodeConfig::validate() const {
 constexpr const char* kUsage =
     "usage: rosrun quadruped_mpo learner_node [_name:=value ...] (roslaunch quadruped_launch train.launch)\n"
     "  the MPO learner behind the sims' step topics; its private parameters:\n"
-    "  ~preset default|paper, ~condition normal|augmented, ~mode lockstep|free, ~sim_namespaces '',\n"
+    "  ~preset default|paper, ~condition normal|augmented|mirror_loss|equivariant,\n"
+    "  ~mode lockstep|free, ~sim_namespaces '',\n"
     "  ~mirror_map_topic mirror_map, ~use_mirror true, ~checkpoint_dir learner, ~csv_path '',\n"
     "  ~resume ''|auto|FILE, ~checkpoint_every_steps 20000, ~max_environment_steps 0, ~max_gradient_steps 0,\n"
     "  ~learning true, ~statistics_period 1.0, ~threads 1, ~matmul_precision float32, ~wait_for_subscribers 0,\n"

@@ -170,9 +170,9 @@ def run_name(task, condition, batch, seed):
 def command(args, train_move, task, condition, batch, seed, run_dir):
     cmd = [train_move, "--task", task, "--condition", condition, "--batch-size", str(batch),
            "--seed", str(seed), "--env-steps", str(args.env_steps), "--gradient-steps", str(args.gradient_steps),
-           "--eval-interval", str(args.eval_interval), "--eval-episodes", str(args.eval_episodes),
+           "--evaluation-interval", str(args.eval_interval), "--evaluation-episodes", str(args.eval_episodes),
            "--episode-steps", str(args.episode_steps),
-           "--min-replay", str(args.min_replay), "--policy-layers", args.policy_layers,
+           "--min-replay-size", str(args.min_replay), "--policy-layers", args.policy_layers,
            "--critic-layers", args.critic_layers, "--num-samples", str(args.num_samples),
            "--learning-rate", repr(args.learning_rate),
            "--checkpoint-every", str(args.checkpoint_every), "--threads", "1",

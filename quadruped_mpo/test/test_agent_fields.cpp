@@ -3,6 +3,7 @@
 // not), train_move's options and their errors, and a run's saved arguments, which rebuild its config.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <set>
 #include <type_traits>
@@ -29,7 +30,8 @@ TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
   forEachAgentField(config, [&](const FieldInfo& info, const auto&) {
     ++fields;
     EXPECT_TRUE(names.insert(info.name).second) << info.name;
-    if (info.flag != nullptr) EXPECT_TRUE(flags.insert(info.flag).second) << info.flag;
+    if (info.option) EXPECT_TRUE(flags.insert(flagOf(info)).second) << flagOf(info);
+    if (info.alias != nullptr) EXPECT_TRUE(flags.insert(info.alias).second) << info.alias;
     // ("name=" is no other name's tail: the match is the field's own line.)
     const std::string line = std::string(info.name) + "=";
     // A field added after checkpoints were written is listed only when set (their fingerprints).
@@ -107,7 +109,7 @@ TEST(AgentFields, EveryFieldIsAnOptionOfTrainMove) {
   AgentConfig expected;
   std::vector<std::string> arguments{"--output-dir", "/tmp/unused", "--env-steps", "10"};
   forEachAgentField(expected, [&](const FieldInfo& info, auto& field) {
-    if (info.flag == nullptr) return;
+    if (!info.option) return;
     using T = std::decay_t<decltype(field)>;
     if constexpr (std::is_same_v<T, bool>) {
       field = !field;
@@ -118,11 +120,11 @@ TEST(AgentFields, EveryFieldIsAnOptionOfTrainMove) {
     } else {
       field = field + 1;
     }
-    arguments.insert(arguments.end(), {info.flag, fieldText(field)});
+    arguments.insert(arguments.end(), {flagOf(info), fieldText(field)});
   });
   // (Values a validation would refuse are fixed up the same way on both sides.)
   expected.mpo.min_replay_size = 7;
-  arguments.insert(arguments.end(), {"--min-replay", "7"});
+  arguments.insert(arguments.end(), {"--min-replay-size", "7"});
   expected.upright_index = 2;
   arguments.insert(arguments.end(), {"--upright-index", "2"});
   ExperimentArguments parsed;
@@ -161,6 +163,41 @@ TEST(AgentFields, EveryCheckedFieldIsRefusedByNameWithABadValue) {
   EXPECT_GE(checked, 30);
 }
 
+// A field's flag is its name; the older spellings still set it, with a warning naming the new one.
+TEST(AgentFields, FlagsAreTheFieldNamesAndOldSpellingsWarn) {
+  const std::vector<std::string> base{"--output-dir", "/tmp/unused", "--env-steps", "10"};
+  std::vector<std::string> arguments = base;
+  arguments.insert(arguments.end(), {"--target-period", "250", "--min-replay", "50", "--divide-epsilon-mean", "1",
+                                     "--eval-interval", "3", "--eval-episodes", "4"});
+  const ExperimentArguments old = parseExperimentArguments(arguments);
+  EXPECT_EQ(old.config.agent.mpo.target_update_period, 250);
+  EXPECT_EQ(old.config.agent.mpo.min_replay_size, 50);
+  EXPECT_TRUE(old.config.agent.mpo.divide_epsilon_mean_by_action_dim);
+  EXPECT_EQ(old.config.agent.evaluation_interval, 3);
+  EXPECT_EQ(old.config.agent.evaluation_episodes, 4);
+  ASSERT_EQ(old.warnings.size(), 5u);
+  EXPECT_EQ(old.warnings[0], "--target-period is an older spelling of --target-update-period");
+  EXPECT_EQ(old.warnings[4], "--eval-episodes is an older spelling of --evaluation-episodes");
+  arguments = base;
+  arguments.insert(arguments.end(), {"--target-update-period", "250", "--min-replay-size", "50",
+                                     "--divide-epsilon-mean-by-action-dim", "1", "--evaluation-interval", "3",
+                                     "--evaluation-episodes", "4"});
+  const ExperimentArguments current = parseExperimentArguments(arguments);
+  EXPECT_TRUE(current.warnings.empty());
+  EXPECT_EQ(describe(current.config.agent), describe(old.config.agent));
+  // Every option's flag is "--" and its name, '_' as '-'; the usage lists those, not the aliases.
+  const std::string usage = experimentUsage();
+  const AgentConfig defaults;
+  forEachAgentField(defaults, [&](const FieldInfo& info, const auto&) {
+    if (!info.option) return;
+    std::string expected = std::string("--") + info.name;
+    std::replace(expected.begin(), expected.end(), '_', '-');
+    EXPECT_EQ(flagOf(info), expected);
+    EXPECT_NE(usage.find("  " + expected + " "), std::string::npos) << expected;
+    if (info.alias != nullptr) EXPECT_EQ(usage.find(std::string(info.alias) + " "), std::string::npos) << info.alias;
+  });
+}
+
 TEST(AgentFields, BadOptionValuesAreRefusedByName) {
   const auto refused = [](std::vector<std::string> arguments, const std::string& message) {
     arguments.insert(arguments.end(), {"--output-dir", "/tmp/unused", "--env-steps", "10"});
@@ -173,13 +210,13 @@ TEST(AgentFields, BadOptionValuesAreRefusedByName) {
   };
   refused({"--batch-size", "1.5"}, "--batch-size takes an integer, not '1.5'");
   refused({"--seed", "-1"}, "--seed takes an integer >= 0, not '-1'");
-  refused({"--divide-epsilon-mean", "2"}, "--divide-epsilon-mean takes 0|1");
+  refused({"--divide-epsilon-mean-by-action-dim", "2"}, "--divide-epsilon-mean-by-action-dim takes 0|1");
   refused({"--epsilon-mean", "small"}, "--epsilon-mean takes a number, not 'small'");
   refused({"--policy-layers", "64,x"}, "--policy-layers takes an integer, not 'x'");
   refused({"--bach-size", "256"}, "unknown argument '--bach-size'");
   refused({"--checkpoint-interval", "4"}, "--checkpoint-every N (env steps)");
   // A value of the right type that the config refuses: named by its field.
-  refused({"--target-period", "0"}, "target_update_period = 0");
+  refused({"--target-update-period", "0"}, "target_update_period = 0");
   refused({"--condition", "mirror_loss", "--mirror-loss-weight", "-0.5"}, "mirror_loss_weight = -0.5 is invalid");
   refused({"--condition", "mirror_loss", "--mirror-loss-weight", "nan"}, "mirror_loss_weight = nan is invalid");
   refused({"--mirror-loss-weight", "heavy"}, "--mirror-loss-weight takes a number, not 'heavy'");

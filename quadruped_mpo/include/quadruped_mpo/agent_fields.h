@@ -16,7 +16,7 @@ namespace quadruped_mpo {
 template <typename Config, typename Visitor>
 void forEachAgentOwnField(Config& c, Visitor&& visit) {
   static_assert(std::is_same_v<std::remove_const_t<Config>, AgentConfig>, "an AgentConfig");
-  visit(FieldInfo{"learner_steps_per_env_step", "--learner-steps-per-env-step",
+  visit(FieldInfo{"learner_steps_per_env_step", nullptr,
                   "gradient steps per env step (0: samples_per_insert / batch_size)", FieldCheck::kNonNegative},
         c.learner_steps_per_env_step);
   visit(FieldInfo{"evaluation_interval", "--eval-interval", "evaluation after every K training episodes (0: none)",
@@ -25,9 +25,9 @@ void forEachAgentOwnField(Config& c, Visitor&& visit) {
   visit(FieldInfo{"evaluation_episodes", "--eval-episodes", "evaluation episodes each time, of one fixed set",
                   FieldCheck::kPositive},
         c.evaluation_episodes);
-  visit(FieldInfo{"upright_index", "--upright-index", "torso_upright's index in the observation (-1: none)"},
+  visit(FieldInfo{"upright_index", nullptr, "torso_upright's index in the observation (-1: none)"},
         c.upright_index);
-  visit(FieldInfo{"exploration_correlation", "--exploration-correlation",
+  visit(FieldInfo{"exploration_correlation", nullptr,
                   "AR(1) correlation of the exploration noise, [0, 1) (0: white)", FieldCheck::kUnitOpen},
         c.exploration_correlation);
 }

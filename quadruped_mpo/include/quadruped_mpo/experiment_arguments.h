@@ -19,6 +19,9 @@ struct ExperimentArguments {
   int threads = 1;     // Eigen/OpenMP threads of the learner
   ProductPrecision matmul_precision = ProductPrecision::kFloat32;  // of the networks' large products
   bool help = false;   // --help was given
+  // One line per older spelling of a flag that was given ("--target-period is an older spelling of
+  // --target-update-period"): the driver shows them.
+  std::vector<std::string> warnings;
 };
 
 // Parses arguments (argv without the program name). Throws std::invalid_argument naming the bad

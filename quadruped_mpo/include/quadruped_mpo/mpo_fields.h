@@ -1,6 +1,6 @@
 // Every hyper-parameter of the MPO learner declared once (the agent's own fields follow in
-// agent_fields.h): its name (describe()'s line, the ROS parameter, the YAML key), its train_move
-// flag and its help line. The default is the field's initialiser in MpoConfig; describe(), the
+// agent_fields.h): its name (describe()'s line, the ROS parameter, the YAML key, and train_move's
+// flag, flagOf()), an older spelling of the flag where there was one, and its help line. The default is the field's initialiser in MpoConfig; describe(), the
 // command line (its parser and its usage text), the learner node's parameters and a run's saved
 // arguments all walk this table, so a field added here reaches every one of them. Each field's
 // own check is declared here too; MpoConfig::validate applies them, then checks fields against
@@ -28,14 +28,19 @@ enum class FieldCheck {
 };
 
 struct FieldInfo {
-  const char* name;  // as in the struct
-  const char* flag;  // train_move's option; nullptr: not an option (set by another one)
-  const char* help;  // one line
+  const char* name;   // as in the struct: the ROS parameter ~name, the YAML key, describe()'s line
+  const char* alias;  // an older spelling of the flag, still accepted with a warning; nullptr: none
+  const char* help;   // one line
   FieldCheck check = FieldCheck::kAny;
   // describe() lists the field at its default too. False for fields added after checkpoints were
   // written: they are listed only when set, so those checkpoints' fingerprints still match.
   bool listed_at_default = true;
+  // train_move takes it as flagOf(info); false: set through another option (the condition).
+  bool option = true;
 };
+
+// A field's train_move flag: "--" and its name with '-' for '_' ("--target-update-period").
+std::string flagOf(const FieldInfo& info);
 
 // Why value fails check ("must be finite and > 0"); empty when it passes.
 std::string fieldCheckFailure(FieldCheck check, double value);
@@ -51,54 +56,55 @@ inline std::string fieldCheckFailure(FieldCheck, std::uint64_t) { return {}; }
 template <typename Config, typename Visitor>
 void forEachMpoField(Config& m, Visitor&& visit) {
   static_assert(std::is_same_v<std::remove_const_t<Config>, MpoConfig>, "an MpoConfig");
-  visit(FieldInfo{"observation_dim", "--observation-dim", "observation size", FieldCheck::kPositive}, m.observation_dim);
-  visit(FieldInfo{"action_dim", "--action-dim", "action size", FieldCheck::kPositive}, m.action_dim);
-  visit(FieldInfo{"policy_layers", "--policy-layers", "policy hidden sizes A,B,...", FieldCheck::kLayers}, m.policy_layers);
-  visit(FieldInfo{"critic_layers", "--critic-layers", "critic hidden sizes A,B,...", FieldCheck::kLayers}, m.critic_layers);
-  visit(FieldInfo{"init_scale", "--init-scale", "hidden weights' variance scale", FieldCheck::kPositive}, m.init_scale);
-  visit(FieldInfo{"output_init_scale", "--output-init-scale", "output weights' variance scale", FieldCheck::kPositive}, m.output_init_scale);
-  visit(FieldInfo{"init_stddev", "--init-stddev", "initial policy stddev", FieldCheck::kPositive}, m.init_stddev);
-  visit(FieldInfo{"min_stddev", "--min-stddev", "policy stddev floor", FieldCheck::kNonNegative}, m.min_stddev);
-  visit(FieldInfo{"num_samples", "--num-samples", "action samples per state", FieldCheck::kPositive}, m.num_samples);
-  visit(FieldInfo{"epsilon", "--epsilon", "E-step KL bound", FieldCheck::kPositive}, m.epsilon);
-  visit(FieldInfo{"epsilon_mean", "--epsilon-mean", "M-step mean KL bound per action dimension", FieldCheck::kPositive}, m.epsilon_mean);
+  visit(FieldInfo{"observation_dim", nullptr, "observation size", FieldCheck::kPositive}, m.observation_dim);
+  visit(FieldInfo{"action_dim", nullptr, "action size", FieldCheck::kPositive}, m.action_dim);
+  visit(FieldInfo{"policy_layers", nullptr, "policy hidden sizes A,B,...", FieldCheck::kLayers}, m.policy_layers);
+  visit(FieldInfo{"critic_layers", nullptr, "critic hidden sizes A,B,...", FieldCheck::kLayers}, m.critic_layers);
+  visit(FieldInfo{"init_scale", nullptr, "hidden weights' variance scale", FieldCheck::kPositive}, m.init_scale);
+  visit(FieldInfo{"output_init_scale", nullptr, "output weights' variance scale", FieldCheck::kPositive}, m.output_init_scale);
+  visit(FieldInfo{"init_stddev", nullptr, "initial policy stddev", FieldCheck::kPositive}, m.init_stddev);
+  visit(FieldInfo{"min_stddev", nullptr, "policy stddev floor", FieldCheck::kNonNegative}, m.min_stddev);
+  visit(FieldInfo{"num_samples", nullptr, "action samples per state", FieldCheck::kPositive}, m.num_samples);
+  visit(FieldInfo{"epsilon", nullptr, "E-step KL bound", FieldCheck::kPositive}, m.epsilon);
+  visit(FieldInfo{"epsilon_mean", nullptr, "M-step mean KL bound per action dimension", FieldCheck::kPositive}, m.epsilon_mean);
   visit(FieldInfo{"divide_epsilon_mean_by_action_dim", "--divide-epsilon-mean",
                   "compare each dimension's KL with epsilon_mean / action_dim, 0|1"},
         m.divide_epsilon_mean_by_action_dim);
-  visit(FieldInfo{"epsilon_stddev", "--epsilon-stddev", "M-step stddev KL bound", FieldCheck::kPositive}, m.epsilon_stddev);
-  visit(FieldInfo{"action_penalization", "--action-penalization", "MO-MPO action penalty, 0|1"}, m.action_penalization);
-  visit(FieldInfo{"epsilon_penalty", "--epsilon-penalty", "KL bound of the action penalty", FieldCheck::kPositive}, m.epsilon_penalty);
-  visit(FieldInfo{"init_log_temperature", "--init-log-temperature", "initial raw temperature", FieldCheck::kFinite}, m.init_log_temperature);
-  visit(FieldInfo{"init_log_alpha_mean", "--init-log-alpha-mean", "initial raw mean dual", FieldCheck::kFinite}, m.init_log_alpha_mean);
-  visit(FieldInfo{"init_log_alpha_stddev", "--init-log-alpha-stddev", "initial raw stddev dual", FieldCheck::kFinite}, m.init_log_alpha_stddev);
-  visit(FieldInfo{"dual_floor", "--dual-floor", "raw duals' lower clamp", FieldCheck::kFinite}, m.dual_floor);
-  visit(FieldInfo{"policy_learning_rate", "--policy-learning-rate", "Adam rate of the policy", FieldCheck::kPositive}, m.policy_learning_rate);
-  visit(FieldInfo{"critic_learning_rate", "--critic-learning-rate", "Adam rate of the critic", FieldCheck::kPositive}, m.critic_learning_rate);
-  visit(FieldInfo{"dual_learning_rate", "--dual-learning-rate", "Adam rate of the duals", FieldCheck::kPositive}, m.dual_learning_rate);
-  visit(FieldInfo{"adam_beta1", "--adam-beta1", "Adam beta1", FieldCheck::kUnitOpen}, m.adam_beta1);
-  visit(FieldInfo{"adam_beta2", "--adam-beta2", "Adam beta2", FieldCheck::kUnitOpen}, m.adam_beta2);
-  visit(FieldInfo{"adam_epsilon", "--adam-epsilon", "Adam epsilon", FieldCheck::kPositive}, m.adam_epsilon);
-  visit(FieldInfo{"max_gradient_norm", "--max-gradient-norm", "global gradient norm clip", FieldCheck::kPositive}, m.max_gradient_norm);
+  visit(FieldInfo{"epsilon_stddev", nullptr, "M-step stddev KL bound", FieldCheck::kPositive}, m.epsilon_stddev);
+  visit(FieldInfo{"action_penalization", nullptr, "MO-MPO action penalty, 0|1"}, m.action_penalization);
+  visit(FieldInfo{"epsilon_penalty", nullptr, "KL bound of the action penalty", FieldCheck::kPositive}, m.epsilon_penalty);
+  visit(FieldInfo{"init_log_temperature", nullptr, "initial raw temperature", FieldCheck::kFinite}, m.init_log_temperature);
+  visit(FieldInfo{"init_log_alpha_mean", nullptr, "initial raw mean dual", FieldCheck::kFinite}, m.init_log_alpha_mean);
+  visit(FieldInfo{"init_log_alpha_stddev", nullptr, "initial raw stddev dual", FieldCheck::kFinite}, m.init_log_alpha_stddev);
+  visit(FieldInfo{"dual_floor", nullptr, "raw duals' lower clamp", FieldCheck::kFinite}, m.dual_floor);
+  visit(FieldInfo{"policy_learning_rate", nullptr, "Adam rate of the policy", FieldCheck::kPositive}, m.policy_learning_rate);
+  visit(FieldInfo{"critic_learning_rate", nullptr, "Adam rate of the critic", FieldCheck::kPositive}, m.critic_learning_rate);
+  visit(FieldInfo{"dual_learning_rate", nullptr, "Adam rate of the duals", FieldCheck::kPositive}, m.dual_learning_rate);
+  visit(FieldInfo{"adam_beta1", nullptr, "Adam beta1", FieldCheck::kUnitOpen}, m.adam_beta1);
+  visit(FieldInfo{"adam_beta2", nullptr, "Adam beta2", FieldCheck::kUnitOpen}, m.adam_beta2);
+  visit(FieldInfo{"adam_epsilon", nullptr, "Adam epsilon", FieldCheck::kPositive}, m.adam_epsilon);
+  visit(FieldInfo{"max_gradient_norm", nullptr, "global gradient norm clip", FieldCheck::kPositive}, m.max_gradient_norm);
   visit(FieldInfo{"target_update_period", "--target-period", "learner steps between target copies", FieldCheck::kPositive},
         m.target_update_period);
-  visit(FieldInfo{"batch_size", "--batch-size", "learner batch", FieldCheck::kPositive}, m.batch_size);
-  visit(FieldInfo{"discount", "--discount", "discount", FieldCheck::kUnitClosed}, m.discount);
-  visit(FieldInfo{"n_step", "--n-step", "n-step return length", FieldCheck::kPositive}, m.n_step);
-  visit(FieldInfo{"replay_size", "--replay-size", "replay capacity", FieldCheck::kPositive}, m.replay_size);
+  visit(FieldInfo{"batch_size", nullptr, "learner batch", FieldCheck::kPositive}, m.batch_size);
+  visit(FieldInfo{"discount", nullptr, "discount", FieldCheck::kUnitClosed}, m.discount);
+  visit(FieldInfo{"n_step", nullptr, "n-step return length", FieldCheck::kPositive}, m.n_step);
+  visit(FieldInfo{"replay_size", nullptr, "replay capacity", FieldCheck::kPositive}, m.replay_size);
   visit(FieldInfo{"min_replay_size", "--min-replay", "transitions before learning starts"}, m.min_replay_size);
-  visit(FieldInfo{"samples_per_insert", "--samples-per-insert", "replay ratio", FieldCheck::kPositive}, m.samples_per_insert);
-  visit(FieldInfo{"seed", "--seed", "learner and episode seeds"}, m.seed);
+  visit(FieldInfo{"samples_per_insert", nullptr, "replay ratio", FieldCheck::kPositive}, m.samples_per_insert);
+  visit(FieldInfo{"seed", nullptr, "learner and episode seeds"}, m.seed);
   // Set by the condition (normal | augmented | mirror_loss | equivariant), not on their own.
-  visit(FieldInfo{"augmentation", nullptr, "mirrored data (the augmented condition)"}, m.augmentation);
+  visit(FieldInfo{"augmentation", nullptr, "mirrored data (the augmented condition)", FieldCheck::kAny, true, false},
+        m.augmentation);
   visit(FieldInfo{"mirror_loss", nullptr, "the mirror penalty on the policy mean (the mirror_loss condition)",
-                  FieldCheck::kAny, false},
+                  FieldCheck::kAny, false, false},
         m.mirror_loss);
-  visit(FieldInfo{"mirror_loss_weight", "--mirror-loss-weight",
+  visit(FieldInfo{"mirror_loss_weight", nullptr,
                   "weight of E||mu(M s) - M mu(s)||^2 in the mirror_loss condition, >= 0",
                   FieldCheck::kNonNegative, false},
         m.mirror_loss_weight);
   visit(FieldInfo{"equivariant", nullptr, "symmetrised policy and critic (the equivariant condition)",
-                  FieldCheck::kAny, false},
+                  FieldCheck::kAny, false, false},
         m.equivariant);
 }
 

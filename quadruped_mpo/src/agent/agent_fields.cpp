@@ -15,7 +15,7 @@ std::vector<std::string> fieldArguments(const AgentConfig& config, const AgentCo
   std::size_t i = 0;
   forEachAgentField(config, [&](const FieldInfo& info, const auto& field) {
     const std::string text = fieldText(field);
-    if (info.flag != nullptr && text != base_texts[i]) arguments.insert(arguments.end(), {info.flag, text});
+    if (info.option && text != base_texts[i]) arguments.insert(arguments.end(), {flagOf(info), text});
     ++i;
   });
   return arguments;
@@ -47,7 +47,7 @@ std::string readable(const T& value) {
 std::string fieldParameterUsage(const AgentConfig& config) {
   std::ostringstream out;
   forEachAgentField(config, [&](const FieldInfo& info, const auto& field) {
-    if (info.flag == nullptr) return;
+    if (!info.option) return;
     out << "  ~" << std::left << std::setw(35) << info.name << ' ' << info.help << " (" << readable(field) << ")\n";
   });
   return out.str();
@@ -56,8 +56,8 @@ std::string fieldParameterUsage(const AgentConfig& config) {
 std::string fieldUsage(const AgentConfig& config) {
   std::ostringstream out;
   forEachAgentField(config, [&](const FieldInfo& info, const auto& field) {
-    if (info.flag == nullptr) return;
-    const std::string option = std::string(info.flag) + " " + placeholder(field);
+    if (!info.option) return;
+    const std::string option = flagOf(info) + " " + placeholder(field);
     out << "  " << std::left << std::setw(28) << option << ' ' << info.help << " (" << readable(field) << ")\n";
   });
   return out.str();

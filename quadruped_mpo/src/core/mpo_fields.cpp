@@ -40,6 +40,14 @@ std::string withPrecision(T value, int digits) {
 }  // namespace
 
 // describe()'s formats (the checkpoint fingerprints depend on them).
+std::string flagOf(const FieldInfo& info) {
+  std::string flag = std::string("--") + info.name;
+  for (char& c : flag) {
+    if (c == '_') c = '-';
+  }
+  return flag;
+}
+
 std::string fieldText(int value) { return std::to_string(value); }
 std::string fieldText(float value) { return withPrecision(value, 9); }
 std::string fieldText(double value) { return withPrecision(value, 17); }

@@ -13,29 +13,38 @@ namespace quadruped_mpo {
 
 namespace {
 
-// The options that are not agent fields (agent_fields.h gives the rest of the usage).
-constexpr const char* kRunUsage =
-    "usage: train_move --output-dir DIR (--env-steps N | --gradient-steps N) [options]\n"
-    "  --preset default|paper       the settings the other options start from (default: the\n"
-    "                               project's; paper: the paper's MPO, presets.h)\n"
-    "  --task walk|run              Move task (walk)\n"
-    "  --condition C                normal|augmented|mirror_loss|equivariant (normal)\n"
-    "                               plain MPO, mirrored data, a mirror penalty on the policy mean\n"
-    "                               (--mirror-loss-weight), or a symmetrised policy and critic\n"
-    "  --env-steps N                budget of training environment steps (0: none)\n"
-    "  --gradient-steps N           budget of gradient steps (0: none)\n"
-    "  --episode-steps N            steps per episode (1000)\n"
-    "  --checkpoint-every N         training env steps between checkpoints, at the next episode end\n"
-    "                               (20000; 0: only at the end)\n"
-    "  --resume                     continue from DIR's checkpoint; skip a run marked done\n"
-    "  --action-space canonical|raw policy [-1, 1] mapped onto each actuator's range (canonical), or clipped (raw)\n"
-    "  --learning-rate X            Adam rate of policy and critic alike (3e-4)\n"
-    "  --threads T                  Eigen/OpenMP threads of the learner (1)\n"
-    "  --matmul-precision P         float32|bfloat16: the networks' large matrix products (float32;\n"
-    "                               bfloat16 needs oneDNN and a CPU with avx512_bf16)\n"
-    "  --quiet                      no progress lines\n"
-    "  --help                       this text\n"
-    "the agent's hyper-parameters (agent_fields.h; defaults of the preset default):\n";
+// The options that are not agent fields (agent_fields.h gives the rest of the usage), each line
+// ending with its default as ExperimentConfig and ExperimentArguments hold it.
+std::string runUsage() {
+  const ExperimentConfig run;
+  const ExperimentArguments arguments;
+  std::ostringstream out;
+  out << "usage: train_move --output-dir DIR (--env-steps N | --gradient-steps N) [options]\n"
+      << "  --preset default|paper       the settings the other options start from (default: the\n"
+      << "                               project's; paper: the paper's MPO, presets.h)\n"
+      << "  --task walk|run              Move task (" << quadruped_sim::toString(run.task) << ")\n"
+      << "  --condition C                normal|augmented|mirror_loss|equivariant (" << toString(run.condition) << ")\n"
+      << "                               plain MPO, mirrored data, a mirror penalty on the policy mean\n"
+      << "                               (--mirror-loss-weight), or a symmetrised policy and critic\n"
+      << "  --env-steps N                budget of training environment steps (0: none)\n"
+      << "  --gradient-steps N           budget of gradient steps (0: none)\n"
+      << "  --episode-steps N            steps per episode (" << run.episode_steps << ")\n"
+      << "  --checkpoint-every N         training env steps between checkpoints, at the next episode end\n"
+      << "                               (" << run.checkpoint_every_steps << "; 0: only at the end)\n"
+      << "  --resume                     continue from DIR's checkpoint, with the settings it was made with\n"
+      << "                               (only its sizes and condition must match); skip a run marked done\n"
+      << "  --action-space canonical|raw policy [-1, 1] mapped onto each actuator's range (canonical), or\n"
+      << "                               clipped (raw) (" << quadruped_sim::toString(run.action_space) << ")\n"
+      << "  --learning-rate X            Adam rate of policy and critic alike (sets both rates below)\n"
+      << "  --threads T                  Eigen/OpenMP threads of the learner (" << arguments.threads << ")\n"
+      << "  --matmul-precision P         float32|bfloat16: the networks' large matrix products\n"
+      << "                               (" << productPrecisionName(arguments.matmul_precision)
+      << "; bfloat16 needs oneDNN and a CPU with avx512_bf16)\n"
+      << "  --quiet                      no progress lines\n"
+      << "  --help                       this text\n"
+      << "the agent's hyper-parameters (agent_fields.h; defaults of the preset default):\n";
+  return out.str();
+}
 
 std::int64_t parseInteger(const std::string& name, const std::string& text) {
   std::uint64_t magnitude = 0;
@@ -49,7 +58,7 @@ std::int64_t parseInteger(const std::string& name, const std::string& text) {
 
 }  // namespace
 
-std::string experimentUsage() { return kRunUsage + fieldUsage(AgentConfig()); }
+std::string experimentUsage() { return runUsage() + fieldUsage(AgentConfig()); }
 
 ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arguments) {
   ExperimentArguments parsed;
@@ -103,10 +112,12 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
       // An agent field by its flag (agent_fields.h).
       bool known = false;
       forEachAgentField(config.agent, [&](const FieldInfo& info, auto& field) {
-        if (info.flag != nullptr && arg == info.flag) {
-          parseField(arg, value, &field);
-          known = true;
-        }
+        if (!info.option) return;
+        const bool alias = info.alias != nullptr && arg == info.alias;
+        if (arg != flagOf(info) && !alias) return;
+        if (alias) parsed.warnings.push_back(arg + " is an older spelling of " + flagOf(info));
+        parseField(arg, value, &field);
+        known = true;
       });
       if (!known) throw std::invalid_argument("unknown argument '" + arg + "'");
     }
