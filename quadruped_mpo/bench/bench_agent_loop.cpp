@@ -64,10 +64,26 @@ void drive(Agent& agent, MoveEnv& env, std::int64_t steps, quadruped_sim::TimeSt
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<int> policy_layers{64, 64}, critic_layers{128, 128};
+  // The default preset's sizes unless asked for others.
+  std::vector<int> policy_layers = quadruped_mpo::MpoConfig().policy_layers;
+  std::vector<int> critic_layers = quadruped_mpo::MpoConfig().critic_layers;
   int updates = 100;
   std::uint64_t env_steps = 4000;
   int threads = 1;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::printf("usage: bench_agent_loop [options]   (the learner alone, and the lockstep loop with learning)\n"
+                  "  --policy-layers A,B,...   policy hidden sizes (%s)\n"
+                  "  --critic-layers A,B,...   critic hidden sizes (%s)\n"
+                  "  --updates N               timed learner updates per row (%d)\n"
+                  "  --env-steps N             timed environment steps of the loop per row (%llu)\n"
+                  "  --threads T               learner threads (%d)\n"
+                  "  --help                    this text\n",
+                  quadruped_mpo::fieldText(policy_layers).c_str(), quadruped_mpo::fieldText(critic_layers).c_str(),
+                  updates, static_cast<unsigned long long>(env_steps), threads);
+      return 0;
+    }
+  }
   // Each value parsed whole (parseField: "12x" or "1.5" for a count is refused by its flag), and
   // every count at least 1, before anything is measured.
   try {

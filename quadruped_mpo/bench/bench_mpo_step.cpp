@@ -1,11 +1,8 @@
-// Gradient steps per second of MpoLearner::update at the reference sizes (policy 256-256-256,
-// critic 512-512-256, N = 20, observation 78, action 12), per condition (normal, augmented,
-// mirror_loss, equivariant), on 1 and 2 threads: the figure to compare with
-// shared/bench/torch_mpo_step.py on the same machine.
-//   bench_mpo_step [--batch 256,512] [--threads 1,2] [--steps 30]
-//                  [--mode normal,augmented,mirror_loss,equivariant] [--precision float32,bfloat16]
-//   bench_mpo_step --gemm-peak   (Eigen's float GEMM on one thread, 2048^3, best of 5: the
-//                                 core's peak that bench_vs_pytorch.py compares the step with)
+// Gradient steps per second of MpoLearner::update, per condition (normal, augmented, mirror_loss,
+// equivariant), batch and thread count, at the default preset's sizes or any others, with where
+// each step's time goes (UpdatePhaseTimes) and the time to sample a batch from a replay: the
+// figure to compare with shared/bench/torch_mpo_step.py on the same machine (bench_vs_pytorch.py).
+// kUsage below lists the options; --gemm-peak measures Eigen's float GEMM on one thread instead.
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -22,6 +19,7 @@
 #include "quadruped_mpo/mpo_fields.h"
 #include "quadruped_mpo/mpo_learner.h"
 #include "quadruped_mpo/product_precision.h"
+#include "quadruped_mpo/replay_buffer.h"
 
 namespace {
 
@@ -80,6 +78,25 @@ double cpuSeconds() {
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
+// Milliseconds to draw one batch of config.batch_size from a replay of 100,000 random
+// transitions (the agent's sampling before each update), over `draws` draws.
+double replaySampleMs(const MpoConfig& config, int draws, std::mt19937_64& rng) {
+  quadruped_mpo::ReplayBufferConfig replay_config;
+  replay_config.capacity = 100000;
+  quadruped_mpo::ReplayBuffer replay(config.observation_dim, config.action_dim, replay_config);
+  const TransitionBatch data = randomBatch(config.observation_dim, config.action_dim, 1000, rng);
+  for (int k = 0; k < 100000; ++k) {
+    const int j = k % 1000;
+    replay.add(data.observation.col(j), data.action.col(j), data.reward(j), data.discount(j),
+               data.next_observation.col(j));
+  }
+  TransitionBatch batch;
+  replay.sample(&batch, config.batch_size, rng);
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < draws; ++k) replay.sample(&batch, config.batch_size, rng);
+  return 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / draws;
+}
+
 }  // namespace
 
 // Eigen's float GEMM on one thread at 2048^3, best of five, in GFLOP/s.
@@ -99,16 +116,57 @@ double gemmPeak() {
   return best + 0 * c(0, 0);
 }
 
+// The usage, with the default preset's sizes as the defaults.
+std::string usage() {
+  const MpoConfig defaults;
+  return "usage: bench_mpo_step [options]   (gradient steps per second of MpoLearner::update)\n"
+         "  --policy-layers A,B,...   policy hidden sizes (" + quadruped_mpo::fieldText(defaults.policy_layers) + ")\n"
+         "  --critic-layers A,B,...   critic hidden sizes (" + quadruped_mpo::fieldText(defaults.critic_layers) + ")\n"
+         "  --reference               the reference sizes instead: policy 256,256,256, critic 512,512,256\n"
+         "  --num-samples N           action samples per state (" + std::to_string(defaults.num_samples) + ")\n"
+         "  --batch B,...             batch sizes (256,512)\n"
+         "  --threads T,...           thread counts (1,2)\n"
+         "  --mode M,...              normal,augmented,mirror_loss,equivariant (all four)\n"
+         "  --precision P,...         float32,bfloat16 (float32)\n"
+         "  --steps N                 timed steps per row, after 3 warm-up steps (30)\n"
+         "  --gemm-peak               Eigen's float GEMM on one thread, 2048^3, best of 5 (GFLOP/s), and exit\n"
+         "  --help                    this text\n";
+}
+
 int main(int argc, char** argv) {
   if (argc == 2 && std::string(argv[1]) == "--gemm-peak") {
     std::printf("Eigen float GEMM, one thread, 2048^3: %.1f GFLOP/s\n", gemmPeak());
     return 0;
   }
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::printf("%s", usage().c_str());
+      return 0;
+    }
+  }
   std::string batches = "256,512", threads = "1,2", modes = "normal,augmented,mirror_loss,equivariant";
   std::string precisions = "float32", steps_text = "30";
-  for (int i = 1; i + 1 < argc; i += 2) {
+  MpoConfig sizes;
+  std::string policy_text, critic_text, samples_text;
+  for (int i = 1; i < argc; i += 2) {
     const std::string flag = argv[i];
-    if (flag == "--batch") {
+    if (flag == "--reference") {
+      policy_text = "256,256,256";
+      critic_text = "512,512,256";
+      --i;  // takes no value
+      continue;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "%s needs a value or is unknown\n%s", flag.c_str(), usage().c_str());
+      return 2;
+    }
+    if (flag == "--policy-layers") {
+      policy_text = argv[i + 1];
+    } else if (flag == "--critic-layers") {
+      critic_text = argv[i + 1];
+    } else if (flag == "--num-samples") {
+      samples_text = argv[i + 1];
+    } else if (flag == "--batch") {
       batches = argv[i + 1];
     } else if (flag == "--threads") {
       threads = argv[i + 1];
@@ -119,7 +177,7 @@ int main(int argc, char** argv) {
     } else if (flag == "--steps") {
       steps_text = argv[i + 1];
     } else {
-      std::fprintf(stderr, "unknown flag %s\n", flag.c_str());
+      std::fprintf(stderr, "unknown flag %s\n%s", flag.c_str(), usage().c_str());
       return 2;
     }
   }
@@ -130,6 +188,10 @@ int main(int argc, char** argv) {
     for (const std::string& t : split(threads)) thread_list.push_back(parseCount("--threads", t));
     for (const std::string& b : split(batches)) batch_list.push_back(parseCount("--batch", b));
     steps = parseCount("--steps", steps_text);
+    if (!policy_text.empty()) quadruped_mpo::parseField("--policy-layers", policy_text, &sizes.policy_layers);
+    if (!critic_text.empty()) quadruped_mpo::parseField("--critic-layers", critic_text, &sizes.critic_layers);
+    if (!samples_text.empty()) sizes.num_samples = parseCount("--num-samples", samples_text);
+    sizes.validate();
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;
@@ -163,11 +225,7 @@ int main(int argc, char** argv) {
       Eigen::setNbThreads(t);
       for (const int b : batch_list) {
         for (const std::string& mode : split(modes)) {
-          MpoConfig config;
-          // The reference sizes (the project's defaults are smaller; the comparison with PyTorch's
-          // step is made at these).
-          config.policy_layers = {256, 256, 256};
-          config.critic_layers = {512, 512, 256};
+          MpoConfig config = sizes;
           config.batch_size = b;
           // The condition's switch (the agent's applyCondition; the bench links the core only).
           config.augmentation = mode == "augmented";
@@ -179,16 +237,28 @@ int main(int argc, char** argv) {
           MpoLearner learner(config, mirror);
           const TransitionBatch batch = randomBatch(config.observation_dim, config.action_dim, config.batch_size, rng);
           for (int k = 0; k < 3; ++k) learner.update(batch);
+          learner.resetPhaseTimes();
           const auto start = std::chrono::steady_clock::now();
           const double cpu_start = cpuSeconds();
           for (int k = 0; k < steps; ++k) learner.update(batch);
           const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           const double cpu = cpuSeconds() - cpu_start;
           // The CPU-time figure (all threads together) tells how much a busy machine distorted the wall figure.
-          std::printf("threads=%d batch=%d N=%d policy=256,256,256 critic=512,512,256 %-11s %s: %.1f gradient "
+          std::printf("threads=%d batch=%d N=%d policy=%s critic=%s %-11s %s: %.1f gradient "
                       "steps/s (%.1f per CPU-second)\n",
-                      Eigen::nbThreads(), config.batch_size, config.num_samples, mode.c_str(),
+                      Eigen::nbThreads(), config.batch_size, config.num_samples,
+                      quadruped_mpo::fieldText(config.policy_layers).c_str(),
+                      quadruped_mpo::fieldText(config.critic_layers).c_str(), mode.c_str(),
                       quadruped_mpo::productPrecisionName(precision), steps / seconds, steps / cpu);
+          // Where a step's time goes, in ms per step (the two middle phases overlap on two threads).
+          const quadruped_mpo::UpdatePhaseTimes& p = learner.phaseTimes();
+          const double ms = 1e3 / static_cast<double>(p.updates);
+          std::printf("  ms/step: target policy %.3f, sample actions %.3f, target critic (E-step Q) %.3f, "
+                      "critic fit %.3f, policy improvement %.3f (mirror error %.3f), Adam %.3f; total %.3f\n",
+                      p.target_policy * ms, p.sample_actions * ms, p.target_critic * ms, p.critic_fit * ms,
+                      p.policy_improvement * ms, p.mirror_error * ms, p.adam * ms, 1e3 * seconds / steps);
+          std::printf("  ms/step: replay sample of %d from 100,000 transitions %.3f\n", config.batch_size,
+                      replaySampleMs(config, steps, rng));
           std::fflush(stdout);
         }
       }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <string>
 
 #include "quadruped_mpo/n_step_adder.h"
 #include "quadruped_mpo/replay_buffer.h"
@@ -18,7 +19,20 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const long transitions = argc > 1 ? std::atol(argv[1]) : 1000000;
+  if (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::printf("usage: bench_replay_buffer [TRANSITIONS]   (n-step adds, sampled batches and serialisation\n"
+                "  per second at 78 observations, 12 actions, n = 5, batch 256; TRANSITIONS default 1000000)\n");
+    return 0;
+  }
+  long transitions = 1000000;
+  if (argc > 1) {
+    char* end = nullptr;
+    transitions = std::strtol(argv[1], &end, 10);
+    if (end == argv[1] || *end != '\0' || transitions < 1) {
+      std::fprintf(stderr, "bench_replay_buffer: TRANSITIONS must be a whole number >= 1, got '%s'\n", argv[1]);
+      return 2;
+    }
+  }
   constexpr int kObs = 78, kAct = 12, kBatch = 256, kEpisode = 1000;
   quadruped_mpo::ReplayBuffer replay(kObs, kAct);
   quadruped_mpo::NStepAdder adder(&replay);

@@ -59,6 +59,27 @@ def step_gflop(batch, samples=20, obs=78, act=12, policy=(256, 256, 256), critic
     return 2.0 * (target_policy + target_critic + critic_fit + policy_fit + mirror_error) / 1e9
 
 
+def preset_sizes(bench):
+    """The default preset's policy_layers, critic_layers and num_samples, as bench_mpo_step --help
+    prints them (its defaults are MpoConfig's: one source)."""
+    out = subprocess.run([bench, "--help"], capture_output=True, text=True, check=False)
+    found = {}
+    for flag, key in (("--policy-layers", "policy_layers"), ("--critic-layers", "critic_layers"),
+                      ("--num-samples", "num_samples")):
+        m = re.search(re.escape(flag) + r" \S+\s+.*\(([0-9,]+)\)", out.stdout)
+        if m is None:
+            sys.exit("bench_vs_pytorch: %s --help does not give the default of %s:\n%s" % (bench, flag, out.stdout))
+        found[key] = m.group(1)
+    return found
+
+
+def split_sizes(text):
+    sizes = [int(part) for part in text.split(",") if part]
+    if not sizes or min(sizes) < 1:
+        sys.exit("bench_vs_pytorch: layer sizes must be positive integers, got %r" % text)
+    return sizes
+
+
 def pinned_env(extra_env=None):
     """This process's environment with every thread pool at one thread (and extra_env)."""
     env = dict(os.environ)
@@ -114,6 +135,12 @@ def main():
     parser.add_argument("--markdown", help="also write the table to this file")
     parser.add_argument("--bfloat16", action="store_true", help="also bfloat16 products against float32")
     parser.add_argument("--no-torch", action="store_true", help="no PyTorch rows and no two-thread table")
+    parser.add_argument("--policy-layers", help="policy hidden sizes A,B,... (default: the default preset's, from "
+                        "bench_mpo_step --help)")
+    parser.add_argument("--critic-layers", help="critic hidden sizes (default: the default preset's)")
+    parser.add_argument("--num-samples", type=int, help="action samples per state (default: the default preset's)")
+    parser.add_argument("--reference", action="store_true", help="the reference sizes: policy 256,256,256, "
+                        "critic 512,512,256")
     args = parser.parse_args()
     cpus = args.cpus.split(",")
     if args.runs < 1 or len(cpus) != 2:
@@ -124,9 +151,21 @@ def main():
         if not os.path.exists(path):
             parser.error("%s: %s does not exist" % (flag, path))
     batches = [int(b) for b in args.batches.split(",")]
+    sizes = preset_sizes(args.bench)
+    if args.reference:
+        sizes.update(policy_layers="256,256,256", critic_layers="512,512,256")
+    for key in ("policy_layers", "critic_layers", "num_samples"):
+        if getattr(args, key) is not None:
+            sizes[key] = str(getattr(args, key))
+    policy, critic = tuple(split_sizes(sizes["policy_layers"])), tuple(split_sizes(sizes["critic_layers"]))
+    samples = int(sizes["num_samples"])
+    gflop = lambda b: step_gflop(b, samples=samples, policy=policy, critic=critic)
     ours = lambda b, t, p="float32": [args.bench, "--mode", "normal", "--batch", str(b), "--threads", str(t),
-                                      "--steps", str(args.steps), "--precision", p]
-    theirs = lambda b: ["/usr/bin/python3", args.torch_script, "--batch", str(b), "--threads", "1", "--steps", str(args.steps)]
+                                      "--steps", str(args.steps), "--precision", p,
+                                      "--policy-layers", sizes["policy_layers"], "--critic-layers", sizes["critic_layers"],
+                                      "--num-samples", str(samples)]
+    theirs = lambda b: ["/usr/bin/python3", args.torch_script, "--batch", str(b), "--threads", "1", "--steps", str(args.steps),
+                        "--policy", sizes["policy_layers"], "--critic", sizes["critic_layers"], "--samples", str(samples)]
     load_before = os.getloadavg()
 
     # The kernel OpenBLAS picked, and the GEMM peaks of one core.
@@ -173,13 +212,15 @@ def main():
         print("batch %d: 1 thread %s, 2 threads %s, two 1-thread processes together %s" %
               (b, fmt(one), fmt(both), fmt(pair_sum)), flush=True)
 
-    flags = " ".join(f for f, on in (("--bfloat16", args.bfloat16), ("--no-torch", args.no_torch)) if on)
+    flags = " ".join(f for f, on in (("--bfloat16", args.bfloat16), ("--no-torch", args.no_torch),
+                                      ("--reference", args.reference)) if on)
     lines = [
         "Measured %s by `quadruped_mpo/bench/bench_vs_pytorch.py --runs %d --steps %d%s` (load average %.2f before, "
-        "%.2f after). Reference networks (policy 256-256-256, critic 512-512-256), N 20, normal MPO; "
+        "%.2f after). Networks: policy %s, critic %s, N %d, normal MPO; "
         "min / median / max of %d interleaved runs each; threads pinned (taskset, OMP/OPENBLAS/MKL_NUM_THREADS=1, "
         "torch.set_num_threads(1))." % (time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), args.runs, args.steps,
-                                        " " + flags if flags else "", load_before[0], os.getloadavg()[0], args.runs),
+                                        " " + flags if flags else "", load_before[0], os.getloadavg()[0],
+                                        sizes["policy_layers"], sizes["critic_layers"], samples, args.runs),
         "",
     ]
     if args.no_torch:
@@ -194,7 +235,7 @@ def main():
             "|---|---|---|---|---|---|---|---|",
         ]
     for b, mine, torch_rates in rows:
-        g = step_gflop(b)
+        g = gflop(b)
         med = statistics.median(mine)
         lines.append("| %d | %s | %s | %.2fx | %.2fx | %.2f | %.0f | %.0f%% |" %
                      (b, fmt(mine), fmt(torch_rates), med / statistics.median(torch_rates), med / max(torch_rates),
@@ -210,7 +251,7 @@ def main():
         lines += ["", "| batch | threads | float32, steps/s | bfloat16, steps/s | bfloat16 / float32 (medians) | "
                   "bfloat16 step GFLOP/s (median) | per core, against one core's float32 sgemm peak |", "|---|---|---|---|---|---|---|"]
     for b, t, f32, bf16 in low:
-        g, med = step_gflop(b), statistics.median(bf16)
+        g, med = gflop(b), statistics.median(bf16)
         lines.append("| %d | %d | %s | %s | %.2fx | %.0f | %.0f%% |" %
                      (b, t, fmt(f32), fmt(bf16), med / statistics.median(f32), med * g, 100 * med * g / t / peak))
     table = "\n".join(lines) + "\n"

@@ -151,6 +151,19 @@ Rate runRaw(const mjModel* m, mjData* d, const std::vector<PhysicsState>& starts
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      const Options d;
+      std::printf("usage: bench_move_env [options]   (physics steps per second: MoveEnv against raw mj_step)\n"
+                  "  --steps N    environment steps per round (%d)\n"
+                  "  --rounds N   rounds, min/median/max over them (%d)\n"
+                  "  --task T     walk|run (%s)\n"
+                  "  --seed S     seed of the actions and start states (%llu)\n"
+                  "  --help       this text\n",
+                  d.steps, d.rounds, d.task.c_str(), static_cast<unsigned long long>(d.seed));
+      return 0;
+    }
+  }
   try {
     const Options o = parse(argc, argv);
     MoveEnvConfig config;

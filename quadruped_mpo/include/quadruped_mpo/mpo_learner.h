@@ -52,6 +52,20 @@ struct MpoStatistics {
   float policy_mirror_error = 0;
 };
 
+// Wall seconds an update spent in each of its phases, summed over the updates since the last
+// MpoLearner::resetPhaseTimes() (benchmarks; a checkpoint does not keep them). On two threads the
+// critic fit and the policy improvement run side by side: each is its own thread's time.
+struct UpdatePhaseTimes {
+  double target_policy = 0;       // the target policy's mean and stddev at s' (and M_s s')
+  double sample_actions = 0;      // N actions per state from it
+  double target_critic = 0;       // the E-step's Q_target on batch x N actions, and the TD targets
+  double critic_fit = 0;          // the critic's forward, loss and backward (the mirrored batch too)
+  double policy_improvement = 0;  // E-step weights, M-step forward and backward, dual gradients
+  double mirror_error = 0;        // of which: the policy_mirror_error statistic
+  double adam = 0;                // the three Adam steps
+  std::int64_t updates = 0;
+};
+
 class MpoLearner {
  public:
   // Validates config (std::invalid_argument naming the field). A mirror is required by every
@@ -82,6 +96,8 @@ class MpoLearner {
   float mirrorError(const Eigen::MatrixXf& observations, const MpoMirror& mirror) const;
 
   const MpoConfig& config() const { return config_; }
+  const UpdatePhaseTimes& phaseTimes() const { return phase_times_; }
+  void resetPhaseTimes() { phase_times_ = UpdatePhaseTimes(); }
   const MirrorAugmentation& augmentation() const { return augmentation_; }
   const MirrorLoss& mirrorLoss() const { return mirror_loss_; }
   std::int64_t steps() const { return state_.steps; }
@@ -142,6 +158,7 @@ class MpoLearner {
   MirrorLoss mirror_loss_;
   State state_;
   mutable Workspace ws_;
+  UpdatePhaseTimes phase_times_;
 };
 
 }  // namespace quadruped_mpo

@@ -3,6 +3,7 @@
 #include "quadruped_common/seeds.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -20,6 +21,18 @@
 namespace quadruped_mpo {
 
 namespace {
+
+// The phases' clock (UpdatePhaseTimes): seconds since start, and a lap that restarts it.
+using PhaseClock = std::chrono::steady_clock;
+double secondsSince(PhaseClock::time_point start) {
+  return std::chrono::duration<double>(PhaseClock::now() - start).count();
+}
+double lap(PhaseClock::time_point* start) {
+  const PhaseClock::time_point now = PhaseClock::now();
+  const double seconds = std::chrono::duration<double>(now - *start).count();
+  *start = now;
+  return seconds;
+}
 
 // Sample columns per target-critic chunk: activations of a chunk stay in cache, and chunks
 // spread over threads. 640 columns keep Eigen's products near their peak (see bench_mpo_step).
@@ -237,9 +250,11 @@ bool MpoLearner::improvePolicy(const TransitionBatch& batch, MpoStatistics& stat
   stats.alpha_mean = alpha_mean.mean();
   stats.alpha_stddev = alpha_stddev.mean();
   stats.mean_policy_stddev = ws.policy.stddev.mean();
+  const auto mirror_start = PhaseClock::now();
   stats.policy_mirror_error = augmentation_.mirror()
                            ? policyMirrorError(s.policy, ws.mirror, *augmentation_.mirror(), batch.next_observation)
                            : std::numeric_limits<float>::quiet_NaN();
+  phase_times_.mirror_error += secondsSince(mirror_start);
   return std::isfinite(e.temperature_loss) && std::isfinite(penalty.temperature_loss);
 }
 
@@ -256,8 +271,10 @@ MpoStatistics MpoLearner::update(const TransitionBatch& batch) {
   }
 
   // The target policy at the M-step's states (s', and M_s s' when augmented).
+  auto phase = PhaseClock::now();
   augmentation_.policyStates(ws.policy_states, batch.next_observation);
   evaluateTargetPolicy();
+  phase_times_.target_policy += lap(&phase);
 
   // N actions per state from the target policy at s', state-major (column j * N + i).
   ws.noise.resize(act, static_cast<Eigen::Index>(n) * b);
@@ -271,9 +288,12 @@ MpoStatistics MpoLearner::update(const TransitionBatch& batch) {
         ws.target_mean.col(j).array();
   }
 
+  phase_times_.sample_actions += lap(&phase);
+
   // One batch of target-critic values serves the TD targets and the E-step.
   evaluateTargetCritic(batch.next_observation);
   expectedSarsaTargets<float>(ws.targets, batch.reward, batch.discount, ws.q_samples);
+  phase_times_.target_critic += lap(&phase);
 
   MpoStatistics stats;
   stats.mean_target = ws.targets.mean();
@@ -286,7 +306,9 @@ MpoStatistics MpoLearner::update(const TransitionBatch& batch) {
 #pragma omp section
     {
       try {
+        const auto start = PhaseClock::now();
         fitCritic(batch, stats);
+        phase_times_.critic_fit += secondsSince(start);
       } catch (...) {
         failures[0] = std::current_exception();
       }
@@ -294,7 +316,9 @@ MpoStatistics MpoLearner::update(const TransitionBatch& batch) {
 #pragma omp section
     {
       try {
+        const auto start = PhaseClock::now();
         temperatures_finite = improvePolicy(batch, stats);
+        phase_times_.policy_improvement += secondsSince(start);
       } catch (...) {
         failures[1] = std::current_exception();
       }
@@ -303,6 +327,7 @@ MpoStatistics MpoLearner::update(const TransitionBatch& batch) {
   for (const std::exception_ptr& failure : failures) {
     if (failure) std::rethrow_exception(failure);
   }
+  phase = PhaseClock::now();
 
   // A non-finite loss or gradient: refuse the step, keep every parameter and optimiser state.
   const bool finite = std::isfinite(stats.critic_loss) && std::isfinite(stats.policy_loss) &&
@@ -325,6 +350,8 @@ MpoStatistics MpoLearner::update(const TransitionBatch& batch) {
     s.duals = s.duals.cwiseMax(config_.dual_floor);
     ++s.steps;
   }
+  phase_times_.adam += lap(&phase);
+  ++phase_times_.updates;
   stats.steps = s.steps;
   stats.skipped_updates = s.skipped_updates;
   return stats;
