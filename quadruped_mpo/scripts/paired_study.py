@@ -3,7 +3,8 @@
 help?), with intervals over seeds, written to STUDY_DIR/comparison.md.
 
     paired_study.py STUDY_DIR [--baseline normal] [--treatment augmented] [--marks G1,G2,...]
-                    [--threshold R] [--resamples 10000] [--seed 0] [--output FILE]
+                    [--threshold R] [--righting-threshold 0.5] [--return-threshold 600]
+                    [--interval 100000] [--resamples 10000] [--seed 0] [--output FILE]
 
 Per panel (task, batch) and condition: the mean over seeds and its 95% bootstrap interval
 (percentile, seeds resampled with replacement) of the evaluation return, the righting rate and the
@@ -14,7 +15,16 @@ return over [0, the panel's common last step]) with its bootstrap interval, and 
 difference this design would detect: (t_0.975 + t_0.8) * sd(differences) / sqrt(seeds), a
 two-sided 5% test with 80% power. Last, the gradient steps each condition's mean curve needs to
 reach a threshold (default: half-way from the panel's first evaluation to the best mean reached)
-and their ratio. Reads the curves plot_study.py reads; draws nothing.
+and their ratio.
+
+Against environment steps, per seed: the steps to the first evaluation block whose righting rate
+reaches --righting-threshold (0.5) and to the first whose mean return reaches --return-threshold
+(600). A seed that never gets there is censored at its budget (its last evaluation's env steps) and
+counted at the budget: the paired difference of these capped times is a restricted mean, which a
+censored seed pulls toward zero (the table gives each arm's censored count, so a difference made
+of censored seeds reads as such). Then the final return (mean of the last three blocks), the
+righting rate at every --interval env steps (100,000), and for each paired measure its interval
+and the smallest difference the design detects. Reads the curves plot_study.py reads; draws nothing.
 """
 
 import argparse
@@ -57,6 +67,71 @@ def auc(x, y, end):
     grid = np.linspace(0, end, 400)
     keep = (grid >= x[0]) & (grid <= x[-1])
     return float(np.trapz(np.interp(grid[keep], x, y), grid[keep]) / (grid[keep][-1] - grid[keep][0]))
+
+
+def env_blocks(curve, column):
+    """(env steps, value) of the evaluation blocks: righting_rate or evaluation_mean_return (none
+    where the curve has no env steps)."""
+    if "environment_steps" not in curve:
+        return np.array([]), np.array([])
+    x, y = plot_study.block_series(curve, column, "environment_steps")
+    keep = ~np.isnan(x)
+    return x[keep], y[keep]
+
+
+def first_reach(curve, column, threshold):
+    """(env steps of the first block at or above threshold, censored): censored runs give their budget."""
+    x, y = env_blocks(curve, column)
+    if len(x) == 0:
+        return math.nan, True
+    hits = np.nonzero(y >= threshold)[0]
+    return (float(x[hits[0]]), False) if len(hits) else (float(x[-1]), True)
+
+
+def final_return(curve, blocks=3):
+    _, y = env_blocks(curve, "evaluation_mean_return")
+    return float(np.mean(y[-blocks:])) if len(y) else math.nan
+
+
+def paired_line(label, baseline, treatment, names, rng, resamples, digits, extra=""):
+    """One table row: each arm's mean, the paired difference [interval], its sd and detectable size."""
+    diffs = np.array(treatment) - np.array(baseline)
+    mean, low, high = bootstrap(diffs, rng, resamples)
+    sd = float(np.std(diffs, ddof=1)) if len(diffs) > 1 else math.nan
+    t975, t80 = t_quantiles(len(diffs) - 1)
+    mde = (t975 + t80) * sd / math.sqrt(len(diffs)) if len(diffs) > 1 else math.nan
+    return "| %s | %.*f | %.*f | %.*f [%.*f, %.*f] | %.*f | %.*f |%s" % (
+        label, digits, np.mean(baseline), digits, np.mean(treatment), digits, mean, digits, low, digits, high,
+        digits, sd, digits, mde, extra)
+
+
+def events_text(runs, names, paired, args, rng):
+    """The env-step measures of one panel (see the module's text)."""
+    lines = ["Against environment steps, %d paired seeds (%s, then %s):" % (len(paired), names[0], names[1]), "",
+             "| measure | %s | %s | %s - %s [95%% bootstrap] | sd of the differences | detectable (80%% power) |"
+             " censored (%s / %s) |" % (names[0], names[1], names[1], names[0], names[0], names[1]),
+             "|---|---|---|---|---|---|---|"]
+    for column, threshold, label in (("righting_rate", args.righting_threshold, "env steps to righting rate >= %g"),
+                                     ("evaluation_mean_return", args.return_threshold, "env steps to return >= %g")):
+        reach = {c: [first_reach(runs[c][seed], column, threshold) for seed in paired] for c in names}
+        censored = " %d / %d |" % tuple(sum(cen for _, cen in reach[c]) for c in names)
+        lines.append(paired_line(label % threshold, [t for t, _ in reach[names[0]]], [t for t, _ in reach[names[1]]],
+                                 names, rng, args.resamples, 0, censored))
+    finals = {c: [final_return(runs[c][seed]) for seed in paired] for c in names}
+    lines.append(paired_line("final return (last 3 blocks)", finals[names[0]], finals[names[1]], names, rng,
+                             args.resamples, 1, " - |"))
+    budget = min(env_blocks(runs[c][seed], "righting_rate")[0][-1] for c in names for seed in paired
+                 if len(env_blocks(runs[c][seed], "righting_rate")[0]))
+    mark = args.interval
+    while mark <= budget:
+        rates = {c: [at(*env_blocks(runs[c][seed], "righting_rate"), mark) for seed in paired] for c in names}
+        lines.append(paired_line("righting rate at %dk" % (mark // 1000), rates[names[0]], rates[names[1]], names,
+                                 rng, args.resamples, 2, " - |"))
+        mark += args.interval
+    lines += ["", "A censored seed counts at its budget (%d env steps here at the shortest); its true time is later, "
+              "so where the slower arm has more censored seeds the difference is smaller in size than the true one."
+              % budget, ""]
+    return lines
 
 
 def bootstrap(values, rng, resamples):
@@ -116,6 +191,8 @@ def panel_text(task, batch, conditions, args, rng):
         ratio = (" ; %s / %s = %.2f" % (names[1], names[0], reach[names[1]] / reach[names[0]])
                  if reach[names[0]] and reach[names[1]] is not None else "")
         lines += ["Gradient steps for the mean curve to reach %.1f: %s%s." % (threshold, text, ratio), ""]
+        if all(len(env_blocks(runs[c][seed], "righting_rate")[0]) for c in names for seed in paired):
+            lines += events_text(runs, names, paired, args, rng)
     return lines
 
 
@@ -126,12 +203,19 @@ def main(argv):
     parser.add_argument("--treatment", default="augmented")
     parser.add_argument("--marks", help="gradient-step marks, comma separated (default: a quarter, half, end)")
     parser.add_argument("--threshold", type=float, help="return threshold (default: half-way to the best mean)")
+    parser.add_argument("--righting-threshold", type=float, default=0.5,
+                        help="righting rate whose first block the time-to-event row counts to (default 0.5)")
+    parser.add_argument("--return-threshold", type=float, default=600.0,
+                        help="evaluation return whose first block the time-to-event row counts to (default 600)")
+    parser.add_argument("--interval", type=int, default=100000, help="env steps between righting-rate marks")
     parser.add_argument("--resamples", type=int, default=10000)
     parser.add_argument("--seed", type=int, default=0, help="of the bootstrap")
     parser.add_argument("--output", help="the markdown file to write (default STUDY_DIR/comparison.md)")
     args = parser.parse_args(argv)
     if args.resamples < 100:
         parser.error("--resamples must be at least 100, got %d" % args.resamples)
+    if args.interval < 1:
+        parser.error("--interval must be >= 1, got %d" % args.interval)
     if not os.path.isdir(args.study_dir):
         parser.error("%s is not a directory" % args.study_dir)
     panels = plot_study.load_study(args.study_dir)

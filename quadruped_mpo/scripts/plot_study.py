@@ -128,7 +128,7 @@ def panel_layout(panels):
     return tasks, batches
 
 
-def draw_grid(panels, series, ylabel, path, title):
+def draw_grid(panels, series, ylabel, path, title, xlabel="gradient steps"):
     """One subplot per (task, batch); series(curve) -> (x, y) of one run."""
     tasks, batches = panel_layout(panels)
     fig, axes = plt.subplots(len(tasks), len(batches), figsize=(max(7.5, 5.5 * len(batches)), 4 * len(tasks)),
@@ -148,7 +148,7 @@ def draw_grid(panels, series, ylabel, path, title):
                 ax.plot(grid, mean, color=COLORS[condition], linewidth=2.5,
                         label="%s (%d seeds)" % (condition, len(runs)))
             ax.set_title("%s, batch %d" % (task, batch))
-            ax.set_xlabel("gradient steps")
+            ax.set_xlabel(xlabel)
             ax.set_ylabel(ylabel)
             ax.grid(alpha=0.3)
             if ax.get_legend_handles_labels()[0]:
@@ -297,13 +297,21 @@ def main(argv):
               "Policy mirror error E||mu(M s) - M mu(s)|| on replay batches")
     draw_grid(panels, righting, "righting rate", os.path.join(path, "righting.png"),
               "Righting rate: the share of the evaluation set's back starts that end upright")
+    # The same two against environment steps (the data a run has seen, whatever its replay ratio).
+    if all("environment_steps" in c for p in panels.values() for rs in p.values() for _, c in rs):
+        draw_grid(panels, lambda c: points(c, metric, "environment_steps"), "%s return" % metric,
+                  os.path.join(path, "returns_env_steps.png"), "Move: return against environment steps",
+                  "environment steps")
+        draw_grid(panels, lambda c: righting(c, "environment_steps"), "righting rate",
+                  os.path.join(path, "righting_env_steps.png"), "Righting rate against environment steps",
+                  "environment steps")
     text = summary(panels, metric, args.marks, args.threshold)
     with open(os.path.join(path, "summary.md.tmp"), "w") as f:
         f.write(text)
     os.replace(os.path.join(path, "summary.md.tmp"), os.path.join(path, "summary.md"))
     print(text)
-    print("plot_study: wrote %s, %s, %s and %s" % tuple(os.path.join(path, n) for n in (
-        "returns.png", "mirror_error.png", "righting.png", "summary.md")))
+    print("plot_study: wrote %s, %s, %s and %s (and the env-step figures where the curves have env steps)" %
+          tuple(os.path.join(path, n) for n in ("returns.png", "mirror_error.png", "righting.png", "summary.md")))
     return 0
 
 

@@ -357,6 +357,57 @@ TEST_F(StudyEndToEnd, RightingAnalysisCountsWhereBackStartsEnd) {
   EXPECT_NE(quadruped_common::readWholeFile(dir_ + "/righting_bad.log").find("nothing"), std::string::npos);
 }
 
+// paired_study.py's env-step measures on curves whose answer is known (blocks at 100k-400k env
+// steps). Righting rate >= 0.5 first at 200k, 300k and never (censored at 400k) for normal, at 100k,
+// 100k and 300k for augmented: differences -100k, -200k, -100k (mean -133,333, sd 57,735, detectable
+// (4.303 + 1.061) * 57,735 / sqrt 3 = 178,800). Return 500 (normal, never 600) and 700 (augmented).
+TEST_F(StudyEndToEnd, PairedStudyTimesToRightingAndReturnWithCensoredSeeds) {
+  const std::string study = dir_ + "/events";
+  ASSERT_EQ(::mkdir(study.c_str(), 0755), 0);
+  const std::vector<std::string>& columns = quadruped_mpo::statisticsColumns();
+  auto column = [&](const char* name) {
+    return static_cast<size_t>(std::find(columns.begin(), columns.end(), name) - columns.begin());
+  };
+  const double righting[2][3][4] = {{{0, 0.6, 0.7, 0.8}, {0, 0, 0.5, 0.6}, {0, 0.1, 0.2, 0.3}},
+                                    {{0.5, 0.6, 0.7, 0.8}, {0.9, 0.9, 0.9, 0.9}, {0, 0, 0.6, 0.7}}};
+  for (int arm = 0; arm < 2; ++arm) {
+    const std::string condition = arm == 0 ? "normal" : "augmented";
+    for (int seed = 1; seed <= 3; ++seed) {
+      const std::string run_dir = study + "/walk_" + condition + "_b256_s" + std::to_string(seed);
+      ASSERT_EQ(::mkdir(run_dir.c_str(), 0755), 0);
+      std::ofstream(run_dir + "/config.txt") << "task=walk\nmpo.batch_size=256\ncondition=" << condition
+                                             << "\nmpo.seed=" << seed << "\n";
+      std::ofstream csv(run_dir + "/learning_curve.csv");
+      csv << header() << "\n";
+      for (int block = 0; block < 4; ++block) {
+        std::vector<std::string> row(columns.size(), "nan");
+        row[column("gradient_step")] = std::to_string((block + 1) * 50000);
+        row[column("environment_steps")] = std::to_string((block + 1) * 100000);
+        const std::string value = arm == 0 ? "500" : "700";
+        row[column("evaluation_return")] = value;
+        row[column("evaluation_mean_return")] = value;
+        row[column("righting_rate")] = std::to_string(righting[arm][seed - 1][block]);
+        row[column("upright_return")] = "900";
+        std::string line;
+        for (size_t i = 0; i < row.size(); ++i) line += (i ? "," : "") + row[i];
+        csv << line << "\n";
+      }
+    }
+  }
+  ASSERT_EQ(run(kPython + " " + shellQuote(kPairedStudy) + " " + shellQuote(study), dir_ + "/events.log"), 0)
+      << quadruped_common::readWholeFile(dir_ + "/events.log");
+  const std::string text = quadruped_common::readWholeFile(study + "/comparison.md");
+  EXPECT_NE(text.find("| env steps to righting rate >= 0.5 | 300000 | 166667 | -133333 ["), std::string::npos) << text;
+  EXPECT_NE(text.find("| 57735 | 178800 | 1 / 0 |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| env steps to return >= 600 | 400000 | 100000 | -300000 [-300000, -300000] | 0 | 0 | 3 / 0 |"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("| final return (last 3 blocks) | 500.0 | 700.0 | 200.0 [200.0, 200.0] |"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("| righting rate at 100k | 0.00 | 0.47 | 0.47 ["), std::string::npos) << text;
+  EXPECT_NE(text.find("| righting rate at 400k | 0.57 | 0.80 |"), std::string::npos) << text;
+}
+
 TEST_F(StudyEndToEnd, TrainMoveRefusesBadArgumentsNamingThem) {
   const std::string log = dir_ + "/bad.log";
   EXPECT_EQ(run(shellQuote(kTrainMove) + " --output-dir " + shellQuote(dir_ + "/x") + " --env-steps 10 --task swim", log), 2);
