@@ -56,6 +56,14 @@ PRESETS = {
         "min_replay": 1000, "policy_layers": "64,64", "critic_layers": "128,128", "num_samples": 20,
         "learning_rate": 3e-4, "checkpoint_every": 10000,
     },
+    # The grid alone: every hyper-parameter, the evaluation schedule and the checkpoint period are
+    # train_move's own defaults (the fixed evaluation set), nothing restated here.
+    "defaults": {
+        "tasks": "walk,run", "batches": "256", "conditions": "normal,augmented", "seeds": "501,502,503",
+        "env_steps": 500000, "gradient_steps": None, "eval_interval": None, "eval_episodes": None,
+        "episode_steps": None, "min_replay": None, "policy_layers": None, "critic_layers": None,
+        "num_samples": None, "learning_rate": None, "checkpoint_every": None,
+    },
 }
 
 
@@ -169,14 +177,17 @@ def run_name(task, condition, batch, seed):
 
 def command(args, train_move, task, condition, batch, seed, run_dir):
     cmd = [train_move, "--task", task, "--condition", condition, "--batch-size", str(batch),
-           "--seed", str(seed), "--env-steps", str(args.env_steps), "--gradient-steps", str(args.gradient_steps),
-           "--evaluation-interval", str(args.eval_interval), "--evaluation-episodes", str(args.eval_episodes),
-           "--episode-steps", str(args.episode_steps),
-           "--min-replay-size", str(args.min_replay), "--policy-layers", args.policy_layers,
-           "--critic-layers", args.critic_layers, "--num-samples", str(args.num_samples),
-           "--learning-rate", repr(args.learning_rate),
-           "--checkpoint-every", str(args.checkpoint_every), "--threads", "1",
-           "--output-dir", run_dir, "--resume"]
+           "--seed", str(seed), "--env-steps", str(args.env_steps)]
+    # The options the preset or the command line set; the others are train_move's defaults.
+    for flag, value in (("--gradient-steps", args.gradient_steps), ("--evaluation-interval", args.eval_interval),
+                        ("--evaluation-episodes", args.eval_episodes), ("--episode-steps", args.episode_steps),
+                        ("--min-replay-size", args.min_replay), ("--policy-layers", args.policy_layers),
+                        ("--critic-layers", args.critic_layers), ("--num-samples", args.num_samples),
+                        ("--learning-rate", None if args.learning_rate is None else repr(args.learning_rate)),
+                        ("--checkpoint-every", args.checkpoint_every)):
+        if value is not None:
+            cmd += [flag, str(value)]
+    cmd += ["--threads", "1", "--output-dir", run_dir, "--resume"]
     # Only the runs that read it: the others' configs (and their checkpoints) stay as they were.
     if condition == "mirror_loss" and args.mirror_loss_weight is not None:
         cmd += ["--mirror-loss-weight", repr(args.mirror_loss_weight)]
