@@ -44,7 +44,7 @@ def step_gflop(batch, samples=20, obs=78, act=12, policy=(256, 256, 256), critic
     the target policy at s', the target critic at N samples per state (its observation share of
     the first layer once per state), the critic fit (forward, weight and input gradients; no input
     gradient for the first layer), the policy's forward and backward likewise, and the policy
-    mirror error statistic (two policy passes). Elementwise work is left out."""
+    mirror error statistic (two policy passes over 64 states). Elementwise work is left out."""
     def macs(sizes):
         return sum(a * b for a, b in zip(sizes[:-1], sizes[1:]))
     pol = (obs,) + tuple(policy) + (2 * act,)
@@ -55,7 +55,7 @@ def step_gflop(batch, samples=20, obs=78, act=12, policy=(256, 256, 256), critic
     target_critic = batch * obs * cri[1] + samples * batch * (cri_macs - obs * cri[1])
     critic_fit = batch * (3 * cri_macs - first_cri)
     policy_fit = batch * (3 * pol_macs - first_pol)
-    mirror_error = 2 * batch * pol_macs
+    mirror_error = 2 * min(batch, 64) * pol_macs  # on the batch's first 64 next states
     return 2.0 * (target_policy + target_critic + critic_fit + policy_fit + mirror_error) / 1e9
 
 

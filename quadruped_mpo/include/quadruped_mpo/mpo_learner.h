@@ -48,7 +48,8 @@ struct MpoStatistics {
   float critic_gradient_norm = 0;    // before clipping
   float policy_gradient_norm = 0;    // before clipping
   float mirror_loss = 0;             // the mirror_loss condition's penalty (0 in the others)
-  // E_j || mu(M_s s'_j) - M_a mu(s'_j) || before the update; NaN when the learner has no mirror.
+  // E_j || mu(M_s s'_j) - M_a mu(s'_j) || before the update, over the batch's first 64 next states;
+  // NaN when the learner has no mirror.
   float policy_mirror_error = 0;
 };
 

@@ -37,6 +37,8 @@ double lap(PhaseClock::time_point* start) {
 // Sample columns per target-critic chunk: activations of a chunk stay in cache, and chunks
 // spread over threads. 640 columns keep Eigen's products near their peak (see bench_mpo_step).
 constexpr int kTargetChunkColumns = 640;
+// Next states of a batch that the policy_mirror_error statistic is measured on.
+constexpr Eigen::Index kMirrorErrorStates = 64;
 // States per target-policy chunk.
 constexpr int kPolicyChunkColumns = 64;
 
@@ -250,10 +252,14 @@ bool MpoLearner::improvePolicy(const TransitionBatch& batch, MpoStatistics& stat
   stats.alpha_mean = alpha_mean.mean();
   stats.alpha_stddev = alpha_stddev.mean();
   stats.mean_policy_stddev = ws.policy.stddev.mean();
+  // The statistic on the batch's first kMirrorErrorStates next states (a uniform sample already):
+  // the whole batch would cost ~6% of a default-size step for a number only averaged into the curve.
   const auto mirror_start = PhaseClock::now();
-  stats.policy_mirror_error = augmentation_.mirror()
-                           ? policyMirrorError(s.policy, ws.mirror, *augmentation_.mirror(), batch.next_observation)
-                           : std::numeric_limits<float>::quiet_NaN();
+  const Eigen::Index mirror_states = std::min<Eigen::Index>(kMirrorErrorStates, batch.next_observation.cols());
+  stats.policy_mirror_error =
+      augmentation_.mirror()
+          ? policyMirrorError(s.policy, ws.mirror, *augmentation_.mirror(), batch.next_observation.leftCols(mirror_states))
+          : std::numeric_limits<float>::quiet_NaN();
   phase_times_.mirror_error += secondsSince(mirror_start);
   return std::isfinite(e.temperature_loss) && std::isfinite(penalty.temperature_loss);
 }
