@@ -127,7 +127,7 @@ target_link_libraries(quadruped_mpo_agent PUBLIC quadruped_mpo_core)
 # episode seeds come from the sim node's sequence (quadruped_sim_node_logic, ROS-free) so that a
 # run over ROS sees the same episodes.
 add_library(quadruped_mpo_experiment src/experiment/experiment.cpp src/experiment/experiment_arguments.cpp
-  src/experiment/policy_evaluation.cpp)
+  src/experiment/policy_evaluation.cpp src/experiment/policy_file.cpp)
 target_link_libraries(quadruped_mpo_experiment PUBLIC
   quadruped_mpo_agent quadruped_move_env quadruped_move_mirror quadruped_sim_node_logic)
 
@@ -139,12 +139,15 @@ target_link_libraries(gait_symmetry quadruped_mpo_experiment)
 # A trained policy's return, righting rate, mirror error and gait symmetry on the fixed evaluation set.
 add_executable(evaluate apps/evaluate.cpp)
 target_link_libraries(evaluate quadruped_mpo_experiment)
+# A run's policy alone, as a small file a robot can load (policy_file.h).
+add_executable(export_policy apps/export_policy.cpp)
+target_link_libraries(export_policy quadruped_mpo_experiment)
 
 install(TARGETS quadruped_mpo_agent quadruped_mpo_experiment
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS train_move gait_symmetry evaluate RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS train_move gait_symmetry evaluate export_policy RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # Gradient steps/s and env steps/s of the training loop per batch and condition (a program, not a test).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_agent_loop.cpp)
   add_executable(bench_agent_loop bench/bench_agent_loop.cpp)
@@ -183,6 +186,11 @@ if(CATKIN_ENABLE_TESTING)
   # The agent on the real Move environment: its upright index, a diverged episode's transitions.
   catkin_add_gtest(test_agent_on_move_env test/test_agent_on_move_env.cpp)
   target_link_libraries(test_agent_on_move_env quadruped_mpo_experiment ${GTEST_MAIN_LIBRARIES})
+  # The policy file: export, read back, refusals, the numpy reader against the C++ policy.
+  catkin_add_gtest(test_policy_file test/test_policy_file.cpp)
+  target_link_libraries(test_policy_file quadruped_mpo_experiment ${GTEST_MAIN_LIBRARIES})
+  target_compile_definitions(test_policy_file PRIVATE QUADRUPED_MPO_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
+    QUADRUPED_MPO_PYTHON="${PYTHON_EXECUTABLE}")
   # The small study end to end through the programs (grid, CSVs, figures, resume); about 30 s.
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_study_end_to_end.cpp)
     catkin_add_gtest(test_study_end_to_end test/test_study_end_to_end.cpp TIMEOUT 300)

@@ -21,10 +21,10 @@ max_seed=${QUADRUPED_FUZZ_MAX_SEED_BYTES:-4096}
 build=$repo/build_fuzz
 
 # target -> package (the corpus is <package>/fuzz/corpus/<target>, a dictionary <package>/fuzz/*.dict).
-declare -A package=([fuzz_urdf_mirror]=quadruped_symmetry [fuzz_checkpoint]=quadruped_mpo [fuzz_sim_inputs]=quadruped_sim [fuzz_agent_steps]=quadruped_mpo)
+declare -A package=([fuzz_urdf_mirror]=quadruped_symmetry [fuzz_checkpoint]=quadruped_mpo [fuzz_sim_inputs]=quadruped_sim [fuzz_agent_steps]=quadruped_mpo [fuzz_policy_file]=quadruped_mpo)
 declare -A dictionary=([fuzz_urdf_mirror]=urdf.dict)
 targets=("$@")
-((${#targets[@]})) || targets=(fuzz_urdf_mirror fuzz_checkpoint fuzz_agent_steps fuzz_sim_inputs)
+((${#targets[@]})) || targets=(fuzz_urdf_mirror fuzz_checkpoint fuzz_agent_steps fuzz_sim_inputs fuzz_policy_file)
 for t in "${targets[@]}"; do
   [ -n "${package[$t]:-}" ] || { echo "fuzz: unknown target $t (one of ${!package[*]})" >&2; exit 2; }
 done

@@ -1,5 +1,5 @@
 // A trained policy's figures from any run's checkpoint (train_move, the learner node,
-// train_from_bag), in-process and fast, writing nothing into the run:
+// train_from_bag) or a policy file (export_policy), in-process and fast, writing nothing:
 //   rosrun quadruped_mpo evaluate --checkpoint DIR/checkpoint.bin [--episodes N (20)]
 //       [--task walk|run] [--episode-steps N]
 // Episodes of the mean policy from the first N start states of the fixed evaluation set (the
@@ -25,7 +25,8 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: evaluate --checkpoint FILE [--episodes N (20)] [--task walk|run] [--episode-steps N]\n";
+    "usage: evaluate --checkpoint FILE [--episodes N (20)] [--task walk|run] [--episode-steps N]\n"
+    "  FILE: a run's checkpoint.bin (arguments.txt beside it) or a policy file (export_policy)\n";
 
 std::string number(double value) {
   if (std::isnan(value)) return "-";
@@ -75,7 +76,7 @@ int main(int argc, char** argv) {
         quadruped_mpo::evaluatePolicy(run, quadruped_mpo::evaluationSetSeeds(episodes));
     std::printf("checkpoint: %s (%s, %s, %lld env steps, %lld gradient steps)\n", checkpoint.c_str(),
                 quadruped_sim::toString(run.config.task), quadruped_mpo::toString(run.config.condition),
-                static_cast<long long>(run.agent->environmentSteps()), static_cast<long long>(run.agent->gradientSteps()));
+                static_cast<long long>(run.environment_steps), static_cast<long long>(run.gradient_steps));
     std::printf("episodes: %d of the fixed evaluation set x %d steps, returns:", episodes, run.config.episode_steps);
     for (double r : result.returns) std::printf(" %.1f", r);
     std::printf("\nmean_return: %s\nrighting_rate: %s\nupright_return: %s\n", number(result.mean_return).c_str(),

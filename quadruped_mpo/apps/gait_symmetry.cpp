@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
     std::printf("run: %s (%s, %s, batch %d, seed %llu), %lld gradient steps\n", run_dir.c_str(),
                 quadruped_sim::toString(config.task), quadruped_mpo::toString(config.condition),
                 config.agent.mpo.batch_size, static_cast<unsigned long long>(config.agent.mpo.seed),
-                static_cast<long long>(run.agent->gradientSteps()));
+                static_cast<long long>(run.gradient_steps));
     std::printf("episodes: %d x %d steps, returns:", episodes, config.episode_steps);
     for (double r : result.returns) std::printf(" %.1f", r);
     std::printf("\npolicy_mirror_error: %.6f\n", result.policy_mirror_error);

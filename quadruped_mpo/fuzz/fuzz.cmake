@@ -1,16 +1,21 @@
-# quadruped_mpo's fuzz targets: fuzz_checkpoint (learner and agent checkpoints, replay blobs) and
-# fuzz_agent_steps (environment steps into the agent, transitions into the adder and the replay).
+# quadruped_mpo's fuzz targets: fuzz_checkpoint (learner and agent checkpoints, replay blobs),
+# fuzz_agent_steps (environment steps into the agent, transitions into the adder and the replay) and
+# fuzz_policy_file (the policy file's reader, in the experiment library).
 # With -DQUADRUPED_FUZZ=ON (clang, see launch_scripts/scripts/fuzz.sh) libFuzzer binaries and the
 # checkpoint seed writer; always, one gtest per target replaying its corpus.
 # The libFuzzer binaries are development tools of a source checkout (fuzz.sh), never installed.
 #catkin_lint: ignore uninstalled_target
 option(QUADRUPED_FUZZ "Build the libFuzzer targets (needs clang; launch_scripts/scripts/fuzz.sh)" OFF)
-foreach(_fuzz_target fuzz_checkpoint fuzz_agent_steps)
+foreach(_fuzz_target fuzz_checkpoint fuzz_agent_steps fuzz_policy_file)
+  set(_fuzz_library quadruped_mpo_agent)
+  if(_fuzz_target STREQUAL fuzz_policy_file)
+    set(_fuzz_library quadruped_mpo_experiment)
+  endif()
   file(GLOB _fuzz_seeds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_fuzz_target}/*)
   list(LENGTH _fuzz_seeds _fuzz_seed_count)
   if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(test_${_fuzz_target}_corpus fuzz/test_${_fuzz_target}_corpus.cpp fuzz/${_fuzz_target}.cpp)
-    target_link_libraries(test_${_fuzz_target}_corpus quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
+    target_link_libraries(test_${_fuzz_target}_corpus ${_fuzz_library} ${GTEST_MAIN_LIBRARIES})
     target_compile_definitions(test_${_fuzz_target}_corpus PRIVATE
       FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_fuzz_target}"
       FUZZ_CORPUS_MIN_FILES=${_fuzz_seed_count})
@@ -20,7 +25,7 @@ foreach(_fuzz_target fuzz_checkpoint fuzz_agent_steps)
     target_compile_options(${_fuzz_target} PRIVATE -fsanitize=fuzzer)
     # libFuzzer supplies main() (a link flag; target_link_options needs CMake 3.13).
     target_link_libraries(${_fuzz_target} -fsanitize=fuzzer)
-    target_link_libraries(${_fuzz_target} quadruped_mpo_agent)
+    target_link_libraries(${_fuzz_target} ${_fuzz_library})
   endif()
 endforeach()
 if(QUADRUPED_FUZZ)

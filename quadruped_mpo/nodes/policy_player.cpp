@@ -31,7 +31,7 @@ constexpr const char* kUsage =
     "usage: rosrun quadruped_mpo policy_player _checkpoint:=FILE [_task:=walk|run] [_episodes:=N] [_sim_namespace:=NS]\n"
     "  the mean policy of the run's checkpoint on the sim (sim_node), one episode after another from\n"
     "  the fixed evaluation set; each episode's return is logged; nothing is written.\n"
-    "  ~checkpoint     a run's checkpoint.bin (its arguments.txt beside it gives the config)\n"
+    "  ~checkpoint     a run's checkpoint.bin (its arguments.txt beside it gives the config), or a policy file (export_policy)\n"
     "  ~task           walk | run; '' takes the run's (a learner node's run does not record its sim's)\n"
     "  ~episodes       episodes to play, then exit (0: until stopped)\n"
     "  ~sim_namespace  the sim's namespace ('': this one)\n";
@@ -56,7 +56,7 @@ class PolicyPlayer {
     run_ = quadruped_mpo::loadRun(checkpoint, run_task);
     ROS_INFO("%s: %s (%s, %s, %lld env steps of training): the mean policy, from the evaluation set's starts", kNode,
              checkpoint.c_str(), quadruped_sim::toString(run_.config.task), quadruped_mpo::toString(run_.config.condition),
-             static_cast<long long>(run_.agent->environmentSteps()));
+             static_cast<long long>(run_.environment_steps));
     sims_.push_back(std::make_unique<quadruped_mpo_node::SimChannel>(
         nh, sim_namespace, [this](const quadruped_msgs::EnvStep& msg) { onStep(msg); }));
     // The sim's reset service, a step on its topic and its subscription to our actions (a lockstep
@@ -89,7 +89,7 @@ class PolicyPlayer {
     else episode_return_ += msg.reward;
     if (!msg.last) {
       const Eigen::VectorXf obs = Eigen::Map<const Eigen::VectorXf>(msg.observation.data(), msg.observation.size());
-      run_.agent->learner().policy().forward(ws_, obs);
+      run_.policy.forward(ws_, obs);
       sim().answer(msg, ws_.mean.col(0));
       return;
     }

@@ -23,23 +23,33 @@
 
 #include "quadruped_mpo/agent.h"
 #include "quadruped_mpo/experiment.h"
+#include "quadruped_mpo/gaussian_policy.h"
+#include "quadruped_mpo/policy_file.h"
 #include "quadruped_symmetry/sagittal_mirror.h"
 
 namespace quadruped_mpo {
 
-// A run's agent as its checkpoint left it, with the config it was trained with and the mirror
-// its agent was built with (derived once: evaluatePolicy needs its joint pairs too).
+// A trained policy with the config it was trained with and the model's mirror (derived once:
+// evaluatePolicy needs its joint pairs too): from a run's checkpoint (agent holds the whole agent
+// then) or from a policy file (policy_file.h; agent is null, the config is what the file says).
 struct LoadedRun {
   ExperimentConfig config;
   quadruped_symmetry::SagittalMirror mirror;
+  GaussianPolicy<float> policy;
+  std::int64_t environment_steps = 0, gradient_steps = 0;
   std::unique_ptr<Agent> agent;
 };
 
-// Loads checkpoint_path with the config of arguments.txt in the same directory; task and
-// episode_steps override the saved ones when given (a learner node's run does not know its
-// sim's). Throws std::runtime_error naming the file that is missing or does not fit.
-LoadedRun loadRun(const std::string& checkpoint_path, std::optional<quadruped_sim::Task> task = std::nullopt,
+// Loads a run's checkpoint with the config of arguments.txt in the same directory (and the
+// checkpoint's own settings), or a policy file (told apart by its magic). task and episode_steps
+// override the saved ones when given (a learner node's run does not know its sim's). Throws
+// std::runtime_error naming the file that is missing or does not fit this model: a policy file
+// whose observation or action layout, action ranges or mirror differ from the Move environment's.
+LoadedRun loadRun(const std::string& path, std::optional<quadruped_sim::Task> task = std::nullopt,
                   std::optional<int> episode_steps = std::nullopt);
+
+// The policy file of a loaded run: its network, the Move environment's names, ranges and mirror.
+PolicyFile policyFileOf(const LoadedRun& run);
 
 struct PolicyEvaluation {
   std::vector<double> returns;         // one per episode

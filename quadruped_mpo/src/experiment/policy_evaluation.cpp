@@ -7,6 +7,7 @@
 
 #include "quadruped_mpo/checkpoint_config.h"
 #include "quadruped_mpo/experiment_arguments.h"
+#include "quadruped_mpo/mirror_augmentation.h"
 #include "quadruped_symmetry/move_mirror.h"
 
 namespace quadruped_mpo {
@@ -40,16 +41,71 @@ quadruped_sim::MoveEnvConfig envConfig(const ExperimentConfig& config) {
   return env;
 }
 
+// One name per observation entry: block.source.kind.component.
+std::vector<std::string> observationNames(const quadruped_sim::MoveEnv& env) {
+  std::vector<std::string> names;
+  for (const quadruped_sim::LayoutEntry& e : env.layout()) {
+    names.push_back(e.block + "." + e.source + "." + quadruped_sim::toString(e.kind) + "." + std::to_string(e.component));
+  }
+  return names;
+}
+
+// The run of a policy file: its config from the file, checked against this model's layout, ranges
+// and mirror.
+LoadedRun loadPolicyFile(const std::string& path, std::optional<quadruped_sim::Task> task,
+                         std::optional<int> episode_steps) {
+  const PolicyFile file = readPolicyFile(path);
+  auto fail = [&path](const std::string& what) {
+    throw std::runtime_error("policy file '" + path + "' does not fit this model: " + what);
+  };
+  LoadedRun run;
+  try {
+    run.config.task = quadruped_sim::parseTask(file.task);
+    run.config.condition = parseCondition(file.condition);
+    run.config.action_space = quadruped_sim::parseActionSpace(file.action_space.c_str());
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
+  }
+  if (task) run.config.task = *task;
+  if (episode_steps) run.config.episode_steps = *episode_steps;
+  run.config.agent.mpo.observation_dim = file.observation_dim;
+  run.config.agent.mpo.action_dim = file.action_dim;
+  run.config.agent.mpo.policy_layers = file.policy_layers;
+  applyCondition(run.config.condition, run.config.agent.mpo);
+  quadruped_sim::MoveEnv env(envConfig(run.config));
+  run.mirror = quadruped_symmetry::deriveMoveMirror(env);
+  if (file.observation_names != observationNames(env)) fail("its observation layout differs from the Move environment's");
+  std::vector<std::string> actions;
+  for (const quadruped_sim::ActuatorInfo& a : env.actuators()) actions.push_back(a.name);
+  if (file.action_names != actions) fail("its actions differ from the Move environment's actuators");
+  for (std::size_t k = 0; k < actions.size(); ++k) {
+    if (file.action_low[k] != env.actuators()[k].ctrl_min || file.action_high[k] != env.actuators()[k].ctrl_max) {
+      fail("its control range of " + actions[k] + " differs from the model's");
+    }
+  }
+  if (file.observation_mirror_permutation != run.mirror.observation.perm() ||
+      file.observation_mirror_signs != run.mirror.observation.sign() ||
+      file.action_mirror_permutation != run.mirror.action.perm() || file.action_mirror_signs != run.mirror.action.sign()) {
+    fail("its mirror differs from the one the model's URDF gives");
+  }
+  if (file.symmetrised != run.config.agent.mpo.equivariant) fail("symmetrised does not match its condition " + file.condition);
+  run.policy = policyOf(file);
+  run.environment_steps = file.environment_steps;
+  run.gradient_steps = file.gradient_steps;
+  return run;
+}
+
 }  // namespace
 
 LoadedRun loadRun(const std::string& checkpoint_path, std::optional<quadruped_sim::Task> task,
                   std::optional<int> episode_steps) {
-  // The config from the run's saved command line, then the checkpoint.
-  std::string dir = std::filesystem::path(checkpoint_path).parent_path().string();
-  if (dir.empty()) dir = ".";
   if (!std::filesystem::exists(checkpoint_path)) {
     throw std::runtime_error("checkpoint '" + checkpoint_path + "' does not exist");
   }
+  if (isPolicyFile(checkpoint_path)) return loadPolicyFile(checkpoint_path, task, episode_steps);
+  // The config from the run's saved command line, then the checkpoint.
+  std::string dir = std::filesystem::path(checkpoint_path).parent_path().string();
+  if (dir.empty()) dir = ".";
   LoadedRun run;
   try {
     run.config = parseExperimentArguments(readRunArguments(dir)).config;
@@ -64,13 +120,45 @@ LoadedRun loadRun(const std::string& checkpoint_path, std::optional<quadruped_si
   run.config.agent = checkpointConfig(checkpoint_path, run.config.agent);
   run.agent = std::make_unique<Agent>(run.config.agent, MpoMirror{run.mirror.observation, run.mirror.action});
   run.agent->load(checkpoint_path);
+  run.policy = run.agent->learner().policy();
+  run.environment_steps = run.agent->environmentSteps();
+  run.gradient_steps = run.agent->gradientSteps();
   return run;
+}
+
+PolicyFile policyFileOf(const LoadedRun& run) {
+  quadruped_sim::MoveEnv env(envConfig(run.config));
+  PolicyFile file;
+  const MpoConfig& mpo = run.config.agent.mpo;
+  file.observation_dim = mpo.observation_dim;
+  file.action_dim = mpo.action_dim;
+  file.policy_layers = mpo.policy_layers;
+  file.init_stddev = mpo.init_stddev;
+  file.min_stddev = mpo.min_stddev;
+  file.symmetrised = mpo.equivariant;
+  file.parameters = run.policy.network().parameters();
+  file.observation_names = observationNames(env);
+  for (const quadruped_sim::ActuatorInfo& a : env.actuators()) {
+    file.action_names.push_back(a.name);
+    file.action_low.push_back(a.ctrl_min);
+    file.action_high.push_back(a.ctrl_max);
+  }
+  file.action_space = quadruped_sim::toString(run.config.action_space);
+  file.observation_mirror_permutation = run.mirror.observation.perm();
+  file.observation_mirror_signs = run.mirror.observation.sign();
+  file.action_mirror_permutation = run.mirror.action.perm();
+  file.action_mirror_signs = run.mirror.action.sign();
+  file.task = quadruped_sim::toString(run.config.task);
+  file.condition = toString(run.config.condition);
+  file.environment_steps = run.environment_steps;
+  file.gradient_steps = run.gradient_steps;
+  return file;
 }
 
 PolicyEvaluation evaluatePolicy(const LoadedRun& run, const std::vector<std::uint64_t>& seeds) {
   quadruped_sim::MoveEnv env(envConfig(run.config));
   const MpoMirror mpo_mirror{run.mirror.observation, run.mirror.action};
-  const GaussianPolicy<float>& policy = run.agent->learner().policy();
+  const GaussianPolicy<float>& policy = run.policy;
   const std::vector<HingePair> pairs = hingePairs(env.model(), run.mirror);
   const int upright = run.config.agent.upright_index;
 
@@ -118,8 +206,10 @@ PolicyEvaluation evaluatePolicy(const LoadedRun& run, const std::vector<std::uin
   result.righting_rate = row.righting_rate;
   result.upright_return = row.upright_return;
   const int dim = run.config.agent.mpo.observation_dim;
-  result.policy_mirror_error = run.agent->learner().mirrorError(
-      Eigen::Map<const Eigen::MatrixXf>(states.data(), dim, static_cast<Eigen::Index>(states.size() / dim)), mpo_mirror);
+  GaussianPolicy<float>::Workspace mirror_ws;
+  result.policy_mirror_error = policyMirrorError(
+      policy, mirror_ws, mpo_mirror,
+      Eigen::Map<const Eigen::MatrixXf>(states.data(), dim, static_cast<Eigen::Index>(states.size() / dim)));
   double robinson_diff = 0, robinson_norm = 0;
   for (size_t p = 0; p < pairs.size(); ++p) {
     robinson_diff += std::fabs(mean_abs_a[p] - mean_abs_b[p]) / static_cast<double>(result.steps);

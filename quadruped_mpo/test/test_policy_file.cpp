@@ -1,0 +1,203 @@
+// The policy file (policy_file.h): a run's policy exported, read back and evaluated gives what its
+// checkpoint gives; damaged, foreign and mismatched files are refused naming what is wrong; the
+// numpy reader (scripts/read_policy.py) computes the same mean action as the C++ policy.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "quadruped_common/atomic_file.h"
+#include "quadruped_common/crc32.h"
+#include "quadruped_mpo/experiment_arguments.h"
+#include "quadruped_mpo/policy_evaluation.h"
+#include "quadruped_mpo/policy_file.h"
+
+namespace quadruped_mpo {
+namespace {
+
+const std::string kReader = std::string(QUADRUPED_MPO_SCRIPTS) + "/read_policy.py";
+
+std::string tempDir() {
+  char pattern[] = "/tmp/quadruped_policy_file_XXXXXX";
+  const char* dir = mkdtemp(pattern);
+  if (dir == nullptr) throw std::runtime_error("mkdtemp failed");
+  return dir;
+}
+
+// A short in-process run (tiny networks, 50-step episodes) whose checkpoint the tests export.
+class PolicyFileTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(tempDir());
+    const std::vector<std::string> arguments{
+        "--task", "walk", "--seed", "4", "--env-steps", "600", "--episode-steps", "50", "--min-replay-size", "100",
+        "--policy-layers", "16,16", "--critic-layers", "16", "--num-samples", "4", "--batch-size", "16", "--samples-per-insert", "4",
+        "--evaluation-interval", "0", "--output-dir", *dir_ + "/run", "--quiet"};
+    ExperimentArguments parsed = parseExperimentArguments(arguments);
+    parsed.config.arguments = arguments;
+    std::ostringstream progress;
+    runExperiment(parsed.config, progress);
+  }
+  static void TearDownTestSuite() {
+    std::system(("rm -rf '" + *dir_ + "'").c_str());
+    delete dir_;
+  }
+
+  static std::string checkpoint() { return *dir_ + "/run/checkpoint.bin"; }
+  static std::string path(const std::string& name) { return *dir_ + "/" + name; }
+
+  // Expects loading (as evaluate does) to throw std::runtime_error whose message holds `what`.
+  static void expectRefused(const std::string& file, const std::string& what) {
+    try {
+      loadRun(file);
+      ADD_FAILURE() << "loaded " << file << " (" << what << ")";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+    }
+  }
+
+  static std::string* dir_;
+};
+
+std::string* PolicyFileTest::dir_ = nullptr;
+
+TEST_F(PolicyFileTest, AnExportedPolicyActsAndEvaluatesAsItsCheckpoint) {
+  const LoadedRun from_checkpoint = loadRun(checkpoint());
+  writePolicyFile(path("policy.qpol"), policyFileOf(from_checkpoint));
+  EXPECT_TRUE(isPolicyFile(path("policy.qpol")));
+  EXPECT_FALSE(isPolicyFile(checkpoint()));
+  const LoadedRun from_file = loadRun(path("policy.qpol"));
+  EXPECT_EQ(from_file.agent, nullptr);
+  EXPECT_EQ(from_file.config.task, from_checkpoint.config.task);
+  EXPECT_EQ(from_file.environment_steps, from_checkpoint.environment_steps);
+  EXPECT_EQ(from_file.gradient_steps, from_checkpoint.gradient_steps);
+  EXPECT_GT(from_file.gradient_steps, 0);
+  EXPECT_TRUE(from_file.policy.network().parameters() == from_checkpoint.policy.network().parameters());
+  // Small: the weights and the header, no replay (the checkpoint holds 600 transitions).
+  EXPECT_LT(quadruped_common::readWholeFile(path("policy.qpol")).size(), 40000u);
+
+  // The same mean actions, to the bit, and the same returns from the fixed evaluation set.
+  std::mt19937_64 rng(3);
+  std::normal_distribution<float> normal;
+  const Eigen::MatrixXf observations = Eigen::MatrixXf::NullaryExpr(78, 5, [&]() { return normal(rng); });
+  GaussianPolicy<float>::Workspace a, b;
+  from_checkpoint.policy.forward(a, observations);
+  from_file.policy.forward(b, observations);
+  EXPECT_TRUE(a.mean == b.mean);
+  EXPECT_TRUE(a.stddev == b.stddev);
+  const std::vector<std::uint64_t> seeds = evaluationSetSeeds(3);
+  LoadedRun short_checkpoint = loadRun(checkpoint(), std::nullopt, 60);
+  LoadedRun short_file = loadRun(path("policy.qpol"), std::nullopt, 60);
+  EXPECT_EQ(evaluatePolicy(short_checkpoint, seeds).returns, evaluatePolicy(short_file, seeds).returns);
+}
+
+TEST_F(PolicyFileTest, DamagedFilesAreRefusedNamingWhatIsWrong) {
+  const PolicyFile good = policyFileOf(loadRun(checkpoint()));
+  const std::string bytes = policyFileBytes(good);
+  const std::string file = path("damaged.qpol");
+  // Truncated.
+  quadruped_common::writeFileAtomically(file, bytes.substr(0, bytes.size() / 2));
+  expectRefused(file, "CRC-32");
+  quadruped_common::writeFileAtomically(file, bytes.substr(0, 20));
+  expectRefused(file, "truncated");
+  // A flipped parameter byte.
+  std::string corrupt = bytes;
+  corrupt[corrupt.size() - 40] ^= 0x10;
+  quadruped_common::writeFileAtomically(file, corrupt);
+  expectRefused(file, "corrupt (CRC-32 mismatch)");
+  // Another format version, its checksum made right.
+  std::string other = bytes;
+  other[8] = 7;
+  const std::uint32_t crc = quadruped_common::crc32(other.data(), other.size() - 4);
+  std::memcpy(&other[other.size() - 4], &crc, 4);
+  quadruped_common::writeFileAtomically(file, other);
+  expectRefused(file, "format version 7");
+  // Layers that do not match the parameters.
+  PolicyFile wrong = good;
+  wrong.policy_layers = {16, 8};
+  writePolicyFile(file, wrong);
+  expectRefused(file, "parameters where policy_layers 16,8 need");
+  // A list that is short for its dimension.
+  wrong = good;
+  wrong.action_names.pop_back();
+  writePolicyFile(file, wrong);
+  expectRefused(file, "11 action_names for 12 entries");
+}
+
+TEST_F(PolicyFileTest, AFileOfAnotherModelIsRefused) {
+  const PolicyFile good = policyFileOf(loadRun(checkpoint()));
+  const std::string file = path("other.qpol");
+  PolicyFile other = good;
+  std::swap(other.observation_names[0], other.observation_names[1]);
+  writePolicyFile(file, other);
+  expectRefused(file, "observation layout differs");
+  other = good;
+  other.action_high[2] += 0.5;
+  writePolicyFile(file, other);
+  expectRefused(file, "control range of " + good.action_names[2]);
+  other = good;
+  other.action_mirror_signs[0] = -other.action_mirror_signs[0];
+  writePolicyFile(file, other);
+  expectRefused(file, "mirror differs");
+  other = good;
+  other.condition = "equivariant";
+  writePolicyFile(file, other);
+  expectRefused(file, "symmetrised does not match");
+}
+
+// The numpy reader's mean action equals the C++ policy's (to float32 rounding), plain and symmetrised.
+TEST_F(PolicyFileTest, ThePythonReaderComputesTheSameMeanAction) {
+  PolicyFile file = policyFileOf(loadRun(checkpoint()));
+  std::mt19937_64 rng(11);
+  std::normal_distribution<float> normal;
+  // Parameters of a visible size, so that the comparison is not of near-zero outputs.
+  for (Eigen::Index i = 0; i < file.parameters.size(); ++i) file.parameters(i) = 0.3f * normal(rng);
+  for (bool symmetrised : {false, true}) {
+    file.symmetrised = symmetrised;
+    writePolicyFile(path("reader.qpol"), file);
+    Eigen::VectorXf observation(78);
+    for (int i = 0; i < 78; ++i) observation(i) = normal(rng);
+    std::string list;
+    for (int i = 0; i < 78; ++i) list += (i ? "," : "") + std::to_string(observation(i));
+    // std::to_string keeps 6 decimals: the C++ side reads the same text.
+    for (int i = 0; i < 78; ++i) observation(i) = std::stof(std::to_string(observation(i)));
+    const std::string out = path("reader.out");
+    const std::string command = std::string(QUADRUPED_MPO_PYTHON) + " '" + kReader + "' '" + path("reader.qpol") +
+                                "' --observation=" + list + " > '" + out + "' 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0) << quadruped_common::readWholeFile(out);
+    const std::string text = quadruped_common::readWholeFile(out);
+    const std::size_t at = text.find("mean_action: ");
+    ASSERT_NE(at, std::string::npos) << text;
+    std::stringstream values(text.substr(at + 13, text.find('\n', at) - at - 13));
+    GaussianPolicy<float> policy = policyOf(file);
+    GaussianPolicy<float>::Workspace ws;
+    policy.forward(ws, observation);
+    int k = 0;
+    for (std::string item; std::getline(values, item, ',');) {
+      ASSERT_LT(k, 12);
+      EXPECT_NEAR(std::stod(item), ws.mean(k, 0), 1e-5 + 1e-5 * std::abs(ws.mean(k, 0))) << "action " << k
+                                                                                           << (symmetrised ? " (symmetrised)" : "");
+      ++k;
+    }
+    EXPECT_EQ(k, 12);
+  }
+  // A damaged file is refused by the reader too.
+  std::string bytes = quadruped_common::readWholeFile(path("reader.qpol"));
+  bytes[bytes.size() - 10] ^= 1;
+  quadruped_common::writeFileAtomically(path("reader_bad.qpol"), bytes);
+  const std::string command = std::string(QUADRUPED_MPO_PYTHON) + " '" + kReader + "' '" + path("reader_bad.qpol") +
+                              "' > '" + path("reader_bad.out") + "' 2>&1";
+  EXPECT_NE(std::system(command.c_str()), 0);
+  EXPECT_NE(quadruped_common::readWholeFile(path("reader_bad.out")).find("CRC-32"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace quadruped_mpo
