@@ -5,7 +5,8 @@
 // Episodes of the mean policy from the first N start states of the fixed evaluation set (the
 // ones every training run's evaluations use), then: the mean return and each episode's, the
 // righting rate (back starts that end upright), the upright starts' mean return, the policy mirror
-// error and the two torque symmetry indices (policy_evaluation.h). The config comes from
+// error, the two torque symmetry indices and the critic's value of the visited back, side and
+// upright states (policy_evaluation.h). The config comes from
 // arguments.txt beside the checkpoint; --task and --episode-steps override it (a learner node's
 // run does not know its sim's task). Exit status 0, 1 when the run cannot be read, 2 for bad
 // arguments.
@@ -84,6 +85,11 @@ int main(int argc, char** argv) {
     std::printf("policy_mirror_error: %.6f\n", result.policy_mirror_error);
     std::printf("torque_symmetry_index_instantaneous: %.4f\n", result.torque_symmetry_instantaneous);
     std::printf("torque_symmetry_index_robinson: %.4f\n", result.torque_symmetry_robinson);
+    std::printf("critic_value_back: %s (%lld states)\ncritic_value_side: %s (%lld states)\n"
+                "critic_value_upright: %s (%lld states)\n",
+                number(result.q_back).c_str(), static_cast<long long>(result.states_back), number(result.q_side).c_str(),
+                static_cast<long long>(result.states_side), number(result.q_upright).c_str(),
+                static_cast<long long>(result.states_upright));
   } catch (const std::exception& e) {
     std::cerr << "evaluate: " << e.what() << "\n";
     return 1;

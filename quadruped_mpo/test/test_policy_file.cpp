@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -96,7 +97,18 @@ TEST_F(PolicyFileTest, AnExportedPolicyActsAndEvaluatesAsItsCheckpoint) {
   const std::vector<std::uint64_t> seeds = evaluationSetSeeds(3);
   LoadedRun short_checkpoint = loadRun(checkpoint(), std::nullopt, 60);
   LoadedRun short_file = loadRun(path("policy.qpol"), std::nullopt, 60);
-  EXPECT_EQ(evaluatePolicy(short_checkpoint, seeds).returns, evaluatePolicy(short_file, seeds).returns);
+  const PolicyEvaluation with_critic = evaluatePolicy(short_checkpoint, seeds);
+  const PolicyEvaluation without = evaluatePolicy(short_file, seeds);
+  EXPECT_EQ(with_critic.returns, without.returns);
+  // The critic's values by posture come with a checkpoint (every visited state counted once), not
+  // with a policy file, which holds no critic.
+  EXPECT_EQ(with_critic.states_back + with_critic.states_side + with_critic.states_upright, with_critic.steps);
+  for (const auto& [q, n] : {std::pair{with_critic.q_back, with_critic.states_back},
+                            std::pair{with_critic.q_side, with_critic.states_side},
+                            std::pair{with_critic.q_upright, with_critic.states_upright}}) {
+    EXPECT_EQ(std::isfinite(q), n > 0) << q << " over " << n << " states";
+  }
+  EXPECT_TRUE(std::isnan(without.q_back) && std::isnan(without.q_side) && std::isnan(without.q_upright));
 }
 
 TEST_F(PolicyFileTest, DamagedFilesAreRefusedNamingWhatIsWrong) {

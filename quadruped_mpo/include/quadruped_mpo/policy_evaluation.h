@@ -61,6 +61,11 @@ struct PolicyEvaluation {
   double torque_symmetry_robinson = 0;
   std::vector<std::string> pairs;      // the mirrored hinge pairs compared ("a<->b")
   std::int64_t steps = 0;
+  // The critic's value Q(s, mu(s)) of the visited states by torso_upright: on the back (below
+  // -0.5), on the side (-0.5 to 0.5), upright (above 0.5); NaN where none was visited or the run
+  // has no critic (a policy file) or no upright index. What the critic expects from each posture.
+  double q_back = 0, q_side = 0, q_upright = 0;
+  std::int64_t states_back = 0, states_side = 0, states_upright = 0;
 };
 
 // Episodes of run's mean policy on a Move environment of its config, one per seed.

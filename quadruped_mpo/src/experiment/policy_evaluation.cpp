@@ -216,6 +216,30 @@ PolicyEvaluation evaluatePolicy(const LoadedRun& run, const std::vector<std::uin
     robinson_norm += 0.5 * (mean_abs_a[p] + mean_abs_b[p]) / static_cast<double>(result.steps);
     result.pairs.push_back(pairs[p].name);
   }
+  // The critic's values of the visited states by posture (checkpoints only: a policy file has none).
+  result.q_back = result.q_side = result.q_upright = nan;
+  if (run.agent && upright >= 0 && !states.empty()) {
+    const Eigen::Map<const Eigen::MatrixXf> visited(states.data(), dim, static_cast<Eigen::Index>(states.size() / dim));
+    GaussianPolicy<float>::Workspace mean_ws;
+    policy.forward(mean_ws, visited);
+    Critic<float>::Workspace critic_ws;
+    const Eigen::MatrixXf q = run.agent->learner().critic().forward(critic_ws, visited, mean_ws.mean);
+    double sums[3] = {0, 0, 0};
+    std::int64_t counts[3] = {0, 0, 0};
+    for (Eigen::Index c = 0; c < visited.cols(); ++c) {
+      const float u = visited(upright, c);
+      const int posture = u < -0.5f ? 0 : u > 0.5f ? 2 : 1;
+      sums[posture] += q(0, c);
+      ++counts[posture];
+    }
+    auto mean = [&](int k) { return counts[k] > 0 ? sums[k] / static_cast<double>(counts[k]) : nan; };
+    result.q_back = mean(0);
+    result.q_side = mean(1);
+    result.q_upright = mean(2);
+    result.states_back = counts[0];
+    result.states_side = counts[1];
+    result.states_upright = counts[2];
+  }
   result.torque_symmetry_instantaneous = instant_norm > 0 ? instant_diff / instant_norm : nan;
   result.torque_symmetry_robinson = robinson_norm > 0 ? robinson_diff / robinson_norm : nan;
   return result;
