@@ -10,7 +10,7 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 catkin_package()
 
-install(DIRECTORY launch rviz
+install(DIRECTORY launch rviz config
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # The README's scripts work on a source checkout (they build it); they are not installed.
 # roslaunch with the exit status of its nodes (roslaunch exits 0 when a required node fails).

@@ -5,6 +5,8 @@ project(quadruped_mpo)
 # neither is exported.
 find_package(catkin REQUIRED COMPONENTS quadruped_common quadruped_symmetry quadruped_sim roscpp rosbag std_msgs quadruped_msgs)
 find_package(Eigen3 REQUIRED)
+# yaml-cpp (Debian libyaml-cpp-dev): the presets and --config files (config_file.h).
+find_package(yaml-cpp REQUIRED)
 # Eigen spreads its matrix products over threads through OpenMP (Eigen::setNbThreads).
 find_package(OpenMP)
 
@@ -114,6 +116,7 @@ add_library(quadruped_mpo_agent
   src/agent/agent_config.cpp
   src/agent/agent_fields.cpp
   src/agent/presets.cpp
+  src/agent/config_file.cpp
   src/agent/training_statistics.cpp
   src/agent/agent.cpp
   src/agent/agent_checkpoint.cpp
@@ -121,7 +124,13 @@ add_library(quadruped_mpo_agent
   src/agent/training_run.cpp
   src/agent/learner_thread.cpp
 )
-target_link_libraries(quadruped_mpo_agent PUBLIC quadruped_mpo_core)
+target_link_libraries(quadruped_mpo_agent PUBLIC quadruped_mpo_core PRIVATE ${YAML_CPP_LIBRARIES})
+target_include_directories(quadruped_mpo_agent PRIVATE ${YAML_CPP_INCLUDE_DIR})
+# The presets are the launch package's YAML files (config_file.h): installed beside its launch files,
+# or read from the source tree.
+target_compile_definitions(quadruped_mpo_agent PRIVATE
+  QUADRUPED_PRESET_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/share/quadruped_launch/config"
+  QUADRUPED_PRESET_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../launch_scripts/config")
 
 # One training run on the Move environment in-process (links MuJoCo through quadruped_move_env);
 # episode seeds come from the sim node's sequence (quadruped_sim_node_logic, ROS-free) so that a
@@ -165,6 +174,9 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(test_agent test/test_agent.cpp)
     target_link_libraries(test_agent quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
   endif()
+  # Settings as YAML: the presets' files, a user's --config, refusals by file and key.
+  catkin_add_gtest(test_config_file test/test_config_file.cpp)
+  target_link_libraries(test_config_file quadruped_mpo_experiment ${GTEST_MAIN_LIBRARIES})
   # A checkpoint's settings rebuilt from the file: resumes whatever today's defaults are; a
   # checkpoint written by this code is committed in test/fixtures and must keep loading.
   catkin_add_gtest(test_checkpoint_config test/test_checkpoint_config.cpp)

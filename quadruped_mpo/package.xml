@@ -12,6 +12,7 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>eigen</depend>
+  <depend>yaml-cpp</depend>
   <depend>quadruped_common</depend>
   <depend>quadruped_symmetry</depend>
   <!-- the in-process runner (quadruped_mpo_experiment, train_move) drives the Move environment -->

@@ -1,7 +1,6 @@
-// Named settings of a whole agent. "default" is AgentConfig's own defaults: what the ablation on
-// walk picked (README, "Learning the whole task"). "paper" is the MPO the paper ran: DeepMind
-// Acme's control-suite defaults (shared/reference/mpo.md: reference networks, Adam 1e-4, the
-// per-dimension mean KL bound 2.5e-3 undivided) with the paper's target period of 250.
+// Named settings of a whole agent, each a YAML file of the launch package (launch_scripts/config/
+// <name>.yaml, read by config_file.h): "default" sets nothing (AgentConfig's own defaults, what the
+// learning work picked: quadruped_mpo/doc/learning.md); "paper" is the MPO the paper ran.
 #pragma once
 
 #include <string>
@@ -11,10 +10,11 @@
 
 namespace quadruped_mpo {
 
-// The preset's config; throws std::invalid_argument naming an unknown preset and the known ones.
+// AgentConfig's defaults with the preset's file applied, validated; throws std::invalid_argument
+// naming an unknown preset and the known ones, or the file and key that is wrong.
 AgentConfig presetConfig(const std::string& name);
 
-// The names presetConfig knows, in the order the usage lists them.
+// The presets there are (the files of presetDirectory()), "default" first.
 const std::vector<std::string>& presetNames();
 
 }  // namespace quadruped_mpo

@@ -7,6 +7,7 @@
 
 #include "quadruped_common/atomic_file.h"
 #include "quadruped_mpo/agent_fields.h"
+#include "quadruped_mpo/config_file.h"
 #include "quadruped_mpo/presets.h"
 
 namespace quadruped_mpo {
@@ -20,8 +21,10 @@ std::string runUsage() {
   const ExperimentArguments arguments;
   std::ostringstream out;
   out << "usage: train_move --output-dir DIR (--env-steps N | --gradient-steps N) [options]\n"
-      << "  --preset default|paper       the settings the other options start from (default: the\n"
-      << "                               project's; paper: the paper's MPO, presets.h)\n"
+      << "  --preset NAME                the settings the other options start from: a YAML file of\n"
+      << "                               launch_scripts/config (default: the project's; paper: the paper's MPO)\n"
+      << "  --config FILE.yaml           settings by name (the fields below), after the preset, before the\n"
+      << "                               other options\n"
       << "  --task walk|run              Move task (" << quadruped_sim::toString(run.task) << ")\n"
       << "  --condition C                normal|augmented|mirror_loss|equivariant (" << toString(run.condition) << ")\n"
       << "                               plain MPO, mirrored data, a mirror penalty on the policy mean\n"
@@ -63,9 +66,13 @@ std::string experimentUsage() { return runUsage() + fieldUsage(AgentConfig()); }
 ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arguments) {
   ExperimentArguments parsed;
   ExperimentConfig& config = parsed.config;
-  // The preset first, wherever it stands: the other options change its fields.
+  // The preset first, then the config files, wherever they stand: the other options change their
+  // fields.
   for (std::size_t i = 0; i + 1 < arguments.size(); ++i) {
     if (arguments[i] == "--preset") config.agent = presetConfig(arguments[i + 1]);
+  }
+  for (std::size_t i = 0; i + 1 < arguments.size(); ++i) {
+    if (arguments[i] == "--config") applyConfigFile(arguments[i + 1], &config.agent);
   }
   // Every option takes one value except the flags --resume, --quiet and --help.
   for (std::size_t i = 0; i < arguments.size(); ++i) {
@@ -84,7 +91,7 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
     }
     if (i + 1 >= arguments.size()) throw std::invalid_argument("'" + arg + "' needs a value or is unknown");
     const std::string& value = arguments[++i];
-    if (arg == "--preset") continue;  // applied above
+    if (arg == "--preset" || arg == "--config") continue;  // applied above
     if (arg == "--task") config.task = quadruped_sim::parseTask(value);
     else if (arg == "--condition") config.condition = parseCondition(value);
     else if (arg == "--env-steps") config.environment_step_budget = parseInteger(arg, value);

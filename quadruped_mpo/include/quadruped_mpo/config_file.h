@@ -1,0 +1,23 @@
+// Settings kept as data: a YAML file mapping hyper-parameters by their names (the tables of
+// mpo_fields.h and agent_fields.h: the learner node's ~parameters, train_move's flags without the
+// dashes) to values. The presets are such files (launch_scripts/config/<name>.yaml); train_move
+// --config FILE and the launch files' config:= take any other.
+#pragma once
+
+#include <string>
+
+#include "quadruped_mpo/agent_config.h"
+
+namespace quadruped_mpo {
+
+// Sets config's fields from the YAML file at path (scalars; lists as sequences or "A,B"; booleans
+// true/false or 0/1). Throws std::invalid_argument naming the file and the key for a file that does
+// not parse or is not a mapping, an unknown key, a key set by the condition (augmentation, ...), or a
+// value not of the field's type; config is unchanged then. The caller validates the result.
+void applyConfigFile(const std::string& path, AgentConfig* config);
+
+// Where the presets are: $QUADRUPED_PRESET_DIR when set, else the installed quadruped_launch
+// share's config/, else the source tree's launch_scripts/config/.
+std::string presetDirectory();
+
+}  // namespace quadruped_mpo

@@ -1,0 +1,66 @@
+#include "quadruped_mpo/config_file.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+
+#include "quadruped_mpo/agent_fields.h"
+
+namespace quadruped_mpo {
+
+namespace {
+
+// A YAML value as the field parser reads it: a sequence joined by commas, true/false as 1/0.
+std::string fieldTextOf(const YAML::Node& node, const std::string& where) {
+  if (node.IsSequence()) {
+    std::string text;
+    for (const YAML::Node& item : node) {
+      if (!item.IsScalar()) throw std::invalid_argument(where + " holds a list of lists");
+      text += (text.empty() ? "" : ",") + item.as<std::string>();
+    }
+    return text;
+  }
+  if (!node.IsScalar()) throw std::invalid_argument(where + " is not a value or a list");
+  const std::string text = node.as<std::string>();
+  if (text == "true" || text == "True") return "1";
+  if (text == "false" || text == "False") return "0";
+  return text;
+}
+
+}  // namespace
+
+void applyConfigFile(const std::string& path, AgentConfig* config) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument("config file '" + path + "': " + e.what());
+  }
+  if (root.IsNull()) return;  // an empty file sets nothing
+  if (!root.IsMap()) throw std::invalid_argument("config file '" + path + "' is not a mapping of settings to values");
+  AgentConfig changed = *config;
+  for (const auto& entry : root) {
+    const std::string key = entry.first.as<std::string>();
+    const std::string where = "config file '" + path + "': " + key;
+    bool known = false;
+    forEachAgentField(changed, [&](const FieldInfo& info, auto& field) {
+      if (key != info.name) return;
+      known = true;
+      if (!info.option) throw std::invalid_argument(where + " is set by the condition, not on its own");
+      parseField(where, fieldTextOf(entry.second, where), &field);
+    });
+    if (!known) throw std::invalid_argument(where + " is not a setting (train_move --help lists them)");
+  }
+  *config = changed;
+}
+
+std::string presetDirectory() {
+  const char* env = std::getenv("QUADRUPED_PRESET_DIR");
+  if (env != nullptr && env[0] != '\0') return env;
+  if (std::filesystem::is_directory(QUADRUPED_PRESET_INSTALL_DIR)) return QUADRUPED_PRESET_INSTALL_DIR;
+  return QUADRUPED_PRESET_SOURCE_DIR;
+}
+
+}  // namespace quadruped_mpo
