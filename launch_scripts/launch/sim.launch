@@ -2,7 +2,9 @@
   <!-- The Move environment on the ROS graph: sim_node, robot_state_publisher on the URDF and, with
        rviz:=true, rviz. mode:=lockstep waits for an action per step (driver:=true answers with a
        seeded random sequence); mode:=paced runs at pace steps per second holding the latest action
-       (by hand: rostopic pub /command std_msgs/Float64MultiArray "data: [0.5, ...12 values]").
+       (by hand: rostopic pub /command std_msgs/Float64MultiArray "data: [0.5, ...12 values]"; refused
+       while a node answers the steps by Action, e.g. a learner). Each step says what was applied to
+       reach it (EnvStep.applied_by, applied_action).
        The arguments below, each with its doc: roslaunch with the ros-args option, e.g. on this file. -->
   <arg name="task" default="walk" doc="walk | run"/>
   <arg name="seed" default="0" doc="base of the episode seed sequence"/>

@@ -69,6 +69,7 @@ TEST(SimByHand, ACommandMovesThePacedRobot) {
   // Held: zero controls, so every activation stays at zero.
   ASSERT_TRUE(sim.waitForSteps(sim.steps().size() + 5));
   for (int i : activations) EXPECT_EQ(sim.latest().observation[i], 0.0f) << "entry " << i;
+  EXPECT_EQ(sim.latest().applied_by, quadruped_msgs::EnvStep::APPLIED_NONE);
 
   // 0.5 is inside every control range: the filtered actuators settle there.
   const ShellResult pub = shell(
@@ -81,6 +82,8 @@ TEST(SimByHand, ACommandMovesThePacedRobot) {
     return true;
   };
   EXPECT_TRUE(spinUntil(settled, 60.0)) << "the activations did not follow the command";
+  EXPECT_EQ(sim.latest().applied_by, quadruped_msgs::EnvStep::APPLIED_COMMAND);
+  EXPECT_EQ(sim.latest().applied_action, std::vector<double>(12, 0.5));
   EXPECT_EQ(sim.refused().count, 0u) << sim.refused().last_reason;
 
   // A command of the wrong length is refused, counted and named.
@@ -116,6 +119,9 @@ TEST(SimByHand, LockstepAnswersFromTheShellEqualTheLibrary) {
   expected = env.step(a1);
   EXPECT_EQ(sim.latest().step_index, 1u);
   EXPECT_EQ(differences(sim.latest(), expected, &why), 0) << why;
+  // Each step says what reached it: here the command.
+  EXPECT_EQ(sim.latest().applied_by, quadruped_msgs::EnvStep::APPLIED_COMMAND);
+  EXPECT_EQ(sim.latest().applied_action, a1);
 
   // rosservice call step.
   const std::vector<double> a2(12, -0.5);
@@ -125,6 +131,8 @@ TEST(SimByHand, LockstepAnswersFromTheShellEqualTheLibrary) {
   ASSERT_TRUE(spinUntil([&] { return sim.latest().step_index == 2u; }, 30.0));
   expected = env.step(a2);
   EXPECT_EQ(differences(sim.latest(), expected, &why), 0) << why;
+  EXPECT_EQ(sim.latest().applied_by, quadruped_msgs::EnvStep::APPLIED_STEP);
+  EXPECT_EQ(sim.latest().applied_action, a2);
 
   // rostopic pub of a quadruped_msgs/Action answering the step by its ids.
   const std::vector<double> a3(12, 0.75);
@@ -138,7 +146,21 @@ TEST(SimByHand, LockstepAnswersFromTheShellEqualTheLibrary) {
   expected = env.step(a3);
   EXPECT_EQ(sim.latest().step_index, 3u);
   EXPECT_EQ(differences(sim.latest(), expected, &why), 0) << why;
+  EXPECT_EQ(sim.latest().applied_by, quadruped_msgs::EnvStep::APPLIED_ACTION);
+  EXPECT_EQ(sim.latest().applied_step_index, 2u);
+  EXPECT_EQ(sim.latest().applied_action, a3);
   EXPECT_EQ(sim.refused().count, 0u) << sim.refused().last_reason;
+
+  // Now Actions drive the sim (this test still publishes them): a command is refused, by name.
+  before = sim.steps().size();
+  r = shell("rostopic pub -1 /ls/command std_msgs/Float64MultiArray \"data: " + yamlList(a1) + "\"");
+  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_TRUE(sim.waitForRefused(1, 30.0)) << "the command was not refused";
+  EXPECT_EQ(sim.refused().driven, 1u);
+  EXPECT_NE(sim.refused().last_reason.find("while Actions drive this sim"), std::string::npos)
+      << sim.refused().last_reason;
+  quadruped_launch_test::spinFor(0.5);
+  EXPECT_EQ(sim.steps().size(), before) << "a refused command stepped the sim";
 }
 
 TEST(SimByHand, AWaitingLockstepSimStaysVisibleToALateViewer) {

@@ -12,3 +12,11 @@ bool last                # the episode is over
 bool truncated           # last because of the time limit: bootstrap through it
 string end_reason        # "", "time_limit" or "diverged: <message>"
 uint64 seed              # the seed of this episode's reset (to replay it in-process)
+# What the sim applied to reach this step, so that a learner stores only its own actions:
+uint8 APPLIED_NONE = 0     # nothing: a first step, or a paced sim's zeros before any action of the episode
+uint8 APPLIED_ACTION = 1   # a quadruped_msgs/Action; applied_step_index is the step of this episode it answered
+uint8 APPLIED_COMMAND = 2  # a command (std_msgs/Float64MultiArray, by hand)
+uint8 APPLIED_STEP = 3     # a call of the step service
+uint8 applied_by
+uint32 applied_step_index  # APPLIED_ACTION: the step_index its Action answered (0 otherwise)
+float64[] applied_action   # the 12 values applied, as received (the environment clips them); empty on a first step

@@ -7,3 +7,4 @@ uint64 wrong_size        # not 12 values
 uint64 not_finite        # a NaN or infinite entry
 uint64 stale             # answers an older step, another episode, or a step already answered
 uint64 not_published     # answers a step that has not been published yet
+uint64 driven            # a command while Actions drive the sim (a learner): its data would not be what was applied

@@ -1,8 +1,10 @@
 // Puts the MuJoCo Move environment on the ROS graph. lockstep: one environment step per action
 // that answers the latest step (training, tests, recording); paced: a fixed real-time rate with
 // the latest valid action held (watching in rviz; by hand, a std_msgs/Float64MultiArray on
-// command). rosrun quadruped_sim sim_node --help lists the parameters. The physics is quadruped_move_env's; this node
-// only moves messages, and the ROS-free ActionGate, SimClock and episodeSeed hold its logic.
+// command, refused while Actions drive the sim). Each step says what was applied to reach it
+// (EnvStep.applied_by, applied_action). rosrun quadruped_sim sim_node --help lists the parameters.
+// The physics is quadruped_move_env's; this node only moves messages, and the ROS-free ActionGate,
+// SimClock and episodeSeed hold its logic.
 #include <quadruped_msgs/Action.h>
 #include <quadruped_msgs/EnvStep.h>
 #include <quadruped_msgs/RefusedActions.h>
@@ -97,7 +99,9 @@ std::string simNodeHelp() {
              "refused_actions, /clock and, with ~publish_robot, joint_states, tf world -> torso, odom\n"
              "(nav_msgs/Odometry, ground truth), imu, torso_velocity, foot_force/<leg>. Subscribes to action\n"
              "(quadruped_msgs/Action answering a step) and command (std_msgs/Float64MultiArray: 12 values,\n"
-             "no step id; paced: held, lockstep: answers the latest step). Services reset, step, pause, unpause.")
+             "no step id; paced: held, lockstep: answers the latest step; refused while a node answers the steps\n"
+             "by Action, e.g. a learner). Each step says what reached it (applied_by, applied_action).\n"
+             "Services reset, step, pause, unpause.")
       .param("task", d.task, "walk | run")
       .param("seed", std::to_string(d.seed), "base of the episode seed sequence (>= 0)")
       .param("model", "quadruped_sim's models/quadruped.xml", "MJCF of the robot")
@@ -134,6 +138,13 @@ std::string readFile(const std::string& path) {
 
 }  // namespace
 
+// An answer the sim applies, and who gave it (EnvStep's applied_* fields).
+struct Answer {
+  std::vector<double> action;
+  uint8_t by = quadruped_msgs::EnvStep::APPLIED_NONE;
+  uint32_t step_index = 0;  // APPLIED_ACTION: the step it answered
+};
+
 class SimNode {
  public:
   SimNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh) {
@@ -148,7 +159,7 @@ class SimNode {
     mode_ = parseSimMode(config_.mode);
     gate_ = std::make_unique<ActionGate>(mode_, MoveEnv::kActionSize);
     clock_ = std::make_unique<SimClock>(env_->model()->opt.timestep * env_config.physics_steps_per_control);
-    held_action_.assign(MoveEnv::kActionSize, 0.0);
+    held_.action.assign(MoveEnv::kActionSize, 0.0);
     publishRobotDescription();
 
     // Topics (relative, so that sims can run side by side in namespaces).
@@ -247,18 +258,20 @@ class SimNode {
     clock_->beginEpisode(env_->data()->time);
     // A learner's held action answered the last episode; a command by hand holds until replaced.
     if (has_command_) {
-      held_action_ = command_action_;
+      held_ = command_;
     } else {
-      held_action_.assign(MoveEnv::kActionSize, 0.0);
+      held_ = Answer();
+      held_.action.assign(MoveEnv::kActionSize, 0.0);
     }
     has_pending_ = false;
     ROS_DEBUG("sim_node: episode %lu, seed %lu", static_cast<unsigned long>(episode_id_),
               static_cast<unsigned long>(seed_));
-    publish(step_, true);
+    publish(step_, true, nullptr);
   }
 
-  // One environment step with action (already checked).
-  void advance(const std::vector<double>& action) {
+  // One environment step with the answer's action (already checked).
+  void advance(const Answer& answer) {
+    const std::vector<double>& action = answer.action;
     try {
       env_->step(&step_, action.data(), static_cast<int>(action.size()));
     } catch (const std::exception& e) {
@@ -270,20 +283,21 @@ class SimNode {
       ROS_WARN("sim_node: episode %lu diverged at step %d: %s", static_cast<unsigned long>(episode_id_),
                step_.step_index, step_.message.c_str());
     }
-    publish(step_, false);
+    publish(step_, false, &answer);
   }
 
   // Lockstep's answer to the latest step: a step, or after a last step the next episode.
-  void answer(const std::vector<double>& action) {
+  void answer(const Answer& answer) {
     if (last_msg_.last) {
       startEpisode(false, 0);
     } else {
-      advance(action);
+      advance(answer);
     }
   }
 
-  // Publishes the bundled step, /clock and (at publish_rate) the robot topics.
-  void publish(const TimeStep& step, bool force_robot) {
+  // Publishes the bundled step (applied: what reached it; null for a first step), /clock and (at
+  // publish_rate) the robot topics.
+  void publish(const TimeStep& step, bool force_robot, const Answer* applied) {
     // A diverged step's mjData is not the episode's (MuJoCo resets a bad state, its time to 0, and
     // SimClock refuses a stamp that goes back): it keeps the last stamp, and the robot topics the
     // last pose they drew.
@@ -291,6 +305,13 @@ class SimNode {
     const ros::Time stamp = ros::Time().fromSec(diverged ? clock_->last() : clock_->stamp(env_->data()->time));
     toEnvStepMsg(step, episode_id_, seed_, stamp, &last_msg_);
     last_msg_.session = session_;
+    last_msg_.applied_by = applied ? applied->by : quadruped_msgs::EnvStep::APPLIED_NONE;
+    last_msg_.applied_step_index = applied ? applied->step_index : 0;
+    if (applied) {
+      last_msg_.applied_action = applied->action;
+    } else {
+      last_msg_.applied_action.clear();
+    }
     gate_->published(last_msg_.episode_id, last_msg_.step_index);
     step_pub_.publish(last_msg_);
     if (config_.publish_clock) {
@@ -318,12 +339,19 @@ class SimNode {
     msg.not_finite = c.not_finite;
     msg.stale = c.stale;
     msg.not_published = c.not_published;
+    msg.driven = c.driven;
     refused_pub_.publish(msg);
   }
 
   void refuse(const GateVerdict& verdict) {
-    ROS_ERROR_THROTTLE(1.0, "sim_node: refused an action (%s): %s; %lu refused so far", toString(verdict.refusal),
-                       verdict.reason.c_str(), static_cast<unsigned long>(gate_->counts().total));
+    if (verdict.refusal == Refusal::kDriven) {
+      ROS_WARN_THROTTLE(1.0, "sim_node: refused a command on %s: %s (%u node(s) publish on %s); %lu refused so far",
+                        command_sub_.getTopic().c_str(), verdict.reason.c_str(), action_sub_.getNumPublishers(),
+                        action_sub_.getTopic().c_str(), static_cast<unsigned long>(gate_->counts().total));
+    } else {
+      ROS_ERROR_THROTTLE(1.0, "sim_node: refused an action (%s): %s; %lu refused so far", toString(verdict.refusal),
+                         verdict.reason.c_str(), static_cast<unsigned long>(gate_->counts().total));
+    }
     ROS_DEBUG("sim_node: refused an action: %s", verdict.reason.c_str());
     publishRefused();
   }
@@ -335,12 +363,18 @@ class SimNode {
       refuse(verdict);
       return;
     }
-    take(msg->action, /*command=*/false);
+    Answer answer;
+    answer.action = msg->action;
+    answer.by = quadruped_msgs::EnvStep::APPLIED_ACTION;
+    answer.step_index = msg->step_index;
+    take(answer);
   }
 
-  // A command has no step id: it answers the latest step (lockstep) or becomes the held action (paced).
+  // A command has no step id: it answers the latest step (lockstep) or becomes the held action
+  // (paced); refused while a node answers the steps by Action (ActionGate::checkCommand).
   void onCommand(const std_msgs::Float64MultiArray::ConstPtr& msg) {
-    const GateVerdict verdict = gate_->checkValues(msg->data.data(), static_cast<int>(msg->data.size()));
+    const GateVerdict verdict = gate_->checkCommand(msg->data.data(), static_cast<int>(msg->data.size()),
+                                                    action_sub_.getNumPublishers() > 0);
     if (!verdict.accepted()) {
       refuse(verdict);
       return;
@@ -349,22 +383,25 @@ class SimNode {
       ROS_WARN_THROTTLE(1.0, "sim_node: command ignored: no episode has started yet (waiting for subscribers)");
       return;
     }
-    take(msg->data, /*command=*/true);
+    Answer answer;
+    answer.action = msg->data;
+    answer.by = quadruped_msgs::EnvStep::APPLIED_COMMAND;
+    take(answer);
   }
 
-  // An accepted action: held (paced; a command is held across episodes), kept until unpause
+  // An accepted answer: held (paced; a command is held across episodes), kept until unpause
   // (lockstep, paused: the step it answers stays the latest one), or the answer to the step.
-  void take(const std::vector<double>& action, bool command) {
+  void take(const Answer& answer) {
     if (mode_ == SimMode::kPaced) {
-      held_action_ = action;
-      has_command_ = command;
-      if (command) command_action_ = action;
+      held_ = answer;
+      has_command_ = answer.by == quadruped_msgs::EnvStep::APPLIED_COMMAND;
+      if (has_command_) command_ = answer;
     } else if (paused_) {
-      pending_action_ = action;
+      pending_ = answer;
       has_pending_ = true;
     } else {
       has_pending_ = false;
-      answer(action);
+      this->answer(answer);
     }
   }
 
@@ -386,7 +423,7 @@ class SimNode {
 
   void onPaceTick(const ros::WallTimerEvent&) {
     if (paused_) return;
-    answer(held_action_);
+    answer(held_);
   }
 
   bool onReset(quadruped_msgs::Reset::Request& req, quadruped_msgs::Reset::Response& res) {
@@ -407,7 +444,10 @@ class SimNode {
     res.error = verdict.reason;
     if (verdict.accepted()) {
       has_pending_ = false;
-      answer(req.action);
+      Answer answer;
+      answer.action = req.action;
+      answer.by = quadruped_msgs::EnvStep::APPLIED_STEP;
+      this->answer(answer);
     } else {
       refuse(verdict);
     }
@@ -426,7 +466,7 @@ class SimNode {
     ROS_INFO("sim_node: unpaused");
     if (has_pending_) {
       has_pending_ = false;
-      answer(pending_action_);
+      answer(pending_);
     }
     return true;
   }
@@ -448,9 +488,9 @@ class SimNode {
   uint64_t seed_ = 0;
   TimeStep step_;                       // the latest step (storage reused)
   quadruped_msgs::EnvStep last_msg_;
-  std::vector<double> held_action_;     // paced: applied at every tick
-  std::vector<double> pending_action_;  // lockstep while paused: applied at unpause
-  std::vector<double> command_action_;  // paced: the last command, held across episodes
+  Answer held_;     // paced: applied at every tick
+  Answer pending_;  // lockstep while paused: applied at unpause
+  Answer command_;  // paced: the last command, held across episodes
   bool has_command_ = false;
   bool has_pending_ = false;
   bool paused_ = false;

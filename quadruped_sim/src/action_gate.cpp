@@ -21,6 +21,7 @@ const char* toString(Refusal refusal) {
     case Refusal::kNotFinite: return "not_finite";
     case Refusal::kStale: return "stale";
     case Refusal::kNotPublished: return "not_published";
+    case Refusal::kDriven: return "driven";
   }
   return "unknown";
 }
@@ -49,6 +50,7 @@ GateVerdict ActionGate::check(uint64_t episode_id, uint32_t step_index, const do
   answered_ = true;
   has_accepted_ = true;
   accepted_step_ = step_index;
+  last_answer_action_ = true;
   return verdict;
 }
 
@@ -56,6 +58,20 @@ GateVerdict ActionGate::checkValues(const double* action, int size) {
   GateVerdict verdict = valuesVerdict(action, size);
   if (!verdict.accepted()) return count(verdict);
   answered_ = true;
+  last_answer_action_ = false;
+  return verdict;
+}
+
+GateVerdict ActionGate::checkCommand(const double* action, int size, bool action_publishers) {
+  GateVerdict verdict = valuesVerdict(action, size);
+  if (verdict.accepted() && last_answer_action_ && action_publishers) {
+    verdict.refusal = Refusal::kDriven;
+    verdict.reason = "a command while Actions drive this sim (a learner or player answers its steps): it would be "
+                     "applied in place of the driver's action; commands drive a sim that no node answers by Action";
+  }
+  if (!verdict.accepted()) return count(verdict);
+  answered_ = true;
+  last_answer_action_ = false;
   return verdict;
 }
 
@@ -121,6 +137,7 @@ GateVerdict ActionGate::count(GateVerdict verdict) {
     case Refusal::kNotFinite: ++counts_.not_finite; break;
     case Refusal::kStale: ++counts_.stale; break;
     case Refusal::kNotPublished: ++counts_.not_published; break;
+    case Refusal::kDriven: ++counts_.driven; break;
     case Refusal::kNone: break;
   }
   counts_.last_reason = verdict.reason;

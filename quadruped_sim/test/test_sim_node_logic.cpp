@@ -135,6 +135,43 @@ TEST(ActionGate, CheckValuesIgnoresTheStepButNotTheValues) {
   EXPECT_EQ(gate.counts().total, 2u);
 }
 
+TEST(ActionGate, ACommandIsRefusedWhileActionsDriveTheSim) {
+  for (const SimMode mode : {SimMode::kLockstep, SimMode::kPaced}) {
+    ActionGate gate(mode, 12);
+    const auto a = zeros(12);
+    gate.published(0, 0);
+    // Nobody answers by Action yet: a command answers (by hand), publishers or not.
+    EXPECT_TRUE(gate.checkCommand(a.data(), 12, /*action_publishers=*/true).accepted());
+    EXPECT_FALSE(gate.drivenByActions());
+    gate.published(0, 1);
+    // An Action answers: while its publisher is there, a command is refused and says why.
+    EXPECT_TRUE(gate.check(0, 1, a.data(), 12).accepted());
+    EXPECT_TRUE(gate.drivenByActions());
+    gate.published(0, 2);
+    const GateVerdict v = gate.checkCommand(a.data(), 12, true);
+    EXPECT_EQ(v.refusal, Refusal::kDriven) << toString(mode);
+    EXPECT_NE(v.reason.find("while Actions drive this sim"), std::string::npos) << v.reason;
+    // A refused command leaves the step to the driver.
+    EXPECT_TRUE(gate.check(0, 2, a.data(), 12).accepted()) << toString(mode);
+    gate.published(1, 0);  // a new episode (the driver's reset) does not free the sim
+    EXPECT_EQ(gate.checkCommand(a.data(), 12, true).refusal, Refusal::kDriven);
+    // The driver gone (no publisher of Actions): commands answer again.
+    EXPECT_TRUE(gate.checkCommand(a.data(), 12, false).accepted());
+    // A bad command is refused for its values first.
+    EXPECT_EQ(gate.checkCommand(a.data(), 3, true).refusal, Refusal::kWrongSize);
+    // A step call is not an Action either: a command may follow it.
+    gate.published(1, 1);
+    EXPECT_TRUE(gate.check(1, 1, a.data(), 12).accepted());
+    gate.published(1, 2);
+    EXPECT_TRUE(gate.checkValues(a.data(), 12).accepted());
+    EXPECT_TRUE(gate.checkCommand(a.data(), 12, true).accepted());
+    const RefusalCounts& c = gate.counts();
+    EXPECT_EQ(c.driven, 2u);
+    EXPECT_EQ(c.total, 3u);
+    EXPECT_EQ(c.total, c.wrong_size + c.not_finite + c.stale + c.not_published + c.driven);
+  }
+}
+
 TEST(EpisodeSeed, IsAFunctionOfBaseAndEpisodeWithoutCollisions) {
   std::set<uint64_t> seen;
   for (uint64_t base = 0; base < 20; ++base) {

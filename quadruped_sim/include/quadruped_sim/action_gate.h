@@ -23,6 +23,7 @@ enum class Refusal {
   kNotFinite,     // a NaN or infinite entry
   kStale,         // answers an older step, another episode, or a step already answered
   kNotPublished,  // answers a step the sim has not published (yet)
+  kDriven,        // a command while Actions drive the sim (a learner's data would not be what was applied)
 };
 
 const char* toString(Refusal refusal);
@@ -40,6 +41,7 @@ struct RefusalCounts {
   uint64_t not_finite = 0;
   uint64_t stale = 0;
   uint64_t not_published = 0;
+  uint64_t driven = 0;
   std::string last_reason;
 };
 
@@ -60,6 +62,15 @@ class ActionGate {
   // counts a refusal.
   GateVerdict checkValues(const double* action, int size);
 
+  // A command (no step id, by hand): checked as checkValues, and refused (kDriven) while Actions
+  // drive the sim: the last answer it took was an Action and action_publishers says a node still
+  // publishes them (a learner, a policy player). A command then would be applied in place of the
+  // driver's action while the driver goes on as if its own had been. Counts a refusal.
+  GateVerdict checkCommand(const double* action, int size, bool action_publishers);
+
+  // The last answer accepted was an Action (check), not a command or a step call.
+  bool drivenByActions() const { return last_answer_action_; }
+
   const RefusalCounts& counts() const { return counts_; }
   SimMode mode() const { return mode_; }
   int actionSize() const { return action_size_; }
@@ -77,6 +88,7 @@ class ActionGate {
   bool answered_ = false;           // lockstep: the latest step already has its action
   bool has_accepted_ = false;       // paced: an action of this episode was accepted
   uint32_t accepted_step_ = 0;      // paced: the step the held action answers
+  bool last_answer_action_ = false; // the last accepted answer was an Action
   RefusalCounts counts_;
 };
 
