@@ -81,7 +81,8 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   # a lockstep run with checkpoint, in-process equality and resume; two sims; a refused mirror map;
   # a learner and a sim killed mid-training; training from a recorded bag
-  foreach(learner_test learner_lockstep learner_two_sims learner_bad_mirror learner_faults learner_from_bag)
+  foreach(learner_test learner_lockstep learner_two_sims learner_bad_mirror learner_faults learner_from_bag
+      learner_by_hand)
     add_rostest_gtest(test_${learner_test} test/${learner_test}.test test/test_${learner_test}.cpp)
     target_include_directories(test_${learner_test} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(test_${learner_test} ${catkin_LIBRARIES} ${GTEST_LIBRARIES})

@@ -196,6 +196,7 @@ endif()
 # ---------------------------------------------------------------------------------------------
 add_library(quadruped_mpo_node_logic STATIC
   nodes/step_stream.cpp
+  nodes/applied_action.cpp
   nodes/mirror_from_message.cpp
   nodes/statistics_message.cpp
 )

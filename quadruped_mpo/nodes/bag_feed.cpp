@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "applied_action.h"
 #include "env_step_info.h"
 #include "step_stream.h"
 
@@ -43,6 +44,8 @@ BagFeedCounts feedBag(const std::string& path, const std::string& step_topic, co
   // The steps in order, through the learner's filter; every step but a last one needs its answer.
   StepStream stream;
   bool cut = false;  // the agent's episode was cut (a missing answer): wait for the next first step
+  std::uint32_t answered_step = 0;  // the step the last taken answer answered, and its values
+  std::vector<double> answer;
   for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(step_topic))) {
     const auto msg = m.instantiate<quadruped_msgs::EnvStep>();
     if (!msg) continue;
@@ -69,14 +72,19 @@ BagFeedCounts feedBag(const std::string& path, const std::string& step_topic, co
       cut = true;
       continue;
     }
+    quadruped_mpo::StepInfo info = stepInfo(*msg);
+    info.foreign_action =
+        !msg->first &&
+        !foreignAnswer(msg->applied_by, msg->applied_step_index, msg->applied_action, answered_step, answer).empty();
     try {
-      agent->observe(msg->observation.data(), static_cast<int>(msg->observation.size()), stepInfo(*msg));
+      agent->observe(msg->observation.data(), static_cast<int>(msg->observation.size()), info);
     } catch (const std::exception&) {
       ++counts.refused_steps;  // as live: the step changes nothing, its episode is dropped
       cut = true;
       continue;
     }
     ++counts.steps_fed;
+    if (info.foreign_action) ++counts.foreign_steps;
     if (msg->last) {
       ++counts.episodes_ended;
       if (!after_episode()) break;
@@ -92,6 +100,8 @@ BagFeedCounts feedBag(const std::string& path, const std::string& step_topic, co
     found->second.pop_front();
     // Resent copies of the same answer (the learner's lost-message retry) are not another step's.
     while (!found->second.empty() && found->second.front() == taken) found->second.pop_front();
+    answered_step = msg->step_index;
+    answer.assign(taken.begin(), taken.end());
     try {
       agent->setTakenAction(taken.data(), static_cast<int>(taken.size()));
     } catch (const std::invalid_argument&) {

@@ -1,7 +1,8 @@
 // Recorded training data (a bag of record.launch: a sim's bundled steps and the learner's actions)
 // fed to an Agent the way the learner node feeds it live: the same StepStream decides which steps
-// reach the agent, and each step's recorded answer becomes the action taken (Agent::setTakenAction),
-// so the same transitions give the same replay content. No master, no sim.
+// reach the agent, each step's recorded answer becomes the action taken (Agent::setTakenAction),
+// and a step the sim reached with another action than that answer stores no transition, as live
+// (applied_action.h), so the same transitions give the same replay content. No master, no sim.
 #pragma once
 
 #include <cstdint>
@@ -22,6 +23,7 @@ struct BagFeedCounts {
   std::uint64_t missing_actions = 0;  // a later step whose answer is not in the bag: its episode cut there
   std::uint64_t refused_steps = 0;    // the agent refused them (bad size, NaN): that episode cut
   std::uint64_t episodes_ended = 0;   // last steps fed
+  std::uint64_t foreign_steps = 0;    // fed, but reached by another action than the recorded answer: no transition
 };
 
 // Reads step_topic and action_topic of the bag at path in recording order and feeds agent; after

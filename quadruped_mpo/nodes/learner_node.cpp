@@ -5,7 +5,9 @@
 // the action goes out (same seed, same curve as the in-process runner train_move), or free-running
 // on a learner thread beside paced sims. Every episode starts with a reset of its sim; sim 0's
 // with the seed the agent gives (Agent::nextEpisodeSeed, as in-process), so with one sim both paths
-// see the same episodes.
+// see the same episodes. A step the sim reached with another action than the learner's answer to
+// the step before (EnvStep.applied_*: a command by hand, a step service call, a paced sim's held
+// answer) stores no transition and is counted (foreign_steps: statistics, progress line, done).
 // Several sims run their episodes at once, each as one of the agent's actors (its own n-step
 // adder into the one replay); sim 0 runs the agent's seed sequence and the evaluation episodes.
 //
@@ -34,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "applied_action.h"
 #include "bag_recorder.h"
 #include "env_step_info.h"
 #include "graph_waits.h"
@@ -216,12 +219,31 @@ class LearnerNode {
     feed(k, msg);
   }
 
-  // Hands one step of sim k to the agent (its actor k) and publishes the answer.
+  // Hands one step of sim k to the agent (its actor k) and publishes the answer. A step the sim
+  // reached with another action than our answer to the step before stores no transition.
   void feed(int k, const quadruped_msgs::EnvStep& msg) {
     SimChannel& sim = *sims_[k];
+    quadruped_mpo::StepInfo info = stepInfo(msg);
+    if (!msg.first) {
+      const quadruped_msgs::Action& answer = sim.lastAnswer();
+      const std::string foreign =
+          foreignAnswer(msg.applied_by, msg.applied_step_index, msg.applied_action, answer.step_index, answer.action);
+      if (!foreign.empty()) {
+        info.foreign_action = true;
+        if (!said_foreign_) {
+          said_foreign_ = true;
+          ROS_WARN("%s: %s: step %u of episode %lu was reached by %s, not by the learner's answer; such steps store no "
+                   "transition and are counted as foreign_steps (statistics, progress line, done) (said once)",
+                   kNode, sim.name().c_str(), msg.step_index, static_cast<unsigned long>(msg.episode_id),
+                   foreign.c_str());
+        }
+        ROS_DEBUG("%s: %s: step %u of episode %lu reached by %s", kNode, sim.name().c_str(), msg.step_index,
+                  static_cast<unsigned long>(msg.episode_id), foreign.c_str());
+      }
+    }
     const Eigen::VectorXf* action = nullptr;
     try {
-      action = &agent_->observe(k, msg.observation.data(), static_cast<int>(msg.observation.size()), stepInfo(msg));
+      action = &agent_->observe(k, msg.observation.data(), static_cast<int>(msg.observation.size()), info);
     } catch (const std::exception& e) {
       // A step the agent refuses (wrong size, NaN, bad flags) changes nothing; the episode is dropped.
       ROS_ERROR("%s: %s: refused step %u of episode %lu: %s; starting a new episode", kNode, sim.name().c_str(),
@@ -329,6 +351,7 @@ class LearnerNode {
   std::unique_ptr<BagRecorder> recorder_;  // ~record_bag
   std::vector<std::unique_ptr<SimChannel>> sims_;
   std::int64_t logged_skipped_updates_ = 0;
+  bool said_foreign_ = false;  // the first foreign step was logged
   bool started_ = false;   // the constructor got through its waits
   bool finished_ = false;
   ros::WallTime grace_start_;  // when a signal began waiting for the running episode

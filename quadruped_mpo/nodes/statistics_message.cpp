@@ -28,6 +28,7 @@ quadruped_msgs::LearnerStatistics statisticsMessage(const quadruped_mpo::Statist
   msg.gradient_steps_per_second = row.gradient_steps_per_second;
   msg.replay_size = static_cast<std::uint64_t>(row.replay_size);
   msg.skipped_updates = static_cast<std::uint64_t>(row.skipped_updates);
+  msg.foreign_steps = static_cast<std::uint64_t>(row.foreign_steps);
   return msg;
 }
 

@@ -119,7 +119,8 @@ int run(const BagArguments& args) {
               {"missing_actions", count(counts.missing_actions)}, {"refused_steps", count(counts.refused_steps)}});
   std::cout << "train_from_bag: " << counts.steps_fed << " of " << counts.steps_read << " steps fed ("
             << counts.stale_steps << " stale, " << counts.broken_episodes << " broken episodes, "
-            << counts.missing_actions << " without a recorded action), " << agent.episodes() << " episodes, "
+            << counts.missing_actions << " without a recorded action, " << counts.foreign_steps
+            << " reached by another action than the recorded one), " << agent.episodes() << " episodes, "
             << agent.gradientSteps() << " gradient steps, replay " << agent.replaySize() << " -> "
             << config.output_dir << '\n';
   // Gaps in the step stream and steps without their recorded answer are what a recorder lost.

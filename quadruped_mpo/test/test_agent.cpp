@@ -20,6 +20,7 @@
 #include "quadruped_common/crc32.h"
 #include "quadruped_common/file_size_limit.h"
 #include "quadruped_mpo/agent.h"
+#include "quadruped_mpo/training_run.h"
 #include "quadruped_common/seeds.h"
 #include "toy_agent_env.h"
 
@@ -660,6 +661,76 @@ TEST(Agent, ATakenActionReplacesTheChosenOneInTheStoredTransition) {
     agent.observe(obs.data(), kObs, info);
   }
   EXPECT_THROW(agent.setTakenAction(taken.data(), kAct), std::logic_error);
+}
+
+TEST(Agent, AStepReachedByAForeignActionStoresNoTransitionAndIsCounted) {
+  // An episode of 10 steps whose steps 4 and 5 were reached by another action than the agent's
+  // (a command by hand): every stored action is one that was applied after its observation, and
+  // no transition spans the foreign steps.
+  AgentConfig config = tinyConfig();
+  config.mpo.n_step = 3;
+  config.mpo.min_replay_size = 1000;
+  config.evaluation_interval = 0;
+  Agent agent(config);
+  ToyEnv env(10);
+  const Eigen::Vector2f command(0.125f, -0.375f);
+  std::vector<std::vector<double>> observations{env.reset(0)};
+  std::vector<Eigen::VectorXf> applied;  // applied[t]: the action taken at observations[t]
+  Eigen::VectorXf action = agent.observe(observations[0].data(), kObs, firstStep());
+  StepInfo info;
+  for (int t = 0; !info.last; ++t) {
+    const bool foreign = t == 3 || t == 4;
+    applied.push_back(foreign ? Eigen::VectorXf(command) : action);
+    observations.push_back(env.step(applied.back(), &info));
+    info.foreign_action = foreign;
+    action = agent.observe(observations.back().data(), kObs, info);
+  }
+  info.foreign_action = false;
+  // 10 steps: 8 transitions (steps 4 and 5 store none), 2 foreign steps, one finished episode.
+  EXPECT_EQ(agent.environmentSteps(), 8);
+  EXPECT_EQ(agent.foreignSteps(), 2);
+  EXPECT_EQ(agent.episodes(), 1);
+  EXPECT_EQ(agent.interruptedEpisodes(), 0);
+  ASSERT_EQ(agent.replaySize(), 8);
+  for (std::int64_t i = 0; i < agent.replaySize(); ++i) {
+    const Transition tr = agent.replay().at(i);
+    int t = -1;
+    for (int k = 0; k < static_cast<int>(observations.size()); ++k) {
+      if (Eigen::VectorXf(Eigen::Map<const Eigen::VectorXd>(observations[k].data(), kObs).cast<float>()) ==
+          tr.observation) {
+        t = k;
+      }
+    }
+    ASSERT_GE(t, 0) << "transition " << i << " starts at no observation of the episode";
+    EXPECT_NE(t, 3) << "a transition starts at a step left by a foreign action";
+    EXPECT_NE(t, 4) << "a transition starts at a step left by a foreign action";
+    EXPECT_EQ(tr.action, applied[static_cast<std::size_t>(t)]) << "transition " << i << " from step " << t;
+    // The chain before the foreign steps ends at step 3 (bootstrapping from it), not beyond.
+    const int end = t < 3 ? 3 : 10;
+    const int n = std::min(config.mpo.n_step, end - t);
+    EXPECT_EQ(tr.next_observation,
+              Eigen::VectorXf(Eigen::Map<const Eigen::VectorXd>(observations[t + n].data(), kObs).cast<float>()))
+        << "transition " << i << " from step " << t;
+  }
+  // The row, the progress line and a checkpoint carry the count.
+  StatisticsRow row;
+  ASSERT_TRUE(agent.popRow(&row));
+  EXPECT_EQ(row.foreign_steps, 2);
+  EXPECT_EQ(row.episode_steps, 10);
+  EXPECT_NE(TrainingRun::progressLine(row, 0.0, 0.0).find("foreign_steps 2"), std::string::npos);
+  const std::string path = scratchPath("foreign.bin");
+  agent.save(path);
+  Agent loaded(config);
+  loaded.load(path);
+  EXPECT_EQ(loaded.foreignSteps(), 2);
+  EXPECT_EQ(loaded.environmentSteps(), 8);
+  std::remove(path.c_str());
+  // The flag means nothing on a first step.
+  std::vector<double> obs = env.reset(1);
+  StepInfo first = firstStep();
+  first.foreign_action = true;
+  agent.observe(obs.data(), kObs, first);
+  EXPECT_EQ(agent.foreignSteps(), 2);
 }
 
 TEST(Agent, AForgedCheckpointWithAValidCrcIsRefused) {

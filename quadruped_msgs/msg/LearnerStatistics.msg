@@ -21,3 +21,4 @@ float64 upright_return           # the last evaluation block's mean return from 
 float64 gradient_steps_per_second
 uint64 replay_size
 uint64 skipped_updates           # updates refused for a non-finite loss or gradient, so far
+uint64 foreign_steps             # steps reached by another action than the learner's (no transition stored), so far

@@ -38,6 +38,12 @@ struct StepInfo {
   bool first = false;     // returned by a reset
   bool last = false;      // the episode is over
   bool truncated = false; // last because of the time limit: bootstrap through it
+  // The action applied before this step was not the one the agent returned (a command by hand, a
+  // late answer): the step stores no transition and is counted in foreignSteps(), not in the
+  // environment or evaluation steps; a training episode's n-step chain ends at the step before
+  // (its pending steps bootstrap from there) and starts again at this observation. Ignored on a
+  // first step.
+  bool foreign_action = false;
 };
 
 class Agent {
@@ -123,6 +129,7 @@ class Agent {
   std::int64_t trainingEpisodes() const;
   std::int64_t evaluationEpisodes() const;
   std::int64_t interruptedEpisodes() const;  // cut by a first step before their last
+  std::int64_t foreignSteps() const;         // steps reached by an action not the agent's (StepInfo)
   std::int64_t replaySize() const;
   // The learner itself (e.g. to publish policy parameters); not locked: the caller must not use it
   // while a learner thread runs.
@@ -144,6 +151,7 @@ class Agent {
     std::int64_t evaluations_in_block = 0;       // evaluation episodes of the running block
     std::int64_t ready_steps = 0;                // training steps taken with the replay ready
     std::int64_t scheduled_updates = 0;          // lockstep updates run for those steps
+    std::int64_t foreign_steps = 0;              // steps reached by an action not the agent's
   };
 
   // One actor's running episode (actor 0 is the only one in-process and the one that evaluates).

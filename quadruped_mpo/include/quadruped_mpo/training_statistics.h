@@ -50,6 +50,7 @@ struct StatisticsRow {
   double policy_stddev = 0;
   std::int64_t replay_size = 0;
   std::int64_t skipped_updates = 0;      // updates the learner refused (non-finite loss) so far
+  std::int64_t foreign_steps = 0;        // steps reached by an action not the agent's so far (no transition)
 };
 
 // The learning-curve CSV's columns, in order (the README's and the plotting script's contract).

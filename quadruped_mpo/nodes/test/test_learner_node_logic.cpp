@@ -2,10 +2,13 @@
 // accepts.
 #include <gtest/gtest.h>
 
+#include "applied_action.h"
 #include "mirror_from_message.h"
 #include "quadruped_symmetry/move_mirror.h"
 #include "step_stream.h"
 
+using quadruped_mpo_node::AppliedBy;
+using quadruped_mpo_node::foreignAnswer;
 using quadruped_mpo_node::StepStream;
 using quadruped_mpo_node::StepVerdict;
 
@@ -114,6 +117,21 @@ std::string refusal(const quadruped_msgs::MirrorMap& msg, int observation_dim = 
 }
 
 }  // namespace
+
+TEST(AppliedAction, OnlyTheLearnersOwnAnswerToTheStepBeforeIsItsOwn) {
+  const std::vector<double> answer{0.25, -0.5, 0.125};
+  const auto action = static_cast<std::uint8_t>(AppliedBy::kAction);
+  EXPECT_EQ(foreignAnswer(action, 7, answer, 7, answer), "");
+  // Another step's answer (a paced sim's held one), other values, or no Action at all.
+  EXPECT_NE(foreignAnswer(action, 6, answer, 7, answer).find("answering step 6"), std::string::npos);
+  EXPECT_NE(foreignAnswer(action, 7, {0.25, -0.5, 0.0}, 7, answer).find("other values"), std::string::npos);
+  EXPECT_NE(foreignAnswer(static_cast<std::uint8_t>(AppliedBy::kCommand), 0, answer, 7, answer).find("command"),
+            std::string::npos);
+  EXPECT_NE(foreignAnswer(static_cast<std::uint8_t>(AppliedBy::kStep), 0, answer, 7, answer).find("step service"),
+            std::string::npos);
+  EXPECT_NE(foreignAnswer(static_cast<std::uint8_t>(AppliedBy::kNone), 0, {0, 0, 0}, 7, answer), "");
+  EXPECT_NE(foreignAnswer(9, 7, answer, 7, answer).find("unknown"), std::string::npos);
+}
 
 TEST(MirrorFromMessage, TheSymmetryNodesMapIsTheLibrarysMirror) {
   const quadruped_symmetry::SagittalMirror mirror = quadruped_symmetry::deriveMoveMirror();

@@ -113,6 +113,16 @@ const Eigen::VectorXf& Agent::observeLocked(int actor, const float* observation,
 
   if (info.first) {
     beginEpisode(actor, episode);
+  } else if (info.foreign_action) {
+    // Another action than ours reached this step: no transition. The training chain ends at the
+    // step before (bootstrapping from it) and starts afresh here; the episode goes on.
+    ++episode.steps;
+    episode.return_sum += info.reward;
+    ++counters_.foreign_steps;
+    if (!episode.evaluation) {
+      episode.adder.truncateEpisode();
+      if (!info.last) episode.adder.observeFirst(episode.observation);
+    }
   } else {
     // The step completes a transition: into the replay (training) or only into the return (evaluation).
     ++episode.steps;
@@ -301,6 +311,7 @@ StatisticsRow Agent::countersRow() const {
   row.episode = counters_.episodes;
   row.replay_size = replay_.size();
   row.skipped_updates = skipped_updates_;
+  row.foreign_steps = counters_.foreign_steps;
   return row;
 }
 
@@ -381,6 +392,10 @@ std::int64_t Agent::evaluationEpisodes() const {
 std::int64_t Agent::interruptedEpisodes() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return counters_.interrupted_episodes;
+}
+std::int64_t Agent::foreignSteps() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return counters_.foreign_steps;
 }
 std::int64_t Agent::replaySize() const {
   std::lock_guard<std::mutex> lock(mutex_);

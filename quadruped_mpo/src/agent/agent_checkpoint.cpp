@@ -3,7 +3,7 @@
 //
 // Layout (host byte order, checked): magic "QMPOAGNT", u32 version, u32 byte-order mark, then
 // length-prefixed sections: config fingerprint, counters (i64 each), statistics sums (f64),
-// evaluation block sums (f64),
+// evaluation block sums (f64), the foreign steps (i64),
 // replay stream state (text), replay blob, learner checkpoint bytes; then the CRC-32 of all before.
 #include <cmath>
 #include <cstdio>
@@ -23,7 +23,9 @@ namespace {
 constexpr char kMagic[8] = {'Q', 'M', 'P', 'O', 'A', 'G', 'N', 'T'};
 // 2: the running evaluation block's sums after the statistics sums. Version 1 files (without
 // them) still load when no evaluation block was running.
-constexpr std::uint32_t kVersion = 2;
+// 3: the count of foreign steps (StepInfo::foreign_action) after the evaluation block; older files
+// load with none.
+constexpr std::uint32_t kVersion = 3;
 constexpr std::uint32_t kOldestVersion = 1;
 constexpr std::uint32_t kByteOrderMark = 0x01020304u;
 
@@ -97,6 +99,7 @@ void Agent::save(const std::string& path) const {
   const std::vector<double> block = evaluation_block_.state();
   w.put<std::uint64_t>(block.size());
   for (double value : block) w.put(value);
+  w.put(c.foreign_steps);
   std::ostringstream rng;
   rng << replay_rng_;
   w.putString(rng.str());
@@ -154,6 +157,7 @@ void Agent::load(const std::string& path) {
     if (block_count != block.size()) fail("has " + std::to_string(block_count) + " evaluation block sums");
     for (double& value : block) value = r.get<double>("evaluation block");
   }
+  if (version >= 3) c.foreign_steps = r.get<std::int64_t>("foreign steps");
   // Every number is checked before it is converted or used: a forged NaN count is refused here.
   try {
     accumulator.setState(sums);
@@ -181,7 +185,7 @@ void Agent::load(const std::string& path) {
   // make the first step run for ever.
   for (const std::int64_t value : {c.environment_steps, c.evaluation_steps, c.episodes, c.training_episodes,
                                    c.evaluation_episodes, c.interrupted_episodes, c.training_since_evaluation,
-                                   c.evaluations_in_block, c.ready_steps, c.scheduled_updates}) {
+                                   c.evaluations_in_block, c.ready_steps, c.scheduled_updates, c.foreign_steps}) {
     if (value < 0) fail("has a negative counter");
   }
   if (c.episodes != c.training_episodes + c.evaluation_episodes) fail("has episode counters that do not add up");

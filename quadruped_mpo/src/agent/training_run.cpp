@@ -152,6 +152,7 @@ std::string TrainingRun::progressLine(const StatisticsRow& row, double last_epis
   if (row.evaluation) line << "  righting " << number(row.righting_rate, 2) << "  upright_return " << number(row.upright_return);
   line << "  grad_steps/s " << number(row.gradient_steps_per_second) << "  replay " << row.replay_size;
   if (row.skipped_updates > 0) line << "  skipped_updates " << row.skipped_updates;
+  if (row.foreign_steps > 0) line << "  foreign_steps " << row.foreign_steps;
   return line.str();
 }
 
@@ -235,7 +236,8 @@ RunSummary TrainingRun::finish(const std::string& reason, const std::vector<std:
   done << "reason=" << reason << "\ncheckpoint_saved=" << (summary_.checkpoint_saved ? "true" : "false")
        << "\ngradient_steps=" << summary_.gradient_steps << "\nenvironment_steps=" << summary_.environment_steps
        << "\nevaluation_steps=" << summary_.evaluation_steps << "\nepisodes=" << summary_.episodes
-       << "\ninterrupted_episodes=" << agent_->interruptedEpisodes() << "\nreplay_size=" << agent_->replaySize()
+       << "\ninterrupted_episodes=" << agent_->interruptedEpisodes() << "\nforeign_steps=" << agent_->foreignSteps()
+       << "\nreplay_size=" << agent_->replaySize()
        << "\nmirrored_transitions=" << (copies - 1) * agent_->replaySize()
        << "\nlast_episode_return=" << summary_.last_episode_return
        << "\nlast_evaluation_return=" << summary_.last_evaluation_return << "\nwall_seconds=" << wall
