@@ -97,7 +97,7 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# The training graph across two hosts (issue 15): two network namespaces made by the test stand
+# The training graph across two hosts: two network namespaces made by the test stand
 # for the README's machines A (master, learner, symmetry node: train.launch remote_sims:=simb)
 # and B (sim.launch ns:=simb), joined by a veth pair. A plain gtest, not a rostest: rostest's
 # master would be outside the namespaces. Skipped, saying why, where namespaces cannot be made.

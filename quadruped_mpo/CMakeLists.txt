@@ -98,10 +98,8 @@ if(CATKIN_ENABLE_TESTING)
       test_replay_buffer
       test_n_step_adder
       )
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/${test_name}.cpp)
-      catkin_add_gtest(${test_name} test/${test_name}.cpp)
-      target_link_libraries(${test_name} quadruped_mpo_core ${GTEST_MAIN_LIBRARIES})
-    endif()
+    catkin_add_gtest(${test_name} test/${test_name}.cpp)
+    target_link_libraries(${test_name} quadruped_mpo_core ${GTEST_MAIN_LIBRARIES})
   endforeach()
 endif()
 
@@ -158,11 +156,9 @@ install(TARGETS quadruped_mpo_agent quadruped_mpo_experiment
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS train_move gait_symmetry evaluate export_policy RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # Gradient steps/s and env steps/s of the training loop per batch and condition (a program, not a test).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_agent_loop.cpp)
-  add_executable(bench_agent_loop bench/bench_agent_loop.cpp)
-  target_link_libraries(bench_agent_loop quadruped_mpo_experiment)
-  install(TARGETS bench_agent_loop RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
+add_executable(bench_agent_loop bench/bench_agent_loop.cpp)
+target_link_libraries(bench_agent_loop quadruped_mpo_experiment)
+install(TARGETS bench_agent_loop RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # The grid of runs (train_move in parallel processes) and the figures (Debian's matplotlib).
 catkin_install_python(PROGRAMS scripts/run_study.py scripts/plot_study.py scripts/gait_study.py scripts/plot_runs.py
   scripts/paired_study.py
@@ -170,10 +166,8 @@ catkin_install_python(PROGRAMS scripts/run_study.py scripts/plot_study.py script
 
 if(CATKIN_ENABLE_TESTING)
   # The agent's schedule, evaluation episodes, determinism and checkpoints (tiny networks).
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_agent.cpp)
-    catkin_add_gtest(test_agent test/test_agent.cpp)
-    target_link_libraries(test_agent quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
-  endif()
+  catkin_add_gtest(test_agent test/test_agent.cpp)
+  target_link_libraries(test_agent quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
   # Settings as YAML: the presets' files, a user's --config, refusals by file and key.
   catkin_add_gtest(test_config_file test/test_config_file.cpp)
   target_link_libraries(test_config_file quadruped_mpo_experiment ${GTEST_MAIN_LIBRARIES})
@@ -204,16 +198,14 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_policy_file PRIVATE QUADRUPED_MPO_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
     QUADRUPED_MPO_PYTHON="${PYTHON_EXECUTABLE}")
   # The small study end to end through the programs (grid, CSVs, figures, resume); about 30 s.
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_study_end_to_end.cpp)
-    catkin_add_gtest(test_study_end_to_end test/test_study_end_to_end.cpp TIMEOUT 300)
-    target_link_libraries(test_study_end_to_end quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
-    add_dependencies(test_study_end_to_end train_move gait_symmetry)
-    target_compile_definitions(test_study_end_to_end PRIVATE
-      QUADRUPED_MPO_TRAIN_MOVE="$<TARGET_FILE:train_move>"
-      QUADRUPED_MPO_GAIT_SYMMETRY="$<TARGET_FILE:gait_symmetry>"
-      QUADRUPED_MPO_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
-      QUADRUPED_MPO_PYTHON="${PYTHON_EXECUTABLE}")
-  endif()
+  catkin_add_gtest(test_study_end_to_end test/test_study_end_to_end.cpp TIMEOUT 300)
+  target_link_libraries(test_study_end_to_end quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
+  add_dependencies(test_study_end_to_end train_move gait_symmetry)
+  target_compile_definitions(test_study_end_to_end PRIVATE
+    QUADRUPED_MPO_TRAIN_MOVE="$<TARGET_FILE:train_move>"
+    QUADRUPED_MPO_GAIT_SYMMETRY="$<TARGET_FILE:gait_symmetry>"
+    QUADRUPED_MPO_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
+    QUADRUPED_MPO_PYTHON="${PYTHON_EXECUTABLE}")
 endif()
 
 # ---------------------------------------------------------------------------------------------
@@ -260,7 +252,7 @@ endif()
 include(fuzz/fuzz.cmake)
 
 # ---------------------------------------------------------------------------------------------
-# The study on a real Slurm (issue 15): run_study.py --backend slurm against a one-node cluster
+# The study on a real Slurm: run_study.py --backend slurm against a one-node cluster
 # that the test starts itself (munged, slurmctld, slurmd on private ports; skipped, saying why,
 # where the Slurm packages are missing); the local and Slurm curves equal, a cancelled task
 # resumed. About 50 s. Links no library of this package: it drives the programs.

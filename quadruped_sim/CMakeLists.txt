@@ -25,10 +25,9 @@ catkin_package(
 
 # ---------------------------------------------------------------------------------------------
 # ROS-free environment library: the Move task on MuJoCo. Sources are listed explicitly (nodes of
-# this package must not land in it); the guard keeps this file valid while they are written.
+# this package must not land in it).
 # ---------------------------------------------------------------------------------------------
-set(quadruped_move_env_sources)
-foreach(source
+set(quadruped_move_env_sources
     src/task.cpp
     src/action_mapping.cpp
     src/model_paths.cpp
@@ -38,10 +37,6 @@ foreach(source
     src/observation_index.cpp
     src/move_env.cpp
     )
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${source}")
-    list(APPEND quadruped_move_env_sources ${source})
-  endif()
-endforeach()
 
 add_library(quadruped_move_env ${quadruped_move_env_sources})
 target_include_directories(quadruped_move_env PUBLIC
@@ -65,11 +60,9 @@ install(DIRECTORY models urdf
 # ---------------------------------------------------------------------------------------------
 # Benchmark: env steps per second against raw MuJoCo (a program, not a test)
 # ---------------------------------------------------------------------------------------------
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_move_env.cpp")
-  add_executable(bench_move_env bench/bench_move_env.cpp)
-  target_link_libraries(bench_move_env quadruped_move_env)
-  install(TARGETS bench_move_env RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
+add_executable(bench_move_env bench/bench_move_env.cpp)
+target_link_libraries(bench_move_env quadruped_move_env)
+install(TARGETS bench_move_env RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
 # Tests (gtest)
@@ -79,24 +72,20 @@ if(CATKIN_ENABLE_TESTING)
       test_move_reward
       test_move_env
       )
-    if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test/${test_name}.cpp")
-      catkin_add_gtest(${test_name} test/${test_name}.cpp)
-      target_link_libraries(${test_name} quadruped_move_env ${GTEST_MAIN_LIBRARIES})
-    endif()
+    catkin_add_gtest(${test_name} test/${test_name}.cpp)
+    target_link_libraries(${test_name} quadruped_move_env ${GTEST_MAIN_LIBRARIES})
   endforeach()
 
   # URDF and MJCF describe one robot: urdfdom parses, Eigen does the forward kinematics.
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test/test_model_consistency.cpp")
-    find_package(urdfdom REQUIRED)
-    find_package(Eigen3 REQUIRED)
-    catkin_add_gtest(test_model_consistency test/test_model_consistency.cpp)
-    target_include_directories(test_model_consistency PRIVATE ${urdfdom_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
-    target_link_libraries(test_model_consistency quadruped_move_env ${urdfdom_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
-  endif()
+  find_package(urdfdom REQUIRED)
+  find_package(Eigen3 REQUIRED)
+  catkin_add_gtest(test_model_consistency test/test_model_consistency.cpp)
+  target_include_directories(test_model_consistency PRIVATE ${urdfdom_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+  target_link_libraries(test_model_consistency quadruped_move_env ${urdfdom_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# ROS nodes (appended by the sim node's author)
+# ROS nodes
 # ---------------------------------------------------------------------------------------------
 # The sim node's logic without ROS (action gate, seed sequences, monotonic sim clock): unit-tested
 # here, and linked by the rostest nodes of quadruped_launch.

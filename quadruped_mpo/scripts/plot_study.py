@@ -33,7 +33,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 COLORS = {"normal": "#1f5fbf", "augmented": "#e0529c",  # blue, pink (the paper's)
-          "mirror_loss": "#2a9d3f", "equivariant": "#e08a1e"}  # green, orange (issue 14's conditions)
+          "mirror_loss": "#2a9d3f", "equivariant": "#e08a1e"}  # green, orange
 CONDITIONS = tuple(COLORS)  # drawn and tabulated in this order, those a study has
 CURVE = "learning_curve.csv"
 

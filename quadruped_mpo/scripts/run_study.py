@@ -37,10 +37,10 @@ import time
 # Budgets and sizes of the presets. small: the end-to-end test (seconds on 2 cores, tiny networks,
 # 50-step episodes). study: the report's figure, sized to about an hour and a half on two
 # dedicated cores: at the default ratio (1/2 at batch 256, 1/4 at 512) bench_agent_loop measured
-# 440-580 env steps/s of the training loop per core of a Zen 5 with these networks (2026-12-18),
-# so a 100k-step run takes 3-4 CPU minutes plus its evaluation episodes, and 40 runs on 2 cores
-# ~75-80 minutes (more on a shared or older machine; --extra "--samples-per-insert 32", the
-# ratio before 2026-12-18, does a quarter of the gradient steps).
+# 440-580 env steps/s of the training loop per core of a Zen 5 with these networks
+# (quadruped_mpo/doc/benchmarks.md), so a 100k-step run takes 3-4 CPU minutes plus its evaluation
+# episodes, and 40 runs on 2 cores ~75-80 minutes (more on a shared or older machine;
+# --extra "--samples-per-insert 32", Acme's ratio, does a quarter of the gradient steps).
 # Both use Adam 3e-4 instead of the reference 1e-4: at 1e-4 a 100k-step run did not improve on
 # standing (~500), at 3e-4 it walked (~800 from upright starts) by 50k steps.
 PRESETS = {

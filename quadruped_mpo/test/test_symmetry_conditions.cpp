@@ -1,4 +1,4 @@
-// The two conditions beyond the paper (issue 14): the mirror penalty (mirror_loss.h) and the
+// The two conditions beyond the paper: the mirror penalty (mirror_loss.h) and the
 // symmetrised networks (equivariant_networks.h). Their gradients against finite differences, the
 // symmetry that the equivariant networks promise (exact up to float rounding, where the plain
 // networks are far from it), and each in the learner: it runs, and it does what it is for.

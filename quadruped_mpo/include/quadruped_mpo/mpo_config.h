@@ -1,6 +1,6 @@
 // Every hyper-parameter of the MPO learner with the project's default: DeepMind Acme's MPO for the
 // control suite (shared/reference/mpo.md) except where the ablation on walk picked otherwise
-// (README, "Learning the whole task"): networks, learning rate, mean KL bound, target period.
+// (quadruped_mpo/doc/learning.md): networks, learning rate, mean KL bound, target period.
 // The paper's own settings are the preset "paper" (presets.h).
 #pragma once
 
@@ -61,9 +61,9 @@ struct MpoConfig {
   int n_step = 5;
   int replay_size = 1000000;
   int min_replay_size = 1000;
-  // One learner step per batch_size / samples_per_insert env steps: 1/2 at batch 256. With 1/8
-  // (32, Acme's value and the project's to 2026-12-18) no walk run righted itself by 1M env
-  // steps; with 1/2 five of six did (README, "Learning the whole task").
+  // One learner step per batch_size / samples_per_insert env steps: 1/2 at batch 256. At 1/8
+  // (32, Acme's value) no walk run righted itself by 1M env steps; at 1/2 five of six did
+  // (quadruped_mpo/doc/learning.md).
   float samples_per_insert = 128.0f;
 
   std::uint64_t seed = 0;
