@@ -23,7 +23,7 @@ TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
   const std::string text = describe(config);
   // Every field away from its default (describe() does not validate: the three switches at once).
   AgentConfig changed;
-  changed.mpo.mirror_loss = changed.mpo.equivariant = true;
+  changed.mpo.mirror_loss = changed.mpo.equivariant = changed.mpo.critic_layer_norm = true;
   changed.mpo.mirror_loss_weight = 0.5f;
   const std::string changed_text = describe(changed);
   int fields = 0;
@@ -38,7 +38,7 @@ TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
     EXPECT_EQ(text.find(line) != std::string::npos, info.listed_at_default) << info.name;
     EXPECT_NE(changed_text.find(line), std::string::npos) << info.name;
   });
-  EXPECT_EQ(fields, 43);  // 38 of MpoConfig, 5 of AgentConfig: a new field is added to the table
+  EXPECT_EQ(fields, 44);  // 39 of MpoConfig, 5 of AgentConfig: a new field is added to the table
 }
 
 // The text of the default config's learner fingerprint (checkpoints compare it line by line): a

@@ -164,6 +164,67 @@ TEST(Mlp, ParameterAndInputGradientsMatchFiniteDifferences) {
   EXPECT_LT(relativeError(Eigen::Map<Vd>(gx.data(), gx.size()), numericalGradient(loss, x.data(), x.size())), kTolerance);
 }
 
+// With a LayerNorm in every hidden layer: the gradients of every parameter (the further layers'
+// gains and offsets too) and of the input against finite differences.
+TEST(Mlp, HiddenLayerNormGradientsMatchFiniteDifferences) {
+  Mlp<double> mlp(5, {7, 6, 4}, 3, true);
+  EXPECT_TRUE(mlp.hiddenLayerNorm());
+  // Two more LayerNorms (of 6 and 4) than the plain network's parameters.
+  EXPECT_EQ(mlp.numParameters(), Mlp<double>(5, {7, 6, 4}, 3).numParameters() + 2 * (6 + 4));
+  std::mt19937_64 rng(13);
+  mlp.initialize(rng, 0.333, 0.5);
+  mlp.parameters() += 0.1 * randomMatrix(static_cast<int>(mlp.numParameters()), 1, 35);
+  Md x = randomMatrix(5, 6, 36, -2.0, 2.0), r = randomMatrix(3, 6, 37);
+  Mlp<double>::Workspace ws;
+  auto loss = [&]() { return probe(mlp.forward(ws, x), r); };
+  loss();
+  Vd grad = Vd::Zero(mlp.numParameters());
+  Md gx;
+  mlp.backward(grad, &gx, ws, x, r);
+  EXPECT_LT(relativeError(grad, numericalGradient(loss, mlp.parameters().data(), mlp.numParameters())), kTolerance);
+  loss();
+  EXPECT_LT(relativeError(Eigen::Map<Vd>(gx.data(), gx.size()), numericalGradient(loss, x.data(), x.size())), kTolerance);
+}
+
+// The hidden LayerNorm's forward written out: h1 = elu(LayerNorm(W1 h0 + b1)) with gain 1 and offset
+// 0 after initialize(); the critic built with it has a gain of one in every LayerNorm.
+TEST(Mlp, HiddenLayerNormForwardIsTheDefinition) {
+  Mlp<double> mlp(3, {4, 5}, 2, true);
+  std::mt19937_64 rng(14);
+  mlp.initialize(rng, 0.333, 1.0);
+  Md x = randomMatrix(3, 2, 38);
+  Mlp<double>::Workspace ws;
+  const Md out = mlp.forward(ws, x);
+  const Vd& p = mlp.parameters();
+  auto layerNorm = [](Md h) {
+    for (int c = 0; c < h.cols(); ++c) {
+      const double mean = h.col(c).mean();
+      const double var = (h.col(c).array() - mean).square().mean();
+      h.col(c) = (h.col(c).array() - mean) / std::sqrt(var + kLayerNormEpsilon);
+    }
+    return h;
+  };
+  Md h0 = mlp.weight(p, 0) * x;
+  h0.colwise() += Vd(mlp.bias(p, 0));
+  h0 = layerNorm(h0).array().tanh();
+  Md h1 = mlp.weight(p, 1) * h0;
+  h1.colwise() += Vd(mlp.bias(p, 1));
+  h1 = layerNorm(h1).unaryExpr([](double v) { return v > 0 ? v : std::expm1(v); });
+  Md y = mlp.weight(p, 2) * h1;
+  y.colwise() += Vd(mlp.bias(p, 2));
+  EXPECT_LT((out - y).cwiseAbs().maxCoeff(), 1e-12);
+  Critic<double> critic(4, 2, {6, 5}, true);
+  critic.network().initialize(rng, 0.333, 0.5);
+  Md s = randomMatrix(4, 5, 39), a = randomMatrix(2, 5, 40, -0.9, 0.9), r = randomMatrix(1, 5, 41);
+  Critic<double>::Workspace critic_ws;
+  EXPECT_LT(criticGradientError(critic, critic_ws, s, a, r), kTolerance);
+  // The E-step's sampled pass (the first layer built per state) goes through the same LayerNorms.
+  Md repeated(4, 10), actions = randomMatrix(2, 10, 42, -0.9, 0.9);
+  for (int j = 0; j < 5; ++j) repeated.col(2 * j) = repeated.col(2 * j + 1) = s.col(j);
+  const Md direct = critic.forward(critic_ws, repeated, actions);
+  EXPECT_LT((critic.forwardSampled(critic_ws, s, actions, 2) - direct).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 TEST(Mlp, ForwardIsTheLayersInSequence) {
   Mlp<double> mlp(3, {4, 5}, 2);
   std::mt19937_64 rng(4);

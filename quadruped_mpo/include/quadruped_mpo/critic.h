@@ -21,7 +21,8 @@ class Critic {
   };
 
   Critic() = default;
-  Critic(int observation_size, int action_size, std::vector<int> hidden_sizes);
+  // hidden_layer_norm: a LayerNorm in every hidden layer (Mlp), not only the first.
+  Critic(int observation_size, int action_size, std::vector<int> hidden_sizes, bool hidden_layer_norm = false);
 
   Mlp<S>& network() { return network_; }
   const Mlp<S>& network() const { return network_; }

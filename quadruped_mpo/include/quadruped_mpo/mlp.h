@@ -1,7 +1,8 @@
 // The MLP of the reference (Acme's LayerNormMLP plus a linear output): Linear -> LayerNorm -> tanh,
-// then Linear -> ELU per further hidden layer, then a linear output layer. All parameters live in
-// one flat vector (Adam, clipping, target copies and checkpoints work on it as a whole); layers
-// are views into it.
+// then Linear -> ELU per further hidden layer (Linear -> LayerNorm -> ELU with hidden_layer_norm,
+// as the critics of SimBa and BRO normalise every layer), then a linear output layer. All
+// parameters live in one flat vector (Adam, clipping, target copies and checkpoints work on it as
+// a whole); layers are views into it.
 #pragma once
 
 #include <random>
@@ -21,11 +22,15 @@ class Mlp {
     VectorX<S> inv_stddev;            // LayerNorm's 1/stddev per column
     std::vector<MatrixX<S>> grads;    // backward: d loss / d outputs[l]
     MatrixX<S> grad_pre;              // backward: d loss / d first pre-activation
+    // hidden_layer_norm: LayerNorm's normalized input and 1/stddev of hidden layer l >= 1.
+    std::vector<MatrixX<S>> hidden_normalized;
+    std::vector<VectorX<S>> hidden_inv_stddev;
   };
 
   Mlp() = default;
-  // hidden_sizes must not be empty; every size > 0 (std::invalid_argument).
-  Mlp(int input_size, std::vector<int> hidden_sizes, int output_size);
+  // hidden_sizes must not be empty; every size > 0 (std::invalid_argument). hidden_layer_norm: a
+  // LayerNorm (gain and offset of its own) before the ELU of every hidden layer after the first.
+  Mlp(int input_size, std::vector<int> hidden_sizes, int output_size, bool hidden_layer_norm = false);
 
   // Hidden weights uniform with variance hidden_scale / fan_out, output weights uniform with
   // variance output_scale / fan_in, biases 0, LayerNorm gain 1 and offset 0.
@@ -34,6 +39,7 @@ class Mlp {
   int inputSize() const { return input_size_; }
   int outputSize() const { return output_size_; }
   const std::vector<int>& hiddenSizes() const { return hidden_sizes_; }
+  bool hiddenLayerNorm() const { return hidden_layer_norm_; }
   // Linear layers, the output layer included.
   int numLinear() const { return static_cast<int>(hidden_sizes_.size()) + 1; }
   Eigen::Index numParameters() const { return num_parameters_; }
@@ -71,10 +77,15 @@ class Mlp {
   // Offsets into the flat vector: weight and bias of every linear layer, LayerNorm gain and offset.
   std::vector<Eigen::Index> weight_offset_, bias_offset_;
   Eigen::Index gain_offset_ = 0, offset_offset_ = 0;
+  // hidden_layer_norm: gain and offset of hidden layer l >= 1, after its bias (index l; 0 unused).
+  bool hidden_layer_norm_ = false;
+  std::vector<Eigen::Index> hidden_gain_offset_, hidden_offset_offset_;
   Eigen::Index num_parameters_ = 0;
   VectorX<S> parameters_;
 
   int rowsOf(int l) const { return l < numLinear() - 1 ? hidden_sizes_[l] : output_size_; }
+  // Every LayerNorm gain 1 (construction and initialize()).
+  void setGainsToOne();
   int colsOf(int l) const { return l == 0 ? input_size_ : hidden_sizes_[l - 1]; }
 };
 

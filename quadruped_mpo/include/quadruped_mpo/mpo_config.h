@@ -19,6 +19,9 @@ struct MpoConfig {
   // 64-64 / 128-128: a step ~15x cheaper than the reference 256-256-256 / 512-512-256.
   std::vector<int> policy_layers{64, 64};
   std::vector<int> critic_layers{128, 128};
+  // A LayerNorm in every hidden layer of the critic, as SimBa's and BRO's critics (not only the
+  // first, as Acme's LayerNormMLP): what lets high update ratios work in the literature.
+  bool critic_layer_norm = false;
   // Hidden weights: uniform variance scaling, variance init_scale / fan_out (Acme's LayerNormMLP).
   float init_scale = 0.333f;
   // Output weights: uniform variance scaling, variance output_init_scale / fan_in (Acme's heads).

@@ -106,6 +106,9 @@ void forEachMpoField(Config& m, Visitor&& visit) {
   visit(FieldInfo{"equivariant", nullptr, "symmetrised policy and critic (the equivariant condition)",
                   FieldCheck::kAny, false, false},
         m.equivariant);
+  visit(FieldInfo{"critic_layer_norm", nullptr, "LayerNorm in every hidden layer of the critic, 0|1", FieldCheck::kAny,
+                  false},
+        m.critic_layer_norm);
 }
 
 // A field's value as describe() and the command line write it (floats with 9 significant digits,

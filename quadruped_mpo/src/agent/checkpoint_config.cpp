@@ -33,7 +33,8 @@ bool isShapeField(const std::string& name) {
 
 const std::vector<std::string>& checkpointShapeFields() {
   static const std::vector<std::string> fields{"observation_dim", "action_dim",   "policy_layers", "critic_layers",
-                                               "replay_size",     "augmentation", "mirror_loss",   "equivariant"};
+                                               "replay_size",     "augmentation", "mirror_loss",   "equivariant",
+                                               "critic_layer_norm"};
   return fields;
 }
 

@@ -23,8 +23,8 @@ void requireShapes(const char* what, Eigen::Index obs_rows, Eigen::Index act_row
 }  // namespace
 
 template <typename S>
-Critic<S>::Critic(int observation_size, int action_size, std::vector<int> hidden_sizes)
-    : network_(observation_size + action_size, std::move(hidden_sizes), 1),
+Critic<S>::Critic(int observation_size, int action_size, std::vector<int> hidden_sizes, bool hidden_layer_norm)
+    : network_(observation_size + action_size, std::move(hidden_sizes), 1, hidden_layer_norm),
       observation_size_(observation_size),
       action_size_(action_size) {}
 

@@ -9,8 +9,9 @@
 namespace quadruped_mpo {
 
 template <typename S>
-Mlp<S>::Mlp(int input_size, std::vector<int> hidden_sizes, int output_size)
-    : input_size_(input_size), output_size_(output_size), hidden_sizes_(std::move(hidden_sizes)) {
+Mlp<S>::Mlp(int input_size, std::vector<int> hidden_sizes, int output_size, bool hidden_layer_norm)
+    : input_size_(input_size), output_size_(output_size), hidden_sizes_(std::move(hidden_sizes)),
+      hidden_layer_norm_(hidden_layer_norm) {
   // Sizes are checked here as well as in MpoConfig: networks are also built alone (tests).
   if (input_size_ <= 0 || output_size_ <= 0 || hidden_sizes_.empty()) {
     throw std::invalid_argument("Mlp: input size " + std::to_string(input_size_) + ", output size " +
@@ -20,8 +21,11 @@ Mlp<S>::Mlp(int input_size, std::vector<int> hidden_sizes, int output_size)
   for (int size : hidden_sizes_) {
     if (size <= 0) throw std::invalid_argument("Mlp: hidden layer size " + std::to_string(size) + " must be > 0");
   }
-  // Flat layout: W0 b0 gain offset, then W b per further layer.
+  // Flat layout: W0 b0 gain offset, then W b per further layer (and, with hidden_layer_norm, the
+  // gain and offset of each further hidden layer after its b).
   Eigen::Index at = 0;
+  hidden_gain_offset_.assign(numLinear(), 0);
+  hidden_offset_offset_.assign(numLinear(), 0);
   for (int l = 0; l < numLinear(); ++l) {
     weight_offset_.push_back(at);
     at += static_cast<Eigen::Index>(rowsOf(l)) * colsOf(l);
@@ -32,17 +36,30 @@ Mlp<S>::Mlp(int input_size, std::vector<int> hidden_sizes, int output_size)
       at += hidden_sizes_[0];
       offset_offset_ = at;
       at += hidden_sizes_[0];
+    } else if (hidden_layer_norm_ && l < numLinear() - 1) {
+      hidden_gain_offset_[l] = at;
+      at += rowsOf(l);
+      hidden_offset_offset_[l] = at;
+      at += rowsOf(l);
     }
   }
   num_parameters_ = at;
   parameters_ = VectorX<S>::Zero(num_parameters_);
+  setGainsToOne();
+}
+
+template <typename S>
+void Mlp<S>::setGainsToOne() {
   gain(parameters_).setOnes();
+  for (int l = 1; hidden_layer_norm_ && l < numLinear() - 1; ++l) {
+    parameters_.segment(hidden_gain_offset_[l], rowsOf(l)).setOnes();
+  }
 }
 
 template <typename S>
 void Mlp<S>::initialize(std::mt19937_64& rng, S hidden_scale, S output_scale) {
   parameters_.setZero();
-  gain(parameters_).setOnes();
+  setGainsToOne();
   for (int l = 0; l < numLinear(); ++l) {
     const bool output = l == numLinear() - 1;
     // Uniform on [-limit, limit] has variance limit^2 / 3.
@@ -105,10 +122,20 @@ const MatrixX<S>& Mlp<S>::forwardFromFirstPreactivation(Workspace& ws) const {
   // First layer: LayerNorm then tanh, in place over the pre-activation.
   MatrixX<S>& first = ws.outputs[0];
   layerNormTanhForward<S>(first, ws.normalized, ws.inv_stddev, gain(parameters_), offset(parameters_), first);
-  // Further hidden layers: Linear then ELU, in place; the output layer is linear.
+  // Further hidden layers: Linear (then LayerNorm) then ELU, in place; the output layer is linear.
+  if (hidden_layer_norm_) {
+    ws.hidden_normalized.resize(numLinear());
+    ws.hidden_inv_stddev.resize(numLinear());
+  }
   for (int l = 1; l < numLinear(); ++l) {
     linearForward<S>(ws.outputs[l], weight(parameters_, l), bias(parameters_, l), ws.outputs[l - 1]);
-    if (l < numLinear() - 1) eluForward<S>(ws.outputs[l], ws.outputs[l]);
+    if (l == numLinear() - 1) break;
+    if (hidden_layer_norm_) {
+      layerNormForward<S>(ws.outputs[l], ws.hidden_normalized[l], ws.hidden_inv_stddev[l],
+                          parameters_.segment(hidden_gain_offset_[l], rowsOf(l)),
+                          parameters_.segment(hidden_offset_offset_[l], rowsOf(l)), ws.outputs[l]);
+    }
+    eluForward<S>(ws.outputs[l], ws.outputs[l]);
   }
   return ws.outputs.back();
 }
@@ -132,6 +159,13 @@ void Mlp<S>::backward(VectorRef<S> grad_parameters, MatrixX<S>* grad_input, Work
   ws.grads[last] = grad_output;
   for (int l = last; l >= 1; --l) {
     if (l < last) eluBackward<S>(ws.grads[l], ws.grads[l], ws.outputs[l]);
+    if (l < last && hidden_layer_norm_) {
+      Eigen::Map<VectorX<S>> grad_gain(grad_parameters.data() + hidden_gain_offset_[l], rowsOf(l));
+      Eigen::Map<VectorX<S>> grad_offset(grad_parameters.data() + hidden_offset_offset_[l], rowsOf(l));
+      layerNormBackward<S>(ws.grad_pre, grad_gain, grad_offset, ws.grads[l], ws.hidden_normalized[l],
+                           ws.hidden_inv_stddev[l], parameters_.segment(hidden_gain_offset_[l], rowsOf(l)));
+      ws.grads[l].swap(ws.grad_pre);
+    }
     linearBackward<S>(grad_weight(l), grad_bias(l), &ws.grads[l - 1], weight(parameters_, l), ws.outputs[l - 1],
                       ws.grads[l]);
   }

@@ -95,7 +95,7 @@ MpoLearner::MpoLearner(const MpoConfig& config, std::optional<MpoMirror> mirror)
   const int obs = config_.observation_dim, act = config_.action_dim;
   State& s = state_;
   s.policy = GaussianPolicy<float>(obs, config_.policy_layers, act, config_.init_stddev, config_.min_stddev);
-  s.critic = Critic<float>(obs, act, config_.critic_layers);
+  s.critic = Critic<float>(obs, act, config_.critic_layers, config_.critic_layer_norm);
   s.learner_rng = quadruped_common::seededEngine(config_.seed, 1);
   s.actor_rng = quadruped_common::seededEngine(config_.seed, 2);
   s.policy.network().initialize(s.learner_rng, config_.init_scale, config_.output_init_scale);
