@@ -146,44 +146,31 @@ TEST(Layers, SoftplusIsStableAndSigmoidIsItsDerivative) {
   }
 }
 
+// Every parameter's gradient and the input's against finite differences, with the first layer's
+// LayerNorm alone and with one in every hidden layer (whose gains and offsets are checked too).
 TEST(Mlp, ParameterAndInputGradientsMatchFiniteDifferences) {
-  Mlp<double> mlp(5, {7, 6, 4}, 3);
-  std::mt19937_64 rng(3);
-  mlp.initialize(rng, 0.333, 0.5);
-  // Non-trivial LayerNorm parameters and biases so every gradient is exercised.
-  mlp.parameters() += 0.1 * randomMatrix(static_cast<int>(mlp.numParameters()), 1, 15);
-  Md x = randomMatrix(5, 6, 16, -2.0, 2.0), r = randomMatrix(3, 6, 17);
-  Mlp<double>::Workspace ws;
-  auto loss = [&]() { return probe(mlp.forward(ws, x), r); };
-  loss();
-  Vd grad = Vd::Zero(mlp.numParameters());
-  Md gx;
-  mlp.backward(grad, &gx, ws, x, r);
-  EXPECT_LT(relativeError(grad, numericalGradient(loss, mlp.parameters().data(), mlp.numParameters())), kTolerance);
-  loss();
-  EXPECT_LT(relativeError(Eigen::Map<Vd>(gx.data(), gx.size()), numericalGradient(loss, x.data(), x.size())), kTolerance);
-}
-
-// With a LayerNorm in every hidden layer: the gradients of every parameter (the further layers'
-// gains and offsets too) and of the input against finite differences.
-TEST(Mlp, HiddenLayerNormGradientsMatchFiniteDifferences) {
-  Mlp<double> mlp(5, {7, 6, 4}, 3, true);
-  EXPECT_TRUE(mlp.hiddenLayerNorm());
-  // Two more LayerNorms (of 6 and 4) than the plain network's parameters.
-  EXPECT_EQ(mlp.numParameters(), Mlp<double>(5, {7, 6, 4}, 3).numParameters() + 2 * (6 + 4));
-  std::mt19937_64 rng(13);
-  mlp.initialize(rng, 0.333, 0.5);
-  mlp.parameters() += 0.1 * randomMatrix(static_cast<int>(mlp.numParameters()), 1, 35);
-  Md x = randomMatrix(5, 6, 36, -2.0, 2.0), r = randomMatrix(3, 6, 37);
-  Mlp<double>::Workspace ws;
-  auto loss = [&]() { return probe(mlp.forward(ws, x), r); };
-  loss();
-  Vd grad = Vd::Zero(mlp.numParameters());
-  Md gx;
-  mlp.backward(grad, &gx, ws, x, r);
-  EXPECT_LT(relativeError(grad, numericalGradient(loss, mlp.parameters().data(), mlp.numParameters())), kTolerance);
-  loss();
-  EXPECT_LT(relativeError(Eigen::Map<Vd>(gx.data(), gx.size()), numericalGradient(loss, x.data(), x.size())), kTolerance);
+  for (const bool hidden_layer_norm : {false, true}) {
+    Mlp<double> mlp(5, {7, 6, 4}, 3, hidden_layer_norm);
+    EXPECT_EQ(mlp.hiddenLayerNorm(), hidden_layer_norm);
+    // The hidden LayerNorms (of 6 and 4) add a gain and an offset each.
+    EXPECT_EQ(mlp.numParameters(), 7 * 5 + 7 + 2 * 7 + 6 * 7 + 6 + 4 * 6 + 4 + 3 * 4 + 3 + (hidden_layer_norm ? 20 : 0));
+    std::mt19937_64 rng(3);
+    mlp.initialize(rng, 0.333, 0.5);
+    // Non-trivial LayerNorm parameters and biases so every gradient is exercised.
+    mlp.parameters() += 0.1 * randomMatrix(static_cast<int>(mlp.numParameters()), 1, 15);
+    Md x = randomMatrix(5, 6, 16, -2.0, 2.0), r = randomMatrix(3, 6, 17);
+    Mlp<double>::Workspace ws;
+    auto loss = [&]() { return probe(mlp.forward(ws, x), r); };
+    loss();
+    Vd grad = Vd::Zero(mlp.numParameters());
+    Md gx;
+    mlp.backward(grad, &gx, ws, x, r);
+    EXPECT_LT(relativeError(grad, numericalGradient(loss, mlp.parameters().data(), mlp.numParameters())), kTolerance)
+        << "hidden_layer_norm " << hidden_layer_norm;
+    loss();
+    EXPECT_LT(relativeError(Eigen::Map<Vd>(gx.data(), gx.size()), numericalGradient(loss, x.data(), x.size())), kTolerance)
+        << "hidden_layer_norm " << hidden_layer_norm;
+  }
 }
 
 // The hidden LayerNorm's forward written out: h1 = elu(LayerNorm(W1 h0 + b1)) with gain 1 and offset
