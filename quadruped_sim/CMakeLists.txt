@@ -7,12 +7,15 @@ project(quadruped_sim)
 # The components are the ROS nodes' (section "ROS nodes" at the end); the library uses none.
 # quadruped_common: the episode seeds the learner uses too (seeds.h).
 find_package(catkin REQUIRED COMPONENTS
-  quadruped_common geometry_msgs nav_msgs quadruped_msgs roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_ros)
+  quadruped_common geometry_msgs nav_msgs quadruped_msgs roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_msgs)
 # MuJoCo 2.2 (Debian's libmujoco-dev) provides the imported target mujoco::mujoco; catkin_package
 # exports plain variables, so they are filled from the target.
 # (GLVND: the OpenGL that MuJoCo's config looks for, chosen here to keep CMake quiet about it.)
 set(OpenGL_GL_PREFERENCE GLVND)
 find_package(mujoco REQUIRED)
+# The URDF (the sim's joint frames for a paused viewer, the model consistency test): urdfdom and Eigen.
+find_package(urdfdom REQUIRED)
+find_package(Eigen3 REQUIRED)
 get_target_property(mujoco_INCLUDE_DIRS mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
 set(mujoco_LIBRARIES mujoco::mujoco)
 
@@ -87,8 +90,6 @@ if(CATKIN_ENABLE_TESTING)
 
   # URDF and MJCF describe one robot: urdfdom parses, Eigen does the forward kinematics.
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test/test_model_consistency.cpp")
-    find_package(urdfdom REQUIRED)
-    find_package(Eigen3 REQUIRED)
     catkin_add_gtest(test_model_consistency test/test_model_consistency.cpp)
     target_include_directories(test_model_consistency PRIVATE ${urdfdom_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
     target_link_libraries(test_model_consistency quadruped_move_env ${urdfdom_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
@@ -98,17 +99,19 @@ endif()
 # ---------------------------------------------------------------------------------------------
 # ROS nodes (appended by the sim node's author)
 # ---------------------------------------------------------------------------------------------
-# The sim node's logic without ROS (action gate, seed sequences, monotonic sim clock): unit-tested
-# here, and linked by the rostest nodes of quadruped_launch.
+# The sim node's logic without ROS (action gate, seed sequences, monotonic sim clock, the URDF's
+# joint frames): unit-tested here, and linked by the rostest nodes of quadruped_launch.
 add_library(quadruped_sim_node_logic
   src/action_gate.cpp
+  src/joint_frames.cpp
   src/seed_sequence.cpp
   src/sim_clock.cpp
 )
 target_include_directories(quadruped_sim_node_logic PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(quadruped_sim_node_logic SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 target_compile_features(quadruped_sim_node_logic PUBLIC cxx_std_17)
-target_link_libraries(quadruped_sim_node_logic PUBLIC quadruped_common)
+target_link_libraries(quadruped_sim_node_logic PUBLIC quadruped_common ${urdfdom_LIBRARIES})
 
 # sim_node puts the environment on the ROS graph; lockstep_driver answers its steps (recording, demos).
 add_executable(sim_node
@@ -120,7 +123,7 @@ add_executable(lockstep_driver nodes/lockstep_driver.cpp)
 # Lockstep over ROS against the library in-process (a program, run by bench/bench_lockstep_ros.sh).
 add_executable(bench_lockstep_ros bench/bench_lockstep_ros.cpp)
 foreach(node sim_node lockstep_driver bench_lockstep_ros)
-  target_include_directories(${node} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_include_directories(${node} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
   target_link_libraries(${node} quadruped_move_env quadruped_sim_node_logic quadruped_param_reader ${catkin_LIBRARIES})
   add_dependencies(${node} ${catkin_EXPORTED_TARGETS})
 endforeach()
@@ -134,6 +137,9 @@ install(TARGETS bench_lockstep_ros lockstep_driver quadruped_sim_node_logic sim_
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_sim_node_logic test/test_sim_node_logic.cpp)
   target_link_libraries(test_sim_node_logic quadruped_sim_node_logic ${GTEST_MAIN_LIBRARIES})
+  catkin_add_gtest(test_joint_frames test/test_joint_frames.cpp)
+  target_include_directories(test_joint_frames SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
+  target_link_libraries(test_joint_frames quadruped_sim_node_logic quadruped_move_env ${GTEST_MAIN_LIBRARIES})
 endif()
 
 # libFuzzer targets (-DQUADRUPED_FUZZ=ON, launch_scripts/scripts/fuzz.sh) and the gtest replaying their corpus.

@@ -27,7 +27,7 @@
   <build_depend>sensor_msgs</build_depend>
   <build_depend>std_msgs</build_depend>
   <build_depend>std_srvs</build_depend>
-  <build_depend>tf2_ros</build_depend>
+  <build_depend>tf2_msgs</build_depend>
   <exec_depend>roscpp</exec_depend>
   <exec_depend>quadruped_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
@@ -36,10 +36,10 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
-  <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>tf2_msgs</exec_depend>
 
   <!-- Tests: URDF forward kinematics against MuJoCo -->
-  <test_depend>eigen</test_depend>
-  <test_depend>urdfdom</test_depend>
+  <depend>eigen</depend>
+  <depend>urdfdom</depend>
   <test_depend>rosunit</test_depend>
 </package>

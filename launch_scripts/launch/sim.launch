@@ -14,7 +14,8 @@
   <arg name="action_space" default="canonical" doc="canonical: actions in [-1, 1] span each actuator's range | raw: clipped to it"/>
   <arg name="publish_rate" default="0" doc="Hz (wall) of joint_states, tf, odom, imu, feet; 0: every step"/>
   <arg name="visual" default="true" doc="the robot topics (joint_states, tf, odom, imu, feet) and robot_state_publisher; false: only step and /clock (headless training)"/>
-  <arg name="idle_rate" default="5" doc="Hz (wall): while the sim waits for an action or is paused, /clock, joint_states and tf again (the clock moved on), so rviz draws the robot; 0: never"/>
+  <arg name="idle_rate" default="5" doc="Hz (wall): while a lockstep sim waits for an action, /clock, joint_states and tf again (the clock moved on), so rviz draws the robot; while paused, /clock again at the paused step; 0: never"/>
+  <arg name="clock_runs_while_paused" default="false" doc="false: sim time stands still while paused (/clock at the paused step, the frozen robot sent to a viewer that connects then); true: it moves on at idle_rate as while waiting"/>
   <arg name="rviz" default="false" doc="open rviz on the robot (rviz/sim.rviz)"/>
   <arg name="driver" default="false" doc="lockstep: lockstep_driver answers every step with seeded random actions"/>
   <arg name="driver_seed" default="0" doc="driver: seed of its action sequence"/>
@@ -43,6 +44,7 @@
       <param name="publish_clock" value="$(arg publish_clock)"/>
       <param name="publish_robot" value="$(arg visual)"/>
       <param name="idle_rate" type="double" value="$(eval arg('idle_rate') if arg('visual') else 0)"/>
+      <param name="clock_runs_while_paused" value="$(arg clock_runs_while_paused)"/>
       <param name="frame_prefix" type="str" value="$(eval '' if arg('frame_prefix') == 'none' else arg('frame_prefix'))"/>
       <param name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
     </node>

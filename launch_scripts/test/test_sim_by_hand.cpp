@@ -183,7 +183,7 @@ TEST(SimByHand, AWaitingLockstepSimStaysVisibleToALateViewer) {
   EXPECT_EQ(sim.latest().header.stamp, last_step) << "the sim stepped without an action";
 }
 
-TEST(SimByHand, APausedSimKeepsPublishingClockAndTf) {
+TEST(SimByHand, APausedSimStopsTheClockAndAViewerThatComesLateStillGetsTheRobot) {
   ros::NodeHandle nh;
   SimClient sim;
   ASSERT_TRUE(sim.waitConnected());
@@ -193,23 +193,67 @@ TEST(SimByHand, APausedSimKeepsPublishingClockAndTf) {
   quadruped_launch_test::spinFor(0.5);  // steps already on their way
   const size_t steps = sim.steps().size();
   const ros::Time last_step = sim.latest().header.stamp;
+  // /clock goes on being published (late use_sim_time nodes get the time), standing at the last step.
   std::vector<ros::Time> clocks;
   ros::Subscriber clock = nh.subscribe<rosgraph_msgs::Clock>(
       "/clock", 10, [&](const rosgraph_msgs::Clock::ConstPtr& m) { clocks.push_back(m->clock); });
+  ASSERT_TRUE(spinUntil([&] { return clocks.size() >= 4; }, 30.0)) << "no /clock while paused";
+  for (const ros::Time& c : clocks) EXPECT_EQ(c, last_step) << "the clock moved while paused";
+  // A viewer that starts now: tf of the whole robot (world -> torso, and the URDF's joints, which
+  // no robot_state_publisher sends here) and the joint states, at the paused step's stamp.
   tf2_ros::Buffer buffer;
   tf2_ros::TransformListener listener(buffer);
-  ASSERT_TRUE(spinUntil([&] { return clocks.size() >= 3; }, 30.0)) << "no /clock while paused";
-  EXPECT_GT(clocks[1], clocks[0]);
-  EXPECT_GT(clocks[2], clocks[1]);
-  EXPECT_GT(clocks[0], last_step);
-  EXPECT_TRUE(spinUntil([&] { return buffer.canTransform("world", "torso", ros::Time(0)); }, 30.0))
-      << "a late tf listener got no world -> torso while paused";
+  std::vector<ros::Time> joint_stamps;
+  ros::Subscriber joints = nh.subscribe<sensor_msgs::JointState>(
+      "/joint_states", 10, [&](const sensor_msgs::JointState::ConstPtr& m) { joint_stamps.push_back(m->header.stamp); });
+  for (const char* frame : {"torso", "hip_front_left", "thigh_back_right", "knee_front_right", "ankle_back_left"}) {
+    EXPECT_TRUE(spinUntil([&] { return buffer.canTransform("world", frame, ros::Time(0)); }, 30.0))
+        << "a late tf listener got no world -> " << frame << " while paused";
+  }
+  if (buffer.canTransform("world", "ankle_back_left", ros::Time(0))) {
+    EXPECT_EQ(buffer.lookupTransform("world", "torso", ros::Time(0)).header.stamp, last_step);
+    EXPECT_EQ(buffer.lookupTransform("torso", "ankle_back_left", ros::Time(0)).header.stamp, last_step);
+  }
+  ASSERT_TRUE(spinUntil([&] { return !joint_stamps.empty(); }, 30.0)) << "a late joint_states subscriber got nothing";
+  EXPECT_EQ(joint_stamps.front(), last_step);
+  // Nothing is sent again to those already listening (tf would refuse a repeated stamp).
+  quadruped_launch_test::spinFor(1.0);
+  EXPECT_EQ(joint_stamps.size(), 1u) << "joint_states repeated while paused";
   EXPECT_EQ(sim.steps().size(), steps) << "a paused sim stepped";
+  EXPECT_EQ(clocks.back(), last_step);
 
-  const ros::Time paused_clock = clocks.back();
   r = shell("rosservice call /unpause");
   ASSERT_EQ(r.status, 0) << r.output;
   ASSERT_TRUE(sim.waitForSteps(steps + 3, 30.0)) << "no steps after unpause";
+  EXPECT_GT(sim.latest().header.stamp, last_step) << "time went back after the pause";
+  EXPECT_GT(joint_stamps.back(), last_step) << "no joint_states after unpause";
+}
+
+TEST(SimByHand, WithClockRunsWhilePausedAPausedSimMovesItsClockOn) {
+  // The lockstep sim runs with ~clock_runs_while_paused: paused, its robot topics come again with
+  // later stamps, as while it waits.
+  ros::NodeHandle nh;
+  SimClient sim("ls");
+  ASSERT_TRUE(sim.waitConnected());
+  ShellResult r = shell("rosservice call /ls/pause");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const ros::Time last_step = sim.latest().header.stamp;
+  std::vector<ros::Time> stamps;
+  ros::Subscriber joints = nh.subscribe<sensor_msgs::JointState>(
+      "/ls/joint_states", 10, [&](const sensor_msgs::JointState::ConstPtr& m) { stamps.push_back(m->header.stamp); });
+  ASSERT_TRUE(spinUntil([&] { return stamps.size() >= 3; }, 30.0)) << "no joint_states while paused";
+  EXPECT_GT(stamps[0], last_step);
+  EXPECT_GT(stamps[1], stamps[0]);
+  EXPECT_GT(stamps[2], stamps[1]);
+  // Paused, an answer waits for unpause; then it steps, later than the clock had run.
+  const size_t steps = sim.steps().size();
+  sim.answer(std::vector<double>(12, 0.1));
+  quadruped_launch_test::spinFor(0.5);
+  EXPECT_EQ(sim.steps().size(), steps) << "a paused sim stepped";
+  const ros::Time paused_clock = stamps.back();
+  r = shell("rosservice call /ls/unpause");
+  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_TRUE(sim.waitForSteps(steps + 1, 30.0)) << "the held answer did not step after unpause";
   EXPECT_GT(sim.latest().header.stamp, paused_clock) << "time went back after the pause";
 }
 

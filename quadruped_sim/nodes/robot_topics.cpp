@@ -1,5 +1,6 @@
 #include "robot_topics.h"
 
+#include <map>
 #include <stdexcept>
 
 namespace quadruped_sim {
@@ -67,7 +68,25 @@ RobotTopics::RobotTopics(ros::NodeHandle& nh, const mjModel* model, const RobotT
   base_tf_.header.frame_id = config.world_frame;
   base_tf_.child_frame_id = base_frame;
 
-  joint_state_pub_ = nh.advertise<sensor_msgs::JointState>("joint_states", 10);
+  // The moving joints of the URDF, for a frozen tf; without them a late viewer gets the torso only.
+  if (!config.urdf.empty()) {
+    try {
+      joint_frames_ = std::make_unique<JointFrames>(config.urdf, config.urdf_source);
+    } catch (const std::invalid_argument& e) {
+      ROS_WARN("RobotTopics: %s; a viewer that connects while the sim is paused gets the torso only", e.what());
+    }
+  }
+  // A subscriber that connects while frozen gets the last state (robot_state_publisher, rviz).
+  tf_pub_ = nh.advertise<tf2_msgs::TFMessage>(
+      "/tf", 100, [this](const ros::SingleSubscriberPublisher& link) {
+        if (frozen_ && published_) link.publish(frozenTree());
+      },
+      ros::SubscriberStatusCallback());
+  joint_state_pub_ = nh.advertise<sensor_msgs::JointState>(
+      "joint_states", 10, [this](const ros::SingleSubscriberPublisher& link) {
+        if (frozen_ && published_) link.publish(joint_state_);
+      },
+      ros::SubscriberStatusCallback());
   velocity_pub_ = nh.advertise<geometry_msgs::TwistStamped>("torso_velocity", 10);
   imu_pub_ = nh.advertise<sensor_msgs::Imu>("imu", 10);
   // Ground truth, world -> torso (REP 105 odometry, the pose in world_frame, the twist in the
@@ -131,7 +150,10 @@ void RobotTopics::publish(const mjData* d, const ros::Time& stamp) {
   base_tf_.transform.translation.y = p[1];
   base_tf_.transform.translation.z = p[2];
   base_tf_.transform.rotation = imu_.orientation;
-  tf_.sendTransform(base_tf_);
+  tf2_msgs::TFMessage tf;
+  tf.transforms.push_back(base_tf_);
+  tf_pub_.publish(tf);
+  published_ = true;
 
   odom_.header.stamp = stamp;
   odom_.pose.pose.position.x = p[0];
@@ -140,6 +162,32 @@ void RobotTopics::publish(const mjData* d, const ros::Time& stamp) {
   odom_.pose.pose.orientation = imu_.orientation;
   odom_.twist.twist = velocity_.twist;
   odom_pub_.publish(odom_);
+}
+
+tf2_msgs::TFMessage RobotTopics::frozenTree() const {
+  tf2_msgs::TFMessage tree;
+  if (!published_) return tree;
+  tree.transforms.push_back(base_tf_);
+  if (!joint_frames_) return tree;
+  std::map<std::string, double> angles;
+  for (size_t i = 0; i < joint_state_.name.size(); ++i) angles[joint_state_.name[i]] = joint_state_.position[i];
+  for (const JointFrames::Frame& frame : joint_frames_->at(angles)) {
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = base_tf_.header.stamp;
+    t.header.frame_id = config_.frame_prefix + frame.parent;
+    t.child_frame_id = config_.frame_prefix + frame.child;
+    const Eigen::Vector3d p = frame.transform.translation();
+    const Eigen::Quaterniond q(frame.transform.linear());
+    t.transform.translation.x = p.x();
+    t.transform.translation.y = p.y();
+    t.transform.translation.z = p.z();
+    t.transform.rotation.w = q.w();
+    t.transform.rotation.x = q.x();
+    t.transform.rotation.y = q.y();
+    t.transform.rotation.z = q.z();
+    tree.transforms.push_back(t);
+  }
+  return tree;
 }
 
 }  // namespace quadruped_sim

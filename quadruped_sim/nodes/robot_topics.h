@@ -1,6 +1,10 @@
 // The robot's state as standard ROS topics, read straight from MuJoCo: joint_states (16 hinges),
 // torso_velocity, imu, foot_force/<leg>, odom (ground truth) and the world->torso transform. What rviz, rosbag and
-// robot_state_publisher use; the learner reads the bundled step instead.
+// robot_state_publisher use; the learner reads the bundled step instead. While frozen (a paused sim
+// whose clock stands still) a node that subscribes to tf or joint_states gets the last state at once
+// (tf: world -> torso and, from the URDF, every moving joint, which robot_state_publisher does not
+// send again for an unchanged stamp); the others get nothing repeated (tf refuses a repeated stamp
+// with a warning).
 #pragma once
 
 #include <geometry_msgs/TwistStamped.h>
@@ -10,10 +14,13 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/JointState.h>
-#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_msgs/TFMessage.h>
 
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "quadruped_sim/joint_frames.h"
 
 namespace quadruped_sim {
 
@@ -21,6 +28,8 @@ struct RobotTopicsConfig {
   std::string world_frame = "world";
   std::string frame_prefix;          // prepended to the robot's frames (torso, toe_<leg>)
   std::string base_body = "torso";   // the MuJoCo body (and URDF root link) carrying the free joint
+  std::string urdf;                  // the robot's URDF (its moving joints for a frozen tf); empty: none
+  std::string urdf_source;           // where urdf came from, for messages
 };
 
 class RobotTopics {
@@ -31,6 +40,13 @@ class RobotTopics {
 
   // Publishes every topic for the state in data, stamped stamp.
   void publish(const mjData* data, const ros::Time& stamp);
+
+  // Frozen: a new subscriber of tf or joint_states gets the last published state (stamp unchanged).
+  void setFrozen(bool frozen) { frozen_ = frozen; }
+  bool frozen() const { return frozen_; }
+  // The last published state as one tf message: world -> torso and every moving joint of the URDF
+  // (prefixed frames, the last stamp); world -> torso only without a URDF. Empty before any publish().
+  tf2_msgs::TFMessage frozenTree() const;
 
   const std::vector<std::string>& jointNames() const { return joint_state_.name; }
   const std::vector<std::string>& legNames() const { return legs_; }
@@ -60,7 +76,10 @@ class RobotTopics {
   ros::Publisher imu_pub_;
   ros::Publisher odom_pub_;
   std::vector<ros::Publisher> foot_pubs_;
-  tf2_ros::TransformBroadcaster tf_;
+  ros::Publisher tf_pub_;
+  std::unique_ptr<JointFrames> joint_frames_;  // from config.urdf; null without one
+  bool frozen_ = false;
+  bool published_ = false;
 
   // Reused messages: names and frames are set once.
   sensor_msgs::JointState joint_state_;

@@ -54,6 +54,8 @@ struct SimNodeConfig {
   bool publish_robot = true;         // joint_states, tf, odom, imu, torso_velocity, foot_force (rviz, users)
   double idle_rate = 0.0;            // Hz (wall): while no step goes out (lockstep waiting, paused), /clock
                                      // and the robot topics again, the clock moved on (0: never)
+  bool clock_runs_while_paused = false;  // paused: /clock and the robot topics move on at idle_rate as while
+                                         // waiting; false: /clock stands at the paused step (Gazebo's pause)
 
   // Throws std::invalid_argument naming the first bad parameter and its value.
   void validate() const {
@@ -115,8 +117,13 @@ std::string simNodeHelp() {
       .param("publish_robot", d.publish_robot ? "true" : "false",
              "publish the robot topics (off for headless training: the learner reads step only)")
       .param("idle_rate", num(d.idle_rate),
-             "Hz (wall): while no step goes out (lockstep waiting, paused) republish /clock and the robot\n"
-             "      topics, the clock moved on by 1/idle_rate each time, so a late rviz draws the robot (0: never)")
+             "Hz (wall): while a lockstep sim waits for its action, republish /clock and the robot topics,\n"
+             "      the clock moved on by 1/idle_rate each time, so a late rviz draws the robot (0: never); while\n"
+             "      paused, /clock again at the paused step's time")
+      .param("clock_runs_while_paused", d.clock_runs_while_paused ? "true" : "false",
+             "false: sim time stands still while paused (/clock at the paused step; a node that subscribes\n"
+             "      to tf or joint_states then gets the frozen robot, the URDF's joints included); true: it\n"
+             "      moves on at idle_rate as while waiting")
       .param("world_frame", d.world_frame, "fixed frame of tf and odom")
       .param("frame_prefix", d.frame_prefix, "prefix of the robot's frames (side-by-side sims, e.g. a/)")
       .param("wait_for_subscribers", std::to_string(d.wait_for_subscribers),
@@ -166,6 +173,8 @@ class SimNode {
     RobotTopicsConfig topics;
     topics.world_frame = config_.world_frame;
     topics.frame_prefix = config_.frame_prefix;
+    topics.urdf_source = "parameter " + nh_.resolveName("robot_description");
+    nh_.getParam("robot_description", topics.urdf);
     if (config_.publish_robot) robot_ = std::make_unique<RobotTopics>(nh_, env_->model(), topics);
     step_pub_ = nh_.advertise<quadruped_msgs::EnvStep>("step", 100, /*latch=*/true);
     refused_pub_ = nh_.advertise<quadruped_msgs::RefusedActions>("refused_actions", 1, /*latch=*/true);
@@ -211,6 +220,7 @@ class SimNode {
     reader.read("wait_for_subscribers", &config_.wait_for_subscribers);
     reader.read("publish_robot", &config_.publish_robot);
     reader.read("idle_rate", &config_.idle_rate);
+    reader.read("clock_runs_while_paused", &config_.clock_runs_while_paused);
     reader.warnUnknown();
     config_.validate();
   }
@@ -407,11 +417,20 @@ class SimNode {
 
   // While no step goes out (waiting for an action, paused): /clock and the robot topics of the
   // unchanged state again, with the clock moved on (tf ignores a repeated stamp), so that a viewer
-  // that starts late, or robot_state_publisher, still gets the robot.
+  // that starts late, or robot_state_publisher, still gets the robot. Paused with a frozen clock:
+  // /clock again at the paused step's time only (late viewers get the robot when they connect).
   void onIdleTick(const ros::WallTimerEvent&) {
     if (!started_ || last_diverged_) return;
     const double period = 1.0 / config_.idle_rate;
     if ((ros::WallTime::now() - last_step_publish_).toSec() < 0.999 * period) return;
+    if (paused_ && !config_.clock_runs_while_paused) {
+      if (config_.publish_clock) {
+        rosgraph_msgs::Clock clock;
+        clock.clock = ros::Time().fromSec(clock_->last());
+        clock_pub_.publish(clock);
+      }
+      return;
+    }
     const ros::Time stamp = ros::Time().fromSec(clock_->idle(period));
     if (config_.publish_clock) {
       rosgraph_msgs::Clock clock;
@@ -457,12 +476,16 @@ class SimNode {
 
   bool onPause(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
     paused_ = true;
-    ROS_INFO("sim_node: paused");
+    const bool frozen = !config_.clock_runs_while_paused;
+    if (robot_) robot_->setFrozen(frozen);
+    ROS_INFO("sim_node: paused at %.3f s sim time (%s)", clock_->last(),
+             frozen ? "the clock stands still" : "~clock_runs_while_paused: the clock moves on");
     return true;
   }
 
   bool onUnpause(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
     paused_ = false;
+    if (robot_) robot_->setFrozen(false);
     ROS_INFO("sim_node: unpaused");
     if (has_pending_) {
       has_pending_ = false;
