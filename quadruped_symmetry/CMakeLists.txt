@@ -19,6 +19,7 @@ catkin_package(
 # observation/action mirrors. urdfdom stays out of its headers.
 add_library(quadruped_mirror
   src/joint_mirror.cpp
+  src/link_balls.cpp
   src/pose_mirror.cpp
   src/sagittal_mirror.cpp
   src/side_names.cpp

@@ -1,7 +1,8 @@
 <launch>
   <!-- The robot and its sagittal mirror image side by side: the sim bring-up (sim.launch), the
-       symmetry_node (mirror map on mirror_map, mirrored joint states, world -> mirrored/torso) and a
-       second robot_state_publisher that draws the mirrored twin under the tf prefix mirrored/.
+       symmetry_node (mirror map on mirror_map, mirrored joint states, world -> mirrored/torso: the
+       twin beside the robot wherever it goes) and a second robot_state_publisher that draws the
+       mirrored twin under the tf prefix mirrored/.
        rviz:=true opens rviz/mirror.rviz (both robots, fixed frame world). twin:=false keeps only
        the mirror map (headless training). -->
   <arg name="task" default="walk" doc="walk | run"/>
@@ -9,7 +10,7 @@
   <arg name="mode" default="paced" doc="the sim's mode: paced (moves in real time with no learner attached) | lockstep"/>
   <arg name="driver" default="false" doc="lockstep: answer every step with random actions"/>
   <arg name="rviz" default="false" doc="open rviz on both robots (rviz/mirror.rviz)"/>
-  <arg name="offset_y" default="1.5" doc="m: the twin stands this far along +y"/>
+  <arg name="offset_y" default="1.5" doc="m: the twin's torso stands this far beside the robot's along +y (the mirror plane goes through the robot's torso); further while the robot reaches toward it, so the two never meet"/>
   <arg name="sim" default="true" doc="start a sim (sim.launch); false: robot_description and joint_states come from elsewhere"/>
   <arg name="twin" default="true" doc="publish the mirrored twin (mirrored joint states, tf, its robot_state_publisher); false: the mirror map only"/>
 

@@ -151,6 +151,26 @@ TEST(LaunchFiles, TrainAndLearnerShareTheLearnersDefaults) {
   EXPECT_TRUE(ends(line("--seed"), "(" + param(learner.output, "/learner/seed") + ")")) << line("--seed");
 }
 
+TEST(LaunchFiles, PlayWithRvizDrawsTheTwinBesideTheRobot) {
+  // rviz:=true: the symmetry node publishing the twin, its robot_state_publisher and rviz on both
+  // robots (mirror.rviz), one rviz only; without rviz none of them.
+  const ShellResult nodes = runShell("roslaunch --nodes quadruped_launch play.launch rviz:=true checkpoint:=/tmp/c.bin");
+  ASSERT_EQ(nodes.status, 0) << nodes.output;
+  for (const char* node : {"/symmetry", "/mirrored_state_publisher", "/rviz_mirror", "/robot_state_publisher"}) {
+    EXPECT_NE(nodes.output.find(std::string(node) + "\n"), std::string::npos) << node << " in:\n" << nodes.output;
+  }
+  EXPECT_EQ(nodes.output.find("/rviz\n"), std::string::npos) << "a second rviz:\n" << nodes.output;
+  const ShellResult params =
+      runShell("roslaunch --dump-params quadruped_launch play.launch rviz:=true checkpoint:=/tmp/c.bin offset_y:=2.5");
+  ASSERT_EQ(params.status, 0) << params.output;
+  EXPECT_EQ(param(params.output, "/symmetry/publish_twin"), "true");
+  EXPECT_EQ(param(params.output, "/symmetry/offset_y"), "2.5");
+  const ShellResult headless = runShell("roslaunch --nodes quadruped_launch play.launch checkpoint:=/tmp/c.bin");
+  ASSERT_EQ(headless.status, 0) << headless.output;
+  EXPECT_EQ(headless.output.find("symmetry"), std::string::npos) << headless.output;
+  EXPECT_EQ(headless.output.find("rviz"), std::string::npos) << headless.output;
+}
+
 TEST(LaunchFiles, HeadlessTrainingStartsNoVisualPart) {
   const ShellResult headless = runShell("roslaunch --nodes quadruped_launch train.launch num_sims:=2");
   ASSERT_EQ(headless.status, 0) << headless.output;

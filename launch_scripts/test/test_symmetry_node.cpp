@@ -118,7 +118,7 @@ TEST(SymmetryNode, MirroredJointStatesAreTheLibrarysMirrorInAnyNameOrder) {
   }
 }
 
-TEST(SymmetryNode, MirroredTorsoIsTheReflectionShiftedByTheOffset) {
+TEST(SymmetryNode, MirroredTorsoIsTheReflectionAboutAPlaneBesideTheTorso) {
   ros::NodeHandle pnh("~");
   double offset_y = 0.0;
   ASSERT_TRUE(pnh.getParam("offset_y", offset_y));
@@ -152,10 +152,13 @@ TEST(SymmetryNode, MirroredTorsoIsTheReflectionShiftedByTheOffset) {
       20.0);
   ASSERT_TRUE(ok) << "no world -> mirrored/torso at the stamp of a world -> torso";
   const Eigen::Isometry3d mirrored = tf2::transformToEigen(buffer.lookupTransform("world", "mirrored/torso", stamp));
-  const Eigen::Isometry3d expected = quadruped_symmetry::mirrorPose(torso, offset_y);
+  // The reflection about the plane y = 0.8 + offset_y / 2: the twin's torso offset_y beside the robot's.
+  const Eigen::Isometry3d expected = quadruped_symmetry::mirrorPose(torso, quadruped_symmetry::twinShift(0.8, offset_y));
   EXPECT_LT((mirrored.translation() - expected.translation()).norm(), 1e-9);
   EXPECT_LT((mirrored.linear() - expected.linear()).norm(), 1e-9);
-  EXPECT_NEAR(mirrored.translation().y(), -0.8 + offset_y, 1e-9);
+  EXPECT_NEAR(mirrored.translation().x(), 0.3, 1e-9);
+  EXPECT_NEAR(mirrored.translation().y(), 0.8 + offset_y, 1e-9);
+  EXPECT_NEAR(mirrored.translation().z(), 0.5, 1e-9);
 }
 
 int main(int argc, char** argv) {

@@ -4,11 +4,12 @@
 //  - mirrors joint_states onto mirrored/joint_states (same name order, values of the counterparts
 //    with the joint signs);
 //  - broadcasts world -> mirrored/torso, the reflection of world -> torso about the world's x-z
-//    plane shifted by ~offset_y, so that a second robot_state_publisher (tf_prefix mirrored) draws
-//    the mirrored twin next to the robot.
+//    plane through the robot's torso, moved ~offset_y along y (further while the robot reaches
+//    toward the twin, so that the two never meet), so that a second robot_state_publisher
+//    (tf_prefix mirrored) draws the mirrored twin beside the robot wherever it goes.
 // Parameters (private, logged): ~robot_description_param, ~model_path, ~world_frame, ~base_frame,
-// ~source_prefix, ~mirrored_prefix, ~offset_y, ~tf_rate, ~publish_twin (false: the map only, for
-// headless training). --help lists them with their defaults.
+// ~source_prefix, ~mirrored_prefix, ~offset_y, ~twin_clearance, ~tf_rate, ~publish_twin (false:
+// the map only, for headless training). --help lists them with their defaults.
 #include <geometry_msgs/TransformStamped.h>
 #include <quadruped_msgs/MirrorMap.h>
 #include <ros/ros.h>
@@ -23,12 +24,16 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "quadruped_symmetry/link_balls.h"
 #include "quadruped_symmetry/move_mirror.h"
 #include "quadruped_symmetry/pose_mirror.h"
+#include "quadruped_symmetry/urdf_joints.h"
 
 namespace {
 
@@ -44,7 +49,8 @@ struct Config {
   std::string base_frame = "torso";      // the URDF's root link
   std::string source_prefix;             // the sim's frame_prefix (frames of the original robot)
   std::string mirrored_prefix = "mirrored/";
-  double offset_y = 1.5;                 // m: the mirrored twin stands this far to the left
+  double offset_y = 1.5;                 // m: the mirrored twin's torso stands this far beside the robot's (+y: left)
+  double twin_clearance = 0.1;           // m: the least gap between the robot and the twin (the twin moves out)
   double tf_rate = 50.0;                 // Hz: how often world -> torso is looked up and mirrored
   bool publish_twin = true;              // the mirrored joint states and torso frame (rviz); false: the map only
 
@@ -57,6 +63,9 @@ struct Config {
     if (base_frame.empty()) bad("base_frame", "''", "is empty");
     if (mirrored_prefix.empty()) bad("mirrored_prefix", "''", "is empty (the twin's frames would be the robot's)");
     if (!std::isfinite(offset_y)) bad("offset_y", std::to_string(offset_y), "is not finite");
+    if (!(std::isfinite(twin_clearance) && twin_clearance >= 0.0)) {
+      bad("twin_clearance", std::to_string(twin_clearance), "must be >= 0");
+    }
     if (!(tf_rate > 0.0) || !std::isfinite(tf_rate)) bad("tf_rate", std::to_string(tf_rate), "must be > 0");
   }
 };
@@ -67,6 +76,8 @@ std::string help() {
   offset << d.offset_y;
   std::ostringstream rate;
   rate << d.tf_rate;
+  std::ostringstream clearance;
+  clearance << d.twin_clearance;
   return quadruped_common::NodeHelp(
              "quadruped_symmetry", kNode,
              "The sagittal mirror on the ROS graph: derives it from the URDF in robot_description and the Move\n"
@@ -78,7 +89,10 @@ std::string help() {
       .param("base_frame", d.base_frame, "the URDF's root link")
       .param("source_prefix", d.source_prefix, "frame prefix of the original robot (the sim's ~frame_prefix)")
       .param("mirrored_prefix", d.mirrored_prefix, "frame prefix of the mirrored twin")
-      .param("offset_y", offset.str(), "m: the twin stands this far along +y")
+      .param("offset_y", offset.str(),
+             "m: the twin's torso stands this far beside the robot's along +y (the mirror plane goes\n"
+             "      through the robot's torso); further while the robot reaches toward the twin")
+      .param("twin_clearance", clearance.str(), "m: the least gap kept between the robot and the twin")
       .param("tf_rate", rate.str(), "Hz: how often world -> torso is looked up and mirrored")
       .param("publish_twin", d.publish_twin ? "true" : "false",
              "publish the twin (mirrored joint states and tf); false: mirror_map only, no tf listener")
@@ -104,12 +118,39 @@ quadruped_msgs::MirrorMap toMessage(const SagittalMirror& m, const std::string& 
 
 class SymmetryNode {
  public:
-  SymmetryNode(ros::NodeHandle& nh, const Config& config, SagittalMirror mirror)
+  SymmetryNode(ros::NodeHandle& nh, const Config& config, SagittalMirror mirror, const std::string& urdf,
+               const std::string& urdf_source)
       : config_(config), mirror_(std::move(mirror)) {
     // The map, latched: late subscribers (the learner, rostest) get it too.
     map_pub_ = nh.advertise<quadruped_msgs::MirrorMap>("mirror_map", 1, true);
     map_pub_.publish(toMessage(mirror_, config_.source_prefix + config_.base_frame));
     if (!config_.publish_twin) return;  // headless: nothing to draw, no tf to listen to
+    // The robot as balls that hold its links' shapes: how far it reaches toward the twin. A link
+    // whose frame is not known yet counts as reaching as far as its chain of joints allows.
+    const auto balls = quadruped_symmetry::linkBalls(urdf, urdf_source);
+    const quadruped_symmetry::RobotJoints joints = quadruped_symmetry::loadUrdfString(urdf, config_.base_frame, urdf_source);
+    std::vector<double> chain(joints.joints.size(), 0.0);
+    std::map<std::string, double> chain_of_link{{joints.base_link, 0.0}};
+    for (std::size_t j = 0; j < joints.joints.size(); ++j) {
+      const quadruped_symmetry::JointGeometry& g = joints.joints[j];
+      const Eigen::Vector3d from = g.parent_joint < 0 ? Eigen::Vector3d::Zero() : joints.joints[g.parent_joint].origin;
+      chain[j] = (g.parent_joint < 0 ? 0.0 : chain[g.parent_joint]) + (g.origin - from).norm();
+      chain_of_link[g.child_link] = chain[j];
+    }
+    for (const auto& [link, shapes] : balls) {
+      if (shapes.empty()) continue;
+      if (link == config_.base_frame) {
+        base_balls_ = shapes;
+        continue;
+      }
+      if (chain_of_link.count(link) == 0) continue;
+      double reach = 0.0;
+      for (const quadruped_symmetry::LinkBall& b : shapes) reach = std::max(reach, b.centre.norm() + b.radius);
+      links_.push_back({config_.source_prefix + link, shapes, chain_of_link[link] + reach});
+    }
+    ROS_INFO("%s: the twin stands %.2f m beside the robot (further while the robot reaches toward it, %.2f m apart at "
+             "least), %zu links kept clear",
+             kNode, config_.offset_y, config_.twin_clearance, links_.size());
     listener_ = std::make_unique<tf2_ros::TransformListener>(buffer_);
     joint_pub_ = nh.advertise<sensor_msgs::JointState>("mirrored/joint_states", 10);
     joint_sub_ = nh.subscribe("joint_states", 10, &SymmetryNode::onJointStates, this);
@@ -161,8 +202,25 @@ class SymmetryNode {
     }
     if (source.header.stamp == last_stamp_ && !last_stamp_.isZero()) return;
     last_stamp_ = source.header.stamp;
-    geometry_msgs::TransformStamped out =
-        tf2::eigenToTransform(quadruped_symmetry::mirrorPose(tf2::transformToEigen(source), config_.offset_y));
+    // The robot's balls: the torso's, and each link's where its frame is (its latest pose on the
+    // torso), or about the torso with its chain's reach while it is not known.
+    const Eigen::Isometry3d torso = tf2::transformToEigen(source);
+    std::vector<quadruped_symmetry::BoundingBall> balls;
+    for (const quadruped_symmetry::LinkBall& b : base_balls_) balls.push_back({torso * b.centre, b.radius});
+    const std::string torso_frame = config_.source_prefix + config_.base_frame;
+    for (const Link& link : links_) {
+      try {
+        const Eigen::Isometry3d world_link =
+            torso * tf2::transformToEigen(buffer_.lookupTransform(torso_frame, link.frame, ros::Time(0)));
+        for (const quadruped_symmetry::LinkBall& b : link.balls) balls.push_back({world_link * b.centre, b.radius});
+      } catch (const tf2::TransformException&) {
+        balls.push_back({torso.translation(), link.reach});
+      }
+    }
+    const double torso_y = torso.translation().y();
+    const double offset = quadruped_symmetry::twinOffset(config_.offset_y, torso_y, balls, config_.twin_clearance);
+    geometry_msgs::TransformStamped out = tf2::eigenToTransform(
+        quadruped_symmetry::mirrorPose(torso, quadruped_symmetry::twinShift(torso_y, offset)));
     out.header.stamp = source.header.stamp.isZero() ? ros::Time::now() : source.header.stamp;
     out.header.frame_id = config_.world_frame;
     out.child_frame_id = config_.mirrored_prefix + config_.base_frame;
@@ -181,6 +239,15 @@ class SymmetryNode {
   std::vector<std::string> map_names_;
   SignedPermutation map_;
   ros::Time last_stamp_;
+  // The robot's links other than the torso: frame, its shapes' balls, how far from the torso's
+  // origin they can be (its chain of joints).
+  struct Link {
+    std::string frame;
+    std::vector<quadruped_symmetry::LinkBall> balls;
+    double reach;
+  };
+  std::vector<Link> links_;
+  std::vector<quadruped_symmetry::LinkBall> base_balls_;  // the torso's
 };
 
 }  // namespace
@@ -203,6 +270,7 @@ int main(int argc, char** argv) {
     reader.read("source_prefix", &config.source_prefix);
     reader.read("mirrored_prefix", &config.mirrored_prefix);
     reader.read("offset_y", &config.offset_y);
+    reader.read("twin_clearance", &config.twin_clearance);
     reader.read("tf_rate", &config.tf_rate);
     reader.read("publish_twin", &config.publish_twin);
     reader.warnUnknown();
@@ -232,7 +300,7 @@ int main(int argc, char** argv) {
     ROS_INFO("%s: mirror of %zu observation entries, %zu actions, %zu joints (%zu pairs) derived from %s", kNode,
              mirror.observation_names.size(), mirror.action_names.size(), mirror.joint_names.size(),
              mirror.jointPairs().size(), urdf_param.c_str());
-    node = std::make_unique<SymmetryNode>(nh, config, std::move(mirror));
+    node = std::make_unique<SymmetryNode>(nh, config, std::move(mirror), urdf, "parameter " + urdf_param);
   } catch (const std::exception& e) {
     ROS_FATAL("%s: %s", kNode, e.what());
     return 1;
