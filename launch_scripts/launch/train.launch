@@ -63,8 +63,10 @@
   <arg name="bag" default="$(arg output_dir)/training.bag" doc="record: the bag's path"/>
   <arg name="visual" default="$(arg rviz)" doc="the sims' robot topics (joint_states, tf, odom, ...), the robot_state_publishers and the mirrored twin; default: with rviz"/>
 
-  <!-- Refused at start-up, naming the argument: this file starts sims 1 to 4 only. -->
-  <arg name="num_sims_is_1_to_4" value="$(eval 1 if 1 &lt;= int(arg('num_sims')) &lt;= 4 else int('num_sims:=%s is not supported: train.launch starts 1 to 4 sims on this machine (more: remote_sims)' % arg('num_sims')))"/>
+  <!-- Refused at start-up in one line, naming the argument: this file starts sims 1 to 4 only. (An
+       exception raised in a group's condition reaches roslaunch as a plain "Value error: <message>";
+       one raised in an arg's value would come wrapped in that tag's XML.) -->
+  <group if="$(eval str(arg('num_sims')).isdigit() and 1 &lt;= int(arg('num_sims')) &lt;= 4 or (x for x in ()).throw(ValueError('num_sims:=%s is not supported: train.launch starts 1 to 4 sims on this machine (more: remote_sims)' % arg('num_sims'))))"/>
 
   <arg name="sim_mode" value="$(eval 'lockstep' if arg('mode') == 'lockstep' else 'paced')"/>
   <!-- sim 0 is in the root namespace (drawn with its mirror image); sim1, sim2, sim3 beside it

@@ -86,11 +86,19 @@ TEST(LaunchFiles, EveryArgumentIsDocumentedAndNoneLooksRequired) {
 }
 
 TEST(LaunchFiles, TrainRefusesAnUnsupportedNumberOfSimsByName) {
-  for (const std::string n : {"0", "5"}) {
+  for (const std::string n : {"0", "5", "two"}) {
     const ShellResult r = runShell(kNoMaster + "timeout 60 roslaunch quadruped_launch train.launch num_sims:=" + n);
     EXPECT_NE(r.status, 0) << r.output;
-    EXPECT_NE(r.output.find("num_sims:=" + n + " is not supported"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("num_sims:=" + n + " is not supported: train.launch starts 1 to 4 sims"), std::string::npos)
+        << r.output;
     EXPECT_EQ(r.output.find("started roslaunch server"), std::string::npos) << "it started: " << r.output;
+    // One line: no Python message (int()'s), no tag XML.
+    EXPECT_EQ(r.output.find("invalid literal"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("xml is"), std::string::npos) << r.output;
+    const ShellResult nodes = runShell("roslaunch --nodes quadruped_launch train.launch num_sims:=" + n);
+    EXPECT_NE(nodes.status, 0) << nodes.output;
+    EXPECT_NE(nodes.output.find("num_sims:=" + n + " is not supported"), std::string::npos) << nodes.output;
+    EXPECT_EQ(nodes.output.find("xml is"), std::string::npos) << nodes.output;
   }
   for (const std::string n : {"1", "4"}) {
     const ShellResult r = runShell("roslaunch --nodes quadruped_launch train.launch num_sims:=" + n);
