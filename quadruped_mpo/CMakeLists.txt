@@ -197,6 +197,7 @@ endif()
 add_library(quadruped_mpo_node_logic STATIC
   nodes/step_stream.cpp
   nodes/applied_action.cpp
+  nodes/parameter_errors.cpp
   nodes/mirror_from_message.cpp
   nodes/statistics_message.cpp
 )
@@ -227,7 +228,7 @@ install(TARGETS train_from_bag RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINAT
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_learner_node_logic nodes/test/test_learner_node_logic.cpp)
-  target_link_libraries(test_learner_node_logic quadruped_mpo_node_logic quadruped_move_mirror ${GTEST_MAIN_LIBRARIES})
+  target_link_libraries(test_learner_node_logic quadruped_mpo_node_logic quadruped_mpo_agent quadruped_move_mirror ${GTEST_MAIN_LIBRARIES})
 endif()
 
 # libFuzzer targets (-DQUADRUPED_FUZZ=ON, launch_scripts/scripts/fuzz.sh) and the gtest replaying their corpus.

@@ -228,7 +228,9 @@ TEST(LaunchFiles, RoslaunchCheckedExitsNonZeroWhenTheLearnerFails) {
   // A bad learner parameter: the learner ends at start-up, and with it (required) the launch.
   const ShellResult failed = runShell(trainCommand(checked, dir + "/failed", "batch:=-5"));
   EXPECT_EQ(failed.status, 1) << failed.output;
-  EXPECT_NE(failed.output.find("batch_size = -5 is invalid"), std::string::npos) << failed.output;
+  EXPECT_NE(failed.output.find("parameter ~batch_size = -5 is invalid"), std::string::npos) << failed.output;
+  EXPECT_NE(failed.output.find("batch:="), std::string::npos) << failed.output;
+  EXPECT_EQ(failed.output.find("MpoConfig"), std::string::npos) << failed.output;
   EXPECT_NE(failed.output.find("roslaunch_checked: node learner"), std::string::npos) << failed.output;
   // Plain roslaunch says 0 for the same run: why the wrapper exists.
   const ShellResult plain = runShell(trainCommand("roslaunch", dir + "/plain", "batch:=-5"));

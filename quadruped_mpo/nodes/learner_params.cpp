@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "parameter_errors.h"
 #include "quadruped_mpo/agent_fields.h"
 #include "quadruped_mpo/presets.h"
 #include "quadruped_mpo/product_precision.h"
@@ -39,8 +40,12 @@ quadruped_mpo::AgentConfig readAgentConfig(ParamReader* reader) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("parameter ~mode: ") + e.what());
   }
-  // The config's own checks name its fields, which are the parameters' names.
-  config.validate();
+  // The config's own checks name its fields, which are the parameters' names: said as parameters.
+  try {
+    config.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(asParameterMessage(e.what()));
+  }
   return config;
 }
 

@@ -4,6 +4,8 @@
 
 #include "applied_action.h"
 #include "mirror_from_message.h"
+#include "parameter_errors.h"
+#include "quadruped_mpo/agent_config.h"
 #include "quadruped_symmetry/move_mirror.h"
 #include "step_stream.h"
 
@@ -131,6 +133,28 @@ TEST(AppliedAction, OnlyTheLearnersOwnAnswerToTheStepBeforeIsItsOwn) {
             std::string::npos);
   EXPECT_NE(foreignAnswer(static_cast<std::uint8_t>(AppliedBy::kNone), 0, {0, 0, 0}, 7, answer), "");
   EXPECT_NE(foreignAnswer(9, 7, answer, 7, answer).find("unknown"), std::string::npos);
+}
+
+TEST(ParameterErrors, TheAgentsChecksAreSaidAsTheParametersAndTheirLaunchArguments) {
+  quadruped_mpo::AgentConfig config;
+  config.mpo.batch_size = -5;
+  std::string message;
+  try {
+    config.validate();
+  } catch (const std::invalid_argument& e) {
+    message = quadruped_mpo_node::asParameterMessage(e.what());
+  }
+  EXPECT_EQ(message.rfind("parameter ~batch_size = -5 is invalid", 0), 0u) << message;
+  EXPECT_NE(message.find("batch:="), std::string::npos) << message;
+  EXPECT_EQ(message.find("MpoConfig"), std::string::npos) << message;
+  // A field set under its own name: the parameter alone; an agent field likewise.
+  EXPECT_EQ(quadruped_mpo_node::asParameterMessage("MpoConfig.n_step = 0 is invalid: must be >= 1"),
+            "parameter ~n_step = 0 is invalid: must be >= 1");
+  EXPECT_EQ(quadruped_mpo_node::asParameterMessage("AgentConfig.evaluation_interval = -1 is invalid: x"),
+            "parameter ~evaluation_interval = -1 is invalid: x");
+  EXPECT_NE(quadruped_mpo_node::asParameterMessage("MpoConfig.policy_learning_rate = 0 is invalid: x").find("learning_rate:="),
+            std::string::npos);
+  EXPECT_EQ(quadruped_mpo_node::asParameterMessage("something else"), "something else");
 }
 
 TEST(MirrorFromMessage, TheSymmetryNodesMapIsTheLibrarysMirror) {
