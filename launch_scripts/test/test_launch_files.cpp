@@ -240,6 +240,13 @@ TEST(LaunchFiles, RoslaunchCheckedExitsNonZeroWhenTheLearnerFails) {
       runShell(trainCommand(checked, dir + "/ok", "max_environment_steps:=200 episode_steps:=100 evaluation_interval:=0"));
   EXPECT_EQ(ok.status, 0) << ok.output;
   EXPECT_EQ(runShell("grep -q '^reason=the budget was reached' " + dir + "/ok/done").status, 0) << ok.output;
+  // Each node says in one INFO line what it was given; each parameter's value is DEBUG only.
+  EXPECT_EQ(ok.output.find(": param ~"), std::string::npos) << ok.output;
+  for (const std::string node : {"sim_node", "symmetry_node", "learner"}) {
+    EXPECT_NE(ok.output.find(node + ": "), std::string::npos) << node << ":\n" << ok.output;
+    EXPECT_NE(ok.output.find(" parameters, "), std::string::npos) << ok.output;
+  }
+  EXPECT_NE(ok.output.find("~max_environment_steps = 200"), std::string::npos) << ok.output;
   runShell("rm -rf " + dir);
 }
 

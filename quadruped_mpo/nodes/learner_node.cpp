@@ -144,6 +144,7 @@ class LearnerNode {
     // Acting and storing only: the free-running schedule without its learner thread never steps.
     if (!config_.learning) agent_config_.schedule = quadruped_mpo::LearnerSchedule::kFreeRunning;
     reader.warnUnknown();
+    reader.logSummary();
   }
 
   // The agent, with the mirror map when one is used, and the run around it (resumed from a

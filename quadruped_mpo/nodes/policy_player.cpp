@@ -47,6 +47,7 @@ class PolicyPlayer {
     reader.read("episodes", &episodes_);
     reader.read("sim_namespace", &sim_namespace);
     reader.warnUnknown();
+    reader.logSummary();
     if (checkpoint.empty()) throw std::invalid_argument("parameter ~checkpoint is not set: a run's checkpoint.bin");
     if (episodes_ < 0) throw std::invalid_argument("parameter ~episodes = " + std::to_string(episodes_) + " is negative");
     std::optional<quadruped_sim::Task> run_task;

@@ -57,6 +57,7 @@ class LockstepDriver {
     reader.read("shutdown_when_done", &config_.shutdown_when_done);
     reader.read("max_rate", &config_.max_rate);
     reader.warnUnknown();
+    reader.logSummary();
     config_.validate();
     actions_ = std::make_unique<SeededActions>(static_cast<uint64_t>(config_.seed), MoveEnv::kActionSize,
                                                config_.action_low, config_.action_high);

@@ -222,6 +222,7 @@ class SimNode {
     reader.read("idle_rate", &config_.idle_rate);
     reader.read("clock_runs_while_paused", &config_.clock_runs_while_paused);
     reader.warnUnknown();
+    reader.logSummary();
     config_.validate();
   }
 

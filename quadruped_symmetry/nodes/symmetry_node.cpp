@@ -274,6 +274,7 @@ int main(int argc, char** argv) {
     reader.read("tf_rate", &config.tf_rate);
     reader.read("publish_twin", &config.publish_twin);
     reader.warnUnknown();
+    reader.logSummary();
     config.validate();
   } catch (const std::invalid_argument& e) {
     ROS_FATAL("%s", e.what());

@@ -37,6 +37,6 @@ install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_quadruped_common test/test_atomic_file.cpp test/test_csv_writer.cpp)
+  catkin_add_gtest(test_quadruped_common test/test_atomic_file.cpp test/test_csv_writer.cpp test/test_param_summary.cpp)
   target_link_libraries(test_quadruped_common ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
 endif()

@@ -1,5 +1,7 @@
 #include "quadruped_common/param_reader.h"
 
+#include "quadruped_common/param_summary.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
@@ -67,7 +69,9 @@ std::string listText(const std::vector<T>& values) {
 
 bool ParamReader::fetch(const std::string& name, XmlRpc::XmlRpcValue* value) {
   known_.insert(name);
-  return pnh_.getParam(name, *value);
+  const bool set = pnh_.getParam(name, *value);
+  if (set) set_names_.insert(name);
+  return set;
 }
 
 void ParamReader::wrongType(const std::string& name, XmlRpc::XmlRpcValue& value, const char* expected) const {
@@ -81,8 +85,18 @@ void ParamReader::wrongType(const std::string& name, XmlRpc::XmlRpcValue& value,
                               text + "), expected " + expected);
 }
 
-void ParamReader::log(const std::string& name, const std::string& text) const {
-  ROS_INFO("%s: param ~%s = %s", node_.c_str(), name.c_str(), text.c_str());
+void ParamReader::log(const std::string& name, const std::string& text) {
+  ROS_DEBUG("%s: param ~%s = %s", node_.c_str(), name.c_str(), text.c_str());
+  if (set_names_.count(name)) {
+    for (const auto& entry : set_) {
+      if (entry.first == name) return;
+    }
+    set_.emplace_back(name, text);
+  }
+}
+
+void ParamReader::logSummary() const {
+  ROS_INFO("%s", parameterSummary(node_, known_.size(), set_).c_str());
 }
 
 void ParamReader::read(const std::string& name, int* value) {

@@ -8,12 +8,14 @@
 #include <cstdint>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace quadruped_common {
 
 // Reads a private parameter that holds the default on entry and the value taken on return, and
-// logs "<node>: param ~name = value". A parameter set with the wrong type (a list for a number, a
+// logs "<node>: param ~name = value" at DEBUG; logSummary() says in one INFO line how many were
+// read and which were set (param_summary.h). A parameter set with the wrong type (a list for a number, a
 // float for an integer, a negative seed) throws std::invalid_argument naming it and what it
 // holds, instead of silently keeping the default. Floats accept integers ("1" for 1.0);
 // a string list also accepts one comma-separated string ("sim0,sim1").
@@ -37,16 +39,20 @@ class ParamReader {
   // Warns "<node>: parameter ~x is set but is not a parameter of this node (a typo?); ignored"
   // for each of unknown().
   void warnUnknown() const;
+  // One INFO line: the count of parameters read and the set ones with their values.
+  void logSummary() const;
 
  private:
   // The parameter's value when set; false when unset.
   bool fetch(const std::string& name, XmlRpc::XmlRpcValue* value);
   [[noreturn]] void wrongType(const std::string& name, XmlRpc::XmlRpcValue& value, const char* expected) const;
-  void log(const std::string& name, const std::string& text) const;
+  void log(const std::string& name, const std::string& text);
 
   ros::NodeHandle pnh_;
   std::string node_;
   std::set<std::string> known_;
+  std::set<std::string> set_names_;                          // read and set on the server
+  std::vector<std::pair<std::string, std::string>> set_;     // those, in reading order, with their values
 };
 
 }  // namespace quadruped_common
