@@ -14,6 +14,7 @@
   <arg name="max_gradient_steps" default="0" doc="stop after this many gradient steps; 0: no limit"/>
   <arg name="output_dir" default="$(env HOME)/.ros/quadruped_train" doc="checkpoint, learning curve, configuration and done file"/>
   <arg name="resume" default="none" doc="none: afresh | auto: output_dir's checkpoint if any | a checkpoint file"/>
+  <arg name="overwrite" default="false" doc="resume none: replace the run output_dir holds (false: such a directory is refused)"/>
   <arg name="checkpoint_every_steps" default="20000" doc="env steps between periodic checkpoints (0: only at the end)"/>
   <!-- The learner's hyper-parameters: "preset" leaves a field at the preset's value (presets.h;
        the defaults are in MpoConfig / AgentConfig and the README). -->
@@ -55,6 +56,7 @@
     <param name="max_gradient_steps" value="$(arg max_gradient_steps)"/>
     <param name="checkpoint_dir" value="$(arg output_dir)"/>
     <param name="resume" type="str" value="$(eval '' if arg('resume') in ('', 'none') else arg('resume'))"/>
+    <param name="overwrite" value="$(arg overwrite)"/>
     <param name="checkpoint_every_steps" value="$(arg checkpoint_every_steps)"/>
     <param name="preset" value="$(arg preset)"/>
     <param if="$(eval arg('policy_layers') != 'preset')" name="policy_layers" type="str" value="$(arg policy_layers)"/>

@@ -29,6 +29,7 @@
   <arg name="max_gradient_steps" default="0" doc="stop after this many gradient steps; 0: no limit"/>
   <arg name="output_dir" default="$(env HOME)/.ros/quadruped_train" doc="checkpoint, learning curve, configuration and done file"/>
   <arg name="resume" default="none" doc="none: afresh | auto: output_dir's checkpoint if any | a checkpoint file"/>
+  <arg name="overwrite" default="false" doc="resume none: replace the run output_dir holds (false: such a directory is refused)"/>
   <arg name="checkpoint_every_steps" default="20000" doc="env steps between periodic checkpoints (0: only at the end)"/>
   <!-- The learner's hyper-parameters, as learner.launch documents them: "preset" keeps the
        preset's value; config:=FILE.yaml sets any learner parameter (the arguments win over it). -->
@@ -124,6 +125,7 @@
     <arg name="max_gradient_steps" value="$(arg max_gradient_steps)"/>
     <arg name="output_dir" value="$(arg output_dir)"/>
     <arg name="resume" value="$(arg resume)"/>
+    <arg name="overwrite" value="$(arg overwrite)"/>
     <arg name="checkpoint_every_steps" value="$(arg checkpoint_every_steps)"/>
     <arg name="preset" value="$(arg preset)"/>
     <arg name="config" value="$(arg config)"/>

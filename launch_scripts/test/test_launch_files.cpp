@@ -224,6 +224,7 @@ std::string trainCommand(const std::string& launcher, const std::string& dir, co
 
 TEST(LaunchFiles, RoslaunchCheckedExitsNonZeroWhenTheLearnerFails) {
   const std::string dir = ::testing::TempDir() + "quadruped_roslaunch_checked";
+  runShell("rm -rf " + dir);
   const std::string checked = "rosrun quadruped_launch roslaunch_checked.py";
   // A bad learner parameter: the learner ends at start-up, and with it (required) the launch.
   const ShellResult failed = runShell(trainCommand(checked, dir + "/failed", "batch:=-5"));
@@ -247,6 +248,14 @@ TEST(LaunchFiles, RoslaunchCheckedExitsNonZeroWhenTheLearnerFails) {
     EXPECT_NE(ok.output.find(" parameters, "), std::string::npos) << ok.output;
   }
   EXPECT_NE(ok.output.find("~max_environment_steps = 200"), std::string::npos) << ok.output;
+  // Into the same directory again: refused, naming the run and how to resume or replace it.
+  const ShellResult again =
+      runShell(trainCommand(checked, dir + "/ok", "max_environment_steps:=200 episode_steps:=100 evaluation_interval:=0"));
+  EXPECT_EQ(again.status, 1) << again.output;
+  EXPECT_NE(again.output.find("already holds a run"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("resume:=auto"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("overwrite:=true"), std::string::npos) << again.output;
+  EXPECT_EQ(runShell("grep -q '^reason=the budget was reached' " + dir + "/ok/done").status, 0) << "the run was changed";
   runShell("rm -rf " + dir);
 }
 

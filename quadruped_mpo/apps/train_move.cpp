@@ -3,7 +3,7 @@
 //       --env-steps 200000 --output-dir results/walk_augmented_b256_s0 [--resume]
 // Writes learning_curve.csv (a row per episode), checkpoint.bin, config.txt, arguments.txt and, at
 // the end, done. Exit status 0 when the run finished (or was done already), 1 when it failed, 2
-// for bad arguments.
+// for bad arguments (an output directory that holds a run, without --resume or --overwrite).
 #include <Eigen/Core>
 
 #include <iostream>
@@ -38,6 +38,9 @@ int main(int argc, char** argv) {
   }
   try {
     quadruped_mpo::runExperiment(parsed.config, std::cout);
+  } catch (const quadruped_mpo::ExistingRun& e) {
+    std::cerr << "train_move: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "train_move: " << e.what() << "\n";
     return 1;

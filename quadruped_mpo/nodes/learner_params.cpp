@@ -93,9 +93,10 @@ constexpr const char* kUsage =
     "  the MPO learner behind the sims' step topics; its private parameters:\n"
     "  ~preset default|paper, ~condition normal|augmented, ~mode lockstep|free, ~sim_namespaces '',\n"
     "  ~mirror_map_topic mirror_map, ~use_mirror true, ~checkpoint_dir learner, ~csv_path '',\n"
-    "  ~resume ''|auto|FILE, ~checkpoint_every_steps 20000, ~max_environment_steps 0, ~max_gradient_steps 0,\n"
-    "  ~learning true, ~statistics_period 1.0, ~threads 1, ~matmul_precision float32, ~wait_for_subscribers 0,\n"
-    "  ~action_subscribers 1, ~answer_timeout 10.0, ~shutdown_grace 5.0, ~record_bag '' (learner_params.h says what each does)\n"
+    "  ~resume ''|auto|FILE, ~overwrite false, ~checkpoint_every_steps 20000, ~max_environment_steps 0,\n"
+    "  ~max_gradient_steps 0, ~learning true, ~statistics_period 1.0, ~threads 1, ~matmul_precision float32,\n"
+    "  ~wait_for_subscribers 0, ~action_subscribers 1, ~answer_timeout 10.0, ~shutdown_grace 5.0, ~record_bag ''\n"
+    "  (learner_params.h says what each does)\n"
     "  and the agent's hyper-parameters (agent_fields.h; defaults of the preset default):\n";
 
 std::string scheduleText(bool learning, const quadruped_mpo::AgentConfig& config) {
@@ -116,6 +117,7 @@ LearnerNodeConfig readNodeConfig(ParamReader* reader) {
   reader->read("checkpoint_dir", &config.checkpoint_dir);
   reader->read("csv_path", &config.csv_path);
   reader->read("resume", &config.resume);
+  reader->read("overwrite", &config.overwrite);
   reader->read("checkpoint_every_steps", &config.checkpoint_every_steps);
   reader->read("max_environment_steps", &config.max_environment_steps);
   reader->read("max_gradient_steps", &config.max_gradient_steps);
@@ -137,6 +139,8 @@ quadruped_mpo::TrainingRunConfig nodeRunConfig(const LearnerNodeConfig& node, co
   quadruped_mpo::TrainingRunConfig run;
   run.output_dir = node.checkpoint_dir;
   run.curve_path = node.csv_path;
+  run.overwrite = node.overwrite;
+  run.start_options = "~resume auto (train.launch resume:=auto) continues it, ~overwrite true (overwrite:=true) replaces it";
   if (node.resume == "auto") {
     run.start = quadruped_mpo::RunStart::kResume;
   } else if (!node.resume.empty()) {

@@ -30,6 +30,7 @@ struct LearnerNodeConfig {
   std::string checkpoint_dir = "learner";  // the run's directory; relative: the node's working directory (ROS_HOME)
   std::string csv_path;                    // "": <checkpoint_dir>/learning_curve.csv
   std::string resume;                      // "": a fresh run; "auto": checkpoint_dir's if present; or a file
+  bool overwrite = false;                  // a fresh run replaces one in checkpoint_dir (else it is refused)
   int checkpoint_every_steps = static_cast<int>(quadruped_mpo::TrainingRunConfig().checkpoint_every_steps);
   int max_environment_steps = 0;           // stop after the episode that reaches it (0: no limit)
   int max_gradient_steps = 0;              // the same for gradient steps (0: no limit)

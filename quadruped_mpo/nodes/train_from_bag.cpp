@@ -59,7 +59,7 @@ BagArguments parseArguments(const std::vector<std::string>& arguments) {
     if (arg == "--bag") parsed.bag = arguments[++i];
     else if (arg == "--step-topic") parsed.step_topic = arguments[++i];
     else if (arg == "--action-topic") parsed.action_topic = arguments[++i];
-    else if (arg == "--resume") throw std::invalid_argument("--resume is not supported: a bag run starts afresh");
+    else if (arg == "--resume") throw std::invalid_argument("--resume is not supported: a bag run starts afresh (--overwrite replaces a run)");
     else if (arg == "--task" || arg == "--episode-steps") throw std::invalid_argument(arg + " is the bag's, not an option here");
     else {
       given.push_back(arg);
@@ -97,6 +97,7 @@ int run(const BagArguments& args) {
   quadruped_mpo::Agent agent(config.agent, quadruped_mpo::MpoMirror{mirror.observation, mirror.action});
   quadruped_mpo::TrainingRunConfig run_config = quadruped_mpo::trainingRunConfig(config);
   run_config.start = quadruped_mpo::RunStart::kFresh;
+  run_config.start_options = "--overwrite replaces it; a bag run starts afresh";
   run_config.description = "bag=" + args.bag + "\nstep_topic=" + args.step_topic + "\naction_topic=" +
                            args.action_topic + "\ncondition=" + quadruped_mpo::toString(config.condition) + '\n';
   run_config.arguments = args.experiment_arguments;
@@ -162,6 +163,9 @@ int main(int argc, char** argv) {
   }
   try {
     return run(parsed);
+  } catch (const quadruped_mpo::ExistingRun& e) {
+    std::cerr << "train_from_bag: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "train_from_bag: " << e.what() << "\n";
     return 1;

@@ -317,6 +317,20 @@ TEST_F(StudyEndToEnd, TrainMoveRefusesBadArgumentsNamingThem) {
   EXPECT_EQ(run(shellQuote(kTrainMove) + " --output-dir " + shellQuote(dir_ + "/x") + " --env-steps 10 --batch-size 0", log), 2);
   EXPECT_NE(quadruped_common::readWholeFile(log).find("batch_size"), std::string::npos);
   EXPECT_FALSE(exists(dir_ + "/x"));
+  // A directory that holds a run is refused unless resumed or overwritten on purpose.
+  const std::string again = shellQuote(kTrainMove) + " --output-dir " + shellQuote(dir_ + "/y") +
+                            " --env-steps 20 --episode-steps 10 --quiet --policy-layers 8 --critic-layers 8";
+  ASSERT_EQ(run(again, log), 0);
+  const std::string curve = quadruped_common::readWholeFile(dir_ + "/y/learning_curve.csv");
+  EXPECT_EQ(run(again, log), 2);
+  EXPECT_NE(quadruped_common::readWholeFile(log).find("already holds a run (checkpoint.bin, learning_curve.csv, done)"),
+            std::string::npos)
+      << quadruped_common::readWholeFile(log);
+  EXPECT_NE(quadruped_common::readWholeFile(log).find("--overwrite"), std::string::npos);
+  EXPECT_EQ(quadruped_common::readWholeFile(dir_ + "/y/learning_curve.csv"), curve) << "the refused run changed the curve";
+  EXPECT_EQ(run(again + " --resume", log), 0);  // done already: nothing to run
+  EXPECT_EQ(run(again + " --overwrite", log), 0);
+  EXPECT_TRUE(exists(dir_ + "/y/done"));
   // gait_symmetry parses its numbers whole: "ten" and "3x" are refused naming the flag.
   for (const char* episodes : {"ten", "3x"}) {
     EXPECT_EQ(run(shellQuote(kGaitSymmetry) + " --run-dir " + shellQuote(dir_) + " --episodes " + episodes, log), 2);

@@ -159,6 +159,54 @@ TEST(TrainingRun, ResumedRunContinuesTheUninterruptedCurveRowForRow) {
   EXPECT_FALSE(std::filesystem::exists(parts + "/" + RunFiles::kDone));  // no longer done
 }
 
+TEST(TrainingRun, AFreshRunIntoADirectoryThatHoldsARunIsRefusedUnlessItOverwrites) {
+  const std::string dir = scratch("existing");
+  {
+    Agent agent(testing::tinyConfig(), testing::toyMirror());
+    ToyEnv env(kEpisodeSteps);
+    TrainingRun run(runConfig(dir, 20), &agent);
+    ASSERT_TRUE(run.open());
+    drive(run, agent, env);
+    run.finish("budget");
+  }
+  const std::string curve = quadruped_common::readWholeFile(dir + "/" + RunFiles::kCurve);
+  const std::string checkpoint = quadruped_common::readWholeFile(dir + "/" + RunFiles::kCheckpoint);
+  Agent agent(testing::tinyConfig(), testing::toyMirror());
+  TrainingRunConfig config = runConfig(dir, 20);
+  config.start_options = "--resume or --overwrite";
+  TrainingRun refused(config, &agent);
+  try {
+    refused.open();
+    FAIL() << "a fresh run replaced the one in " << dir;
+  } catch (const ExistingRun& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'" + dir + "' already holds a run (checkpoint.bin, learning_curve.csv, done)"),
+              std::string::npos) << what;
+    EXPECT_NE(what.find("(--resume or --overwrite)"), std::string::npos) << what;
+  }
+  // Nothing was changed.
+  EXPECT_EQ(quadruped_common::readWholeFile(dir + "/" + RunFiles::kCurve), curve);
+  EXPECT_EQ(quadruped_common::readWholeFile(dir + "/" + RunFiles::kCheckpoint), checkpoint);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/" + RunFiles::kDone));
+  // A curve alone (a run that never checkpointed) counts as a run too.
+  const std::string curve_only = scratch("curve_only");
+  std::filesystem::create_directories(curve_only);
+  quadruped_common::writeFileAtomically(curve_only + "/" + RunFiles::kCurve, curve);
+  TrainingRun also_refused(runConfig(curve_only, 20), &agent);
+  EXPECT_THROW(also_refused.open(), ExistingRun);
+  // On purpose: replaced.
+  config.overwrite = true;
+  TrainingRun overwritten(config, &agent);
+  ASSERT_TRUE(overwritten.open());
+  EXPECT_FALSE(std::filesystem::exists(dir + "/" + RunFiles::kDone));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/" + RunFiles::kCheckpoint));
+  // An empty directory is no run.
+  const std::string empty = scratch("empty");
+  std::filesystem::create_directories(empty);
+  TrainingRun fresh(runConfig(empty, 20), &agent);
+  EXPECT_TRUE(fresh.open());
+}
+
 TEST(TrainingRun, ResumeDropsTheRowsWrittenAfterTheCheckpoint) {
   const std::string dir = scratch("rows_after");
   Agent agent(testing::tinyConfig(), testing::toyMirror());

@@ -35,8 +35,10 @@ struct ExperimentConfig {
   std::int64_t checkpoint_every_steps = 20000;
   // Continue from output_dir's checkpoint (rows after it are dropped from the CSV) or, without
   // one, start afresh; a run whose done marker shows the budgets met is not run again (a larger
-  // budget continues it). Without resume the directory's files are replaced.
+  // budget continues it). Without resume a directory that holds a run is refused unless overwrite
+  // (then its files are replaced).
   bool resume = false;
+  bool overwrite = false;
   bool progress = true;  // a line per episode on the progress stream
   // The command line that made this config (experiment_arguments.h), saved with the run so that
   // its checkpoint can be read back with the same config later; empty: not saved.

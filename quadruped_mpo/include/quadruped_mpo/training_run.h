@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,7 +33,8 @@ struct RunFiles {
 
 // How a run starts.
 enum class RunStart {
-  kFresh,   // the directory's checkpoint, curve and done marker are replaced
+  kFresh,   // a new run: a directory that already holds one (its checkpoint, curve or done marker)
+            // is refused unless TrainingRunConfig::overwrite says to replace it
   kResume,  // from the directory's checkpoint when there is one (else afresh); a run whose done
             // marker shows the budgets met is not run again (a larger budget continues it)
   kFile,    // from the checkpoint file resume_file (the curve continues in the directory)
@@ -43,6 +45,10 @@ struct TrainingRunConfig {
   std::string curve_path;  // "": <output_dir>/learning_curve.csv
   RunStart start = RunStart::kFresh;
   std::string resume_file;  // kFile only
+  bool overwrite = false;   // kFresh: replace a run already in output_dir instead of refusing it
+  // How the driver's user resumes or overwrites (train_move: "--resume ... --overwrite ..."), for
+  // the refusal of an existing run.
+  std::string start_options;
 
   // The run ends at the first episode end at which either budget is met (0: no budget of that
   // kind), once the evaluation block then running is complete. No budget at all: it runs until
@@ -94,7 +100,8 @@ class TrainingRun {
   // Opens the run: the directory, a done run skipped (false: nothing to run), the agent loaded
   // from the checkpoint when resuming (the curve's rows after it dropped), config.txt,
   // arguments.txt and the curve. Throws std::runtime_error naming the file when one cannot be
-  // read or written (the agent is then as it was).
+  // read or written (the agent is then as it was), and ExistingRun, changing nothing, for a fresh
+  // run into a directory that holds one without overwrite.
   bool open();
   void setRowHook(RowHook hook) { row_hook_ = std::move(hook); }
   // The rates of the done marker count from here (open() starts the clock; a driver that then
@@ -155,6 +162,13 @@ class TrainingRun {
   double start_seconds_ = 0;
   bool open_ = false;
   bool finished_ = false;
+};
+
+// A fresh run refused: its directory holds a run already (what() names it, its files and the
+// driver's start_options).
+class ExistingRun : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // Keeps the header and the rows of path whose "episode" column is at most episodes (rewritten

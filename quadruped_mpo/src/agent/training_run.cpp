@@ -86,6 +86,19 @@ void TrainingRun::say(const std::string& line) const {
 }
 
 bool TrainingRun::open() {
+  // A fresh run does not replace another one unless told to.
+  if (config_.start == RunStart::kFresh && !config_.overwrite) {
+    std::string found;
+    for (const std::string& path : {checkpoint_path_, curve_path_, done_path_}) {
+      if (fileExists(path)) found += (found.empty() ? "" : ", ") + std::filesystem::path(path).filename().string();
+    }
+    if (!found.empty()) {
+      throw ExistingRun("'" + config_.output_dir + "' already holds a run (" + found +
+                        "): resume it or overwrite it on purpose" +
+                        (config_.start_options.empty() ? "" : " (" + config_.start_options + ")") +
+                        "; nothing was changed");
+    }
+  }
   // The directory; a finished run is not run again.
   makeDirectories(config_.output_dir, "output");
   if (config_.start == RunStart::kResume && fileExists(done_path_)) {

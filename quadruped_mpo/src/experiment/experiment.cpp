@@ -49,6 +49,8 @@ TrainingRunConfig trainingRunConfig(const ExperimentConfig& config) {
   TrainingRunConfig run;
   run.output_dir = config.output_dir;
   run.start = config.resume ? RunStart::kResume : RunStart::kFresh;
+  run.overwrite = config.overwrite;
+  run.start_options = "--resume continues it, --overwrite replaces it";
   run.environment_step_budget = config.environment_step_budget;
   run.gradient_step_budget = config.gradient_step_budget;
   run.checkpoint_every_steps = config.checkpoint_every_steps;

@@ -28,6 +28,7 @@ constexpr const char* kRunUsage =
     "  --checkpoint-every N         training env steps between checkpoints, at the next episode end\n"
     "                               (20000; 0: only at the end)\n"
     "  --resume                     continue from DIR's checkpoint; skip a run marked done\n"
+    "  --overwrite                  replace the run DIR holds (without it, or --resume, DIR's run is refused)\n"
     "  --action-space canonical|raw policy [-1, 1] mapped onto each actuator's range (canonical), or clipped (raw)\n"
     "  --learning-rate X            Adam rate of policy and critic alike (3e-4)\n"
     "  --threads T                  Eigen/OpenMP threads of the learner (1)\n"
@@ -58,7 +59,7 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
   for (std::size_t i = 0; i + 1 < arguments.size(); ++i) {
     if (arguments[i] == "--preset") config.agent = presetConfig(arguments[i + 1]);
   }
-  // Every option takes one value except the flags --resume, --quiet and --help.
+  // Every option takes one value except the flags --resume, --overwrite, --quiet and --help.
   for (std::size_t i = 0; i < arguments.size(); ++i) {
     const std::string& arg = arguments[i];
     if (arg == "--help" || arg == "-h") {
@@ -67,6 +68,10 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
     }
     if (arg == "--resume") {
       config.resume = true;
+      continue;
+    }
+    if (arg == "--overwrite") {
+      config.overwrite = true;
       continue;
     }
     if (arg == "--quiet") {
