@@ -190,38 +190,55 @@ class SymmetryNode {
     }
   }
 
-  // world -> mirrored/torso from the latest world -> torso, once per new source transform.
+  // world -> mirrored/torso, once per new time at which the robot is known: the latest time at
+  // which the torso and every link known on tf are (robot_state_publisher sends the links a moment
+  // after the sim sends the torso), so that the twin's place is computed from one pose of the robot.
   void onTfTimer(const ros::TimerEvent&) {
-    geometry_msgs::TransformStamped source;
+    const std::string torso_frame = config_.source_prefix + config_.base_frame;
+    ros::Time stamp;
     try {
-      source = buffer_.lookupTransform(config_.world_frame, config_.source_prefix + config_.base_frame, ros::Time(0));
+      stamp = buffer_.lookupTransform(config_.world_frame, torso_frame, ros::Time(0)).header.stamp;
     } catch (const tf2::TransformException& e) {
-      ROS_INFO_THROTTLE(10.0, "%s: waiting for %s -> %s%s: %s", kNode, config_.world_frame.c_str(),
-                        config_.source_prefix.c_str(), config_.base_frame.c_str(), e.what());
+      ROS_INFO_THROTTLE(10.0, "%s: waiting for %s -> %s: %s", kNode, config_.world_frame.c_str(), torso_frame.c_str(),
+                        e.what());
       return;
     }
-    if (source.header.stamp == last_stamp_ && !last_stamp_.isZero()) return;
-    last_stamp_ = source.header.stamp;
-    // The robot's balls: the torso's, and each link's where its frame is (its latest pose on the
-    // torso), or about the torso with its chain's reach while it is not known.
-    const Eigen::Isometry3d torso = tf2::transformToEigen(source);
-    std::vector<quadruped_symmetry::BoundingBall> balls;
-    for (const quadruped_symmetry::LinkBall& b : base_balls_) balls.push_back({torso * b.centre, b.radius});
-    const std::string torso_frame = config_.source_prefix + config_.base_frame;
-    for (const Link& link : links_) {
+    std::vector<bool> known(links_.size(), false);
+    for (std::size_t i = 0; i < links_.size(); ++i) {
       try {
-        const Eigen::Isometry3d world_link =
-            torso * tf2::transformToEigen(buffer_.lookupTransform(torso_frame, link.frame, ros::Time(0)));
-        for (const quadruped_symmetry::LinkBall& b : link.balls) balls.push_back({world_link * b.centre, b.radius});
+        const ros::Time t = buffer_.lookupTransform(config_.world_frame, links_[i].frame, ros::Time(0)).header.stamp;
+        known[i] = true;
+        if (t < stamp) stamp = t;
       } catch (const tf2::TransformException&) {
-        balls.push_back({torso.translation(), link.reach});
       }
     }
+    if (stamp == last_stamp_ && !last_stamp_.isZero()) return;
+    Eigen::Isometry3d torso;
+    std::vector<quadruped_symmetry::BoundingBall> balls;
+    try {
+      torso = tf2::transformToEigen(buffer_.lookupTransform(config_.world_frame, torso_frame, stamp));
+      for (const quadruped_symmetry::LinkBall& b : base_balls_) balls.push_back({torso * b.centre, b.radius});
+      for (std::size_t i = 0; i < links_.size(); ++i) {
+        // The robot's balls: each link's shapes where its frame is, or about the torso with its
+        // chain's reach while the link is not on tf.
+        if (!known[i]) {
+          balls.push_back({torso.translation(), links_[i].reach});
+          continue;
+        }
+        const Eigen::Isometry3d world_link =
+            tf2::transformToEigen(buffer_.lookupTransform(config_.world_frame, links_[i].frame, stamp));
+        for (const quadruped_symmetry::LinkBall& b : links_[i].balls) balls.push_back({world_link * b.centre, b.radius});
+      }
+    } catch (const tf2::TransformException& e) {
+      ROS_DEBUG("%s: the robot at %.3f s: %s", kNode, stamp.toSec(), e.what());
+      return;
+    }
+    last_stamp_ = stamp;
     const double torso_y = torso.translation().y();
     const double offset = quadruped_symmetry::twinOffset(config_.offset_y, torso_y, balls, config_.twin_clearance);
     geometry_msgs::TransformStamped out = tf2::eigenToTransform(
         quadruped_symmetry::mirrorPose(torso, quadruped_symmetry::twinShift(torso_y, offset)));
-    out.header.stamp = source.header.stamp.isZero() ? ros::Time::now() : source.header.stamp;
+    out.header.stamp = stamp.isZero() ? ros::Time::now() : stamp;
     out.header.frame_id = config_.world_frame;
     out.child_frame_id = config_.mirrored_prefix + config_.base_frame;
     broadcaster_.sendTransform(out);
