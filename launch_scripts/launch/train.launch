@@ -29,6 +29,7 @@
   <arg name="max_gradient_steps" default="0" doc="stop after this many gradient steps; 0: no limit"/>
   <arg name="output_dir" default="$(env HOME)/.ros/quadruped_train" doc="checkpoint, learning curve, configuration and done file"/>
   <arg name="resume" default="none" doc="none: afresh | auto: output_dir's checkpoint if any | a checkpoint file"/>
+  <arg name="overwrite" default="false" doc="resume none: replace the run output_dir holds (false: such a directory is refused)"/>
   <arg name="checkpoint_every_steps" default="20000" doc="env steps between periodic checkpoints (0: only at the end)"/>
   <!-- The learner's hyper-parameters, as learner.launch documents them: "preset" keeps the
        preset's value; config:=FILE.yaml sets any learner parameter (the arguments win over it). -->
@@ -63,8 +64,10 @@
   <arg name="bag" default="$(arg output_dir)/training.bag" doc="record: the bag's path"/>
   <arg name="visual" default="$(arg rviz)" doc="the sims' robot topics (joint_states, tf, odom, ...), the robot_state_publishers and the mirrored twin; default: with rviz"/>
 
-  <!-- Refused at start-up, naming the argument: this file starts sims 1 to 4 only. -->
-  <arg name="num_sims_is_1_to_4" value="$(eval 1 if 1 &lt;= int(arg('num_sims')) &lt;= 4 else int('num_sims:=%s is not supported: train.launch starts 1 to 4 sims on this machine (more: remote_sims)' % arg('num_sims')))"/>
+  <!-- Refused at start-up in one line, naming the argument: this file starts sims 1 to 4 only. (An
+       exception raised in a group's condition reaches roslaunch as a plain "Value error: <message>";
+       one raised in an arg's value would come wrapped in that tag's XML.) -->
+  <group if="$(eval str(arg('num_sims')).isdigit() and 1 &lt;= int(arg('num_sims')) &lt;= 4 or (x for x in ()).throw(ValueError('num_sims:=%s is not supported: train.launch starts 1 to 4 sims on this machine (more: remote_sims)' % arg('num_sims'))))"/>
 
   <arg name="sim_mode" value="$(eval 'lockstep' if arg('mode') == 'lockstep' else 'paced')"/>
   <!-- sim 0 is in the root namespace (drawn with its mirror image); sim1, sim2, sim3 beside it
@@ -122,6 +125,7 @@
     <arg name="max_gradient_steps" value="$(arg max_gradient_steps)"/>
     <arg name="output_dir" value="$(arg output_dir)"/>
     <arg name="resume" value="$(arg resume)"/>
+    <arg name="overwrite" value="$(arg overwrite)"/>
     <arg name="checkpoint_every_steps" value="$(arg checkpoint_every_steps)"/>
     <arg name="preset" value="$(arg preset)"/>
     <arg name="config" value="$(arg config)"/>

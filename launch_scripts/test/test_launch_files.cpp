@@ -86,11 +86,19 @@ TEST(LaunchFiles, EveryArgumentIsDocumentedAndNoneLooksRequired) {
 }
 
 TEST(LaunchFiles, TrainRefusesAnUnsupportedNumberOfSimsByName) {
-  for (const std::string n : {"0", "5"}) {
+  for (const std::string n : {"0", "5", "two"}) {
     const ShellResult r = runShell(kNoMaster + "timeout 60 roslaunch quadruped_launch train.launch num_sims:=" + n);
     EXPECT_NE(r.status, 0) << r.output;
-    EXPECT_NE(r.output.find("num_sims:=" + n + " is not supported"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("num_sims:=" + n + " is not supported: train.launch starts 1 to 4 sims"), std::string::npos)
+        << r.output;
     EXPECT_EQ(r.output.find("started roslaunch server"), std::string::npos) << "it started: " << r.output;
+    // One line: no Python message (int()'s), no tag XML.
+    EXPECT_EQ(r.output.find("invalid literal"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("xml is"), std::string::npos) << r.output;
+    const ShellResult nodes = runShell("roslaunch --nodes quadruped_launch train.launch num_sims:=" + n);
+    EXPECT_NE(nodes.status, 0) << nodes.output;
+    EXPECT_NE(nodes.output.find("num_sims:=" + n + " is not supported"), std::string::npos) << nodes.output;
+    EXPECT_EQ(nodes.output.find("xml is"), std::string::npos) << nodes.output;
   }
   for (const std::string n : {"1", "4"}) {
     const ShellResult r = runShell("roslaunch --nodes quadruped_launch train.launch num_sims:=" + n);
@@ -151,6 +159,26 @@ TEST(LaunchFiles, TrainAndLearnerShareTheLearnersDefaults) {
   EXPECT_TRUE(ends(line("--seed"), "(" + param(learner.output, "/learner/seed") + ")")) << line("--seed");
 }
 
+TEST(LaunchFiles, PlayWithRvizDrawsTheTwinBesideTheRobot) {
+  // rviz:=true: the symmetry node publishing the twin, its robot_state_publisher and rviz on both
+  // robots (mirror.rviz), one rviz only; without rviz none of them.
+  const ShellResult nodes = runShell("roslaunch --nodes quadruped_launch play.launch rviz:=true checkpoint:=/tmp/c.bin");
+  ASSERT_EQ(nodes.status, 0) << nodes.output;
+  for (const char* node : {"/symmetry", "/mirrored_state_publisher", "/rviz_mirror", "/robot_state_publisher"}) {
+    EXPECT_NE(nodes.output.find(std::string(node) + "\n"), std::string::npos) << node << " in:\n" << nodes.output;
+  }
+  EXPECT_EQ(nodes.output.find("/rviz\n"), std::string::npos) << "a second rviz:\n" << nodes.output;
+  const ShellResult params =
+      runShell("roslaunch --dump-params quadruped_launch play.launch rviz:=true checkpoint:=/tmp/c.bin offset_y:=2.5");
+  ASSERT_EQ(params.status, 0) << params.output;
+  EXPECT_EQ(param(params.output, "/symmetry/publish_twin"), "true");
+  EXPECT_EQ(param(params.output, "/symmetry/offset_y"), "2.5");
+  const ShellResult headless = runShell("roslaunch --nodes quadruped_launch play.launch checkpoint:=/tmp/c.bin");
+  ASSERT_EQ(headless.status, 0) << headless.output;
+  EXPECT_EQ(headless.output.find("symmetry"), std::string::npos) << headless.output;
+  EXPECT_EQ(headless.output.find("rviz"), std::string::npos) << headless.output;
+}
+
 TEST(LaunchFiles, HeadlessTrainingStartsNoVisualPart) {
   const ShellResult headless = runShell("roslaunch --nodes quadruped_launch train.launch num_sims:=2");
   ASSERT_EQ(headless.status, 0) << headless.output;
@@ -196,11 +224,14 @@ std::string trainCommand(const std::string& launcher, const std::string& dir, co
 
 TEST(LaunchFiles, RoslaunchCheckedExitsNonZeroWhenTheLearnerFails) {
   const std::string dir = ::testing::TempDir() + "quadruped_roslaunch_checked";
+  runShell("rm -rf " + dir);
   const std::string checked = "rosrun quadruped_launch roslaunch_checked.py";
   // A bad learner parameter: the learner ends at start-up, and with it (required) the launch.
   const ShellResult failed = runShell(trainCommand(checked, dir + "/failed", "batch:=-5"));
   EXPECT_EQ(failed.status, 1) << failed.output;
-  EXPECT_NE(failed.output.find("batch_size = -5 is invalid"), std::string::npos) << failed.output;
+  EXPECT_NE(failed.output.find("parameter ~batch_size = -5 is invalid"), std::string::npos) << failed.output;
+  EXPECT_NE(failed.output.find("batch:="), std::string::npos) << failed.output;
+  EXPECT_EQ(failed.output.find("MpoConfig"), std::string::npos) << failed.output;
   EXPECT_NE(failed.output.find("roslaunch_checked: node learner"), std::string::npos) << failed.output;
   // Plain roslaunch says 0 for the same run: why the wrapper exists.
   const ShellResult plain = runShell(trainCommand("roslaunch", dir + "/plain", "batch:=-5"));
@@ -210,6 +241,21 @@ TEST(LaunchFiles, RoslaunchCheckedExitsNonZeroWhenTheLearnerFails) {
       runShell(trainCommand(checked, dir + "/ok", "max_environment_steps:=200 episode_steps:=100 evaluation_interval:=0"));
   EXPECT_EQ(ok.status, 0) << ok.output;
   EXPECT_EQ(runShell("grep -q '^reason=the budget was reached' " + dir + "/ok/done").status, 0) << ok.output;
+  // Each node says in one INFO line what it was given; each parameter's value is DEBUG only.
+  EXPECT_EQ(ok.output.find(": param ~"), std::string::npos) << ok.output;
+  for (const std::string node : {"sim_node", "symmetry_node", "learner"}) {
+    EXPECT_NE(ok.output.find(node + ": "), std::string::npos) << node << ":\n" << ok.output;
+    EXPECT_NE(ok.output.find(" parameters, "), std::string::npos) << ok.output;
+  }
+  EXPECT_NE(ok.output.find("~max_environment_steps = 200"), std::string::npos) << ok.output;
+  // Into the same directory again: refused, naming the run and how to resume or replace it.
+  const ShellResult again =
+      runShell(trainCommand(checked, dir + "/ok", "max_environment_steps:=200 episode_steps:=100 evaluation_interval:=0"));
+  EXPECT_EQ(again.status, 1) << again.output;
+  EXPECT_NE(again.output.find("already holds a run"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("resume:=auto"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("overwrite:=true"), std::string::npos) << again.output;
+  EXPECT_EQ(runShell("grep -q '^reason=the budget was reached' " + dir + "/ok/done").status, 0) << "the run was changed";
   runShell("rm -rf " + dir);
 }
 

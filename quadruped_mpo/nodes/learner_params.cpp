@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "parameter_errors.h"
 #include "quadruped_mpo/agent_fields.h"
 #include "quadruped_mpo/presets.h"
 #include "quadruped_mpo/product_precision.h"
@@ -39,8 +40,12 @@ quadruped_mpo::AgentConfig readAgentConfig(ParamReader* reader) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("parameter ~mode: ") + e.what());
   }
-  // The config's own checks name its fields, which are the parameters' names.
-  config.validate();
+  // The config's own checks name its fields, which are the parameters' names: said as parameters.
+  try {
+    config.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(asParameterMessage(e.what()));
+  }
   return config;
 }
 
@@ -89,9 +94,10 @@ constexpr const char* kUsage =
     "  ~preset default|paper, ~condition normal|augmented|mirror_loss|equivariant,\n"
     "  ~mode lockstep|free, ~sim_namespaces '',\n"
     "  ~mirror_map_topic mirror_map, ~use_mirror true, ~checkpoint_dir learner, ~csv_path '',\n"
-    "  ~resume ''|auto|FILE, ~checkpoint_every_steps 20000, ~max_environment_steps 0, ~max_gradient_steps 0,\n"
-    "  ~learning true, ~statistics_period 1.0, ~threads 1, ~matmul_precision float32, ~wait_for_subscribers 0,\n"
-    "  ~action_subscribers 1, ~answer_timeout 10.0, ~shutdown_grace 5.0, ~record_bag '' (learner_params.h says what each does)\n"
+    "  ~resume ''|auto|FILE, ~overwrite false, ~checkpoint_every_steps 20000, ~max_environment_steps 0,\n"
+    "  ~max_gradient_steps 0, ~learning true, ~statistics_period 1.0, ~threads 1, ~matmul_precision float32,\n"
+    "  ~wait_for_subscribers 0, ~action_subscribers 1, ~answer_timeout 10.0, ~shutdown_grace 5.0, ~record_bag ''\n"
+    "  (learner_params.h says what each does)\n"
     "  and the agent's hyper-parameters (agent_fields.h; defaults of the preset default):\n";
 
 std::string scheduleText(bool learning, const quadruped_mpo::AgentConfig& config) {
@@ -112,6 +118,7 @@ LearnerNodeConfig readNodeConfig(ParamReader* reader) {
   reader->read("checkpoint_dir", &config.checkpoint_dir);
   reader->read("csv_path", &config.csv_path);
   reader->read("resume", &config.resume);
+  reader->read("overwrite", &config.overwrite);
   reader->read("checkpoint_every_steps", &config.checkpoint_every_steps);
   reader->read("max_environment_steps", &config.max_environment_steps);
   reader->read("max_gradient_steps", &config.max_gradient_steps);
@@ -133,6 +140,8 @@ quadruped_mpo::TrainingRunConfig nodeRunConfig(const LearnerNodeConfig& node, co
   quadruped_mpo::TrainingRunConfig run;
   run.output_dir = node.checkpoint_dir;
   run.curve_path = node.csv_path;
+  run.overwrite = node.overwrite;
+  run.start_options = "~resume auto (train.launch resume:=auto) continues it, ~overwrite true (overwrite:=true) replaces it";
   if (node.resume == "auto") {
     run.start = quadruped_mpo::RunStart::kResume;
   } else if (!node.resume.empty()) {

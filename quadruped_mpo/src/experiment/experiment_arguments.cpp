@@ -36,6 +36,7 @@ std::string runUsage() {
       << "                               (" << run.checkpoint_every_steps << "; 0: only at the end)\n"
       << "  --resume                     continue from DIR's checkpoint, with the settings it was made with\n"
       << "                               (only its sizes and condition must match); skip a run marked done\n"
+      << "  --overwrite                  replace the run DIR holds (without it, or --resume, DIR's run is refused)\n"
       << "  --action-space canonical|raw policy [-1, 1] mapped onto each actuator's range (canonical), or\n"
       << "                               clipped (raw) (" << quadruped_sim::toString(run.action_space) << ")\n"
       << "  --learning-rate X            Adam rate of policy and critic alike (sets both rates below)\n"
@@ -74,7 +75,7 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
   for (std::size_t i = 0; i + 1 < arguments.size(); ++i) {
     if (arguments[i] == "--config") applyConfigFile(arguments[i + 1], &config.agent);
   }
-  // Every option takes one value except the flags --resume, --quiet and --help.
+  // Every option takes one value except the flags --resume, --overwrite, --quiet and --help.
   for (std::size_t i = 0; i < arguments.size(); ++i) {
     const std::string& arg = arguments[i];
     if (arg == "--help" || arg == "-h") {
@@ -83,6 +84,10 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
     }
     if (arg == "--resume") {
       config.resume = true;
+      continue;
+    }
+    if (arg == "--overwrite") {
+      config.overwrite = true;
       continue;
     }
     if (arg == "--quiet") {
