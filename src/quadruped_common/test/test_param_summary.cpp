@@ -8,5 +8,6 @@ TEST(ParameterSummary, OneLineWithTheParametersThatWereSet) {
             "sim_node: 17 parameters, 2 set: ~mode = 'paced', ~pace = 100 (the others at their defaults: --help lists "
             "them, the DEBUG log each value)");
   EXPECT_EQ(line.find('\n'), std::string::npos);
-  EXPECT_NE(quadruped_common::parameterSummary("learner", 80, {}).find("80 parameters, none set"), std::string::npos);
+  EXPECT_EQ(quadruped_common::parameterSummary("learner", 80, {}),
+            "learner: 80 parameters, none set (all at their defaults: --help lists them, the DEBUG log each value)");
 }

@@ -10,16 +10,14 @@
 namespace quadruped_common {
 
 // "<node>: 17 parameters, 3 set: ~mode = 'paced', ~pace = 100, ~seed = 2 (the others at their
-// defaults: --help lists them, the DEBUG log each value)"; "..., none set (...)" without any.
+// defaults: --help lists them, the DEBUG log each value)"; "<node>: 17 parameters, none set (all at
+// their defaults: ...)" without any.
 inline std::string parameterSummary(const std::string& node, std::size_t read,
                                     const std::vector<std::pair<std::string, std::string>>& set) {
   std::string line = node + ": " + std::to_string(read) + " parameters, ";
-  if (set.empty()) {
-    line += "none set";
-  } else {
-    line += std::to_string(set.size()) + " set: ";
-    for (std::size_t i = 0; i < set.size(); ++i) line += (i ? ", ~" : "~") + set[i].first + " = " + set[i].second;
-  }
+  if (set.empty()) return line + "none set (all at their defaults: --help lists them, the DEBUG log each value)";
+  line += std::to_string(set.size()) + " set: ";
+  for (std::size_t i = 0; i < set.size(); ++i) line += (i ? ", ~" : "~") + set[i].first + " = " + set[i].second;
   return line + " (the others at their defaults: --help lists them, the DEBUG log each value)";
 }
 
