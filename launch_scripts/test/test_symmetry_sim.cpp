@@ -115,10 +115,10 @@ TEST(SymmetrySim, TwinIsTheMirrorImageLinkByLink) {
   EXPECT_EQ(checked, 20);
 }
 
-// Over a few starts (the seeds the issue found the bodies meeting at, and others), while the
-// robot falls from its random orientation and settles: the twin's torso at the robot's x and z,
-// offset_y beside it, or further while a link of the robot reaches toward it; and every shape of the
-// robot clear of every shape of the twin (the balls that hold them).
+// Over a few starts (seeds 0 and 7, where a twin mirrored about a fixed plane met the robot, and
+// others), while the robot falls from its random orientation and settles: the twin's torso at the
+// robot's x and z, offset_y beside it, or further while a link of the robot reaches toward it; and
+// every shape of the robot clear of every shape of the twin (the balls that hold them).
 TEST(SymmetrySim, TheTwinStandsBesideTheRobotAndNeverMeetsIt) {
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
