@@ -147,6 +147,7 @@ TEST(SymmetrySim, TheTwinStandsBesideTheRobotAndNeverMeetsIt) {
   const auto position = [&](const std::string& frame, const ros::Time& t) -> Eigen::Vector3d {
     return pose(frame, t).translation();
   };
+  constexpr int kSamplesPerStart = 6;
   int samples = 0, moved_out = 0;
   double smallest_gap = std::numeric_limits<double>::infinity(), largest_offset = 0.0;
   for (const std::uint64_t seed : {0u, 7u, 3u, 11u, 19u}) {
@@ -154,9 +155,10 @@ TEST(SymmetrySim, TheTwinStandsBesideTheRobotAndNeverMeetsIt) {
     call.request.use_seed = true;
     call.request.seed = seed;
     ASSERT_TRUE(reset.call(call)) << "reset with seed " << seed;
-    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(3.0);
+    // A fixed number of fresh samples per start (not a wall-clock window: a loaded machine
+    // delivers fewer of them per second), 0.2 s apart as the robot settles.
     ros::Time last;
-    while (ros::WallTime::now() < end) {
+    for (int k = 0; k < kSamplesPerStart; ++k) {
       ros::Time t;
       if (!spinUntil([&] { return !stamp.isZero() && stamp > last && drawn(stamp) && (t = stamp, true); }, 30.0)) {
         ADD_FAILURE() << "no common time for the robot's and the twin's links after the reset with seed " << seed;
@@ -188,7 +190,7 @@ TEST(SymmetrySim, TheTwinStandsBesideTheRobotAndNeverMeetsIt) {
   }
   std::cout << samples << " samples, twin offset up to " << largest_offset << " m (" << moved_out
             << " moved out), smallest gap " << smallest_gap << " m\n";
-  EXPECT_GE(samples, 20);
+  EXPECT_EQ(samples, 5 * kSamplesPerStart);
 }
 
 int main(int argc, char** argv) {
