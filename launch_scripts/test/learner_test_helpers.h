@@ -16,7 +16,14 @@
 #include <string>
 #include <vector>
 
+#include <sys/wait.h>
+
+#include <memory>
+
+#include "quadruped_mpo/agent.h"
+#include "quadruped_mpo/checkpoint_config.h"
 #include "quadruped_mpo/experiment.h"
+#include "quadruped_symmetry/move_mirror.h"
 #include "sim_client.h"
 
 namespace quadruped_launch_test {
@@ -43,6 +50,39 @@ class StatisticsLog {
 };
 
 inline bool fileExists(const std::string& path) { return std::ifstream(path).good(); }
+
+// The test node's ~dir parameter: where its .test puts the runs.
+inline std::string testDir() {
+  std::string value;
+  ros::NodeHandle("~").getParam("dir", value);
+  return value;
+}
+
+// The agent a checkpoint holds, built with the settings it was made with (checkpointConfig) and the
+// model's mirror, and loaded: what the learner node was configured with, read from its own file.
+inline std::unique_ptr<quadruped_mpo::Agent> loadAgent(const std::string& checkpoint) {
+  const quadruped_mpo::AgentConfig config = quadruped_mpo::checkpointConfig(checkpoint);
+  const quadruped_symmetry::SagittalMirror mirror = quadruped_symmetry::deriveMoveMirror();
+  auto agent = std::make_unique<quadruped_mpo::Agent>(config, quadruped_mpo::MpoMirror{mirror.observation, mirror.action});
+  agent->load(checkpoint);
+  return agent;
+}
+
+// Runs a program to its end; its exit status (-1 if it could not start).
+inline int runProgram(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<std::string> copy = args;
+    std::vector<char*> argv;
+    for (std::string& s : copy) argv.push_back(&s[0]);
+    argv.push_back(nullptr);
+    execvp(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  if (pid < 0 || waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
 
 inline std::string readText(const std::string& path) {
   std::ifstream in(path);

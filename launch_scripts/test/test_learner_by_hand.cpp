@@ -30,44 +30,6 @@ using namespace quadruped_launch_test;
 
 namespace {
 
-std::string dir() {
-  std::string value;
-  ros::NodeHandle("~").getParam("dir", value);
-  return value;
-}
-
-// The agent the learner was configured with (learner_by_hand.test's values), to read its checkpoint.
-std::unique_ptr<quadruped_mpo::Agent> makeAgent() {
-  int seed = 0;
-  ros::NodeHandle("~").getParam("seed", seed);
-  quadruped_mpo::AgentConfig config;
-  config.mpo.seed = static_cast<std::uint64_t>(seed);
-  config.mpo.batch_size = 16;
-  config.mpo.policy_layers = {16, 16};
-  config.mpo.critic_layers = {16, 16};
-  config.mpo.min_replay_size = 50;
-  config.mpo.policy_learning_rate = config.mpo.critic_learning_rate = 1e-3f;
-  config.evaluation_interval = 2;
-  config.evaluation_episodes = 1;
-  const quadruped_symmetry::SagittalMirror mirror = quadruped_symmetry::deriveMoveMirror();
-  return std::make_unique<quadruped_mpo::Agent>(config, quadruped_mpo::MpoMirror{mirror.observation, mirror.action});
-}
-
-int runProgram(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<std::string> copy = args;
-    std::vector<char*> argv;
-    for (std::string& s : copy) argv.push_back(&s[0]);
-    argv.push_back(nullptr);
-    execvp(argv[0], argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  if (pid < 0 || waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 std::string key(const Eigen::VectorXf& observation) {
   return std::string(reinterpret_cast<const char*>(observation.data()), observation.size() * sizeof(float));
 }
@@ -132,7 +94,7 @@ TEST(LearnerByHand, NoStoredTransitionHoldsAnActionTheSimDidNotApply) {
   // By hand while it trains: a command every 20 ms, a step call every 0.2 s.
   std_msgs::Float64MultiArray by_hand;
   by_hand.data.assign(12, 0.375);
-  const std::string done = dir() + "/live/" + quadruped_mpo::RunFiles::kDone;
+  const std::string done = testDir() + "/live/" + quadruped_mpo::RunFiles::kDone;
   int commands = 0, step_calls = 0, accepted_calls = 0;
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(240.0);
   while (!fileExists(done) && ros::WallTime::now() < end && ros::ok()) {
@@ -157,14 +119,13 @@ TEST(LearnerByHand, NoStoredTransitionHoldsAnActionTheSimDidNotApply) {
   EXPECT_NE(refused->last_reason.find("drive"), std::string::npos) << refused->last_reason;
 
   // What the sim applied after each observation, from the learner's bag.
-  const Applied applied = readBag(dir() + "/training.bag");
+  const Applied applied = readBag(testDir() + "/training.bag");
   std::cout << applied.steps << " steps in the bag, " << applied.foreign << " reached by another action than the "
             << "learner's (" << applied.by_command << " by command, " << applied.by_step_service << " by step call)\n";
   EXPECT_GT(applied.by_step_service, 0);
 
   // Every stored transition's action is the one applied after its observation.
-  const auto agent = makeAgent();
-  agent->load(dir() + "/live/checkpoint.bin");
+  const auto agent = loadAgent(testDir() + "/live/checkpoint.bin");
   ASSERT_GT(agent->replaySize(), 0);
   int unmatched = 0, wrong = 0;
   for (std::int64_t i = 0; i < agent->replaySize(); ++i) {
@@ -198,12 +159,11 @@ TEST(LearnerByHand, NoStoredTransitionHoldsAnActionTheSimDidNotApply) {
   EXPECT_EQ(agent->replaySize(), agent->environmentSteps());
 
   // Offline from the bag: the same replay, transition by transition.
-  const std::string offline = dir() + "/offline";
-  ASSERT_EQ(runProgram({"rosrun", "quadruped_mpo", "train_from_bag", "--bag", dir() + "/training.bag", "--output-dir",
+  const std::string offline = testDir() + "/offline";
+  ASSERT_EQ(runProgram({"rosrun", "quadruped_mpo", "train_from_bag", "--bag", testDir() + "/training.bag", "--output-dir",
                         offline, "--quiet"}),
             0);
-  const auto from_bag = makeAgent();
-  from_bag->load(offline + "/checkpoint.bin");
+  const auto from_bag = loadAgent(offline + "/checkpoint.bin");
   ASSERT_EQ(from_bag->replaySize(), agent->replaySize());
   int differing = 0;
   for (std::int64_t i = 0; i < agent->replaySize(); ++i) {

@@ -21,59 +21,19 @@ using namespace quadruped_launch_test;
 
 namespace {
 
-std::string dir() {
-  std::string value;
-  ros::NodeHandle("~").getParam("dir", value);
-  return value;
-}
-
-// The agent both runs were configured with (learner_from_bag.test's values), to read their checkpoints.
-std::unique_ptr<quadruped_mpo::Agent> makeAgent() {
-  int seed = 0;
-  ros::NodeHandle("~").getParam("seed", seed);
-  quadruped_mpo::AgentConfig config;
-  config.mpo.augmentation = true;
-  config.mpo.seed = static_cast<std::uint64_t>(seed);
-  config.mpo.batch_size = 16;
-  config.mpo.policy_layers = {16, 16};
-  config.mpo.critic_layers = {16, 16};
-  config.mpo.min_replay_size = 50;
-  config.mpo.policy_learning_rate = config.mpo.critic_learning_rate = 1e-3f;
-  config.evaluation_interval = 2;
-  config.evaluation_episodes = 1;
-  const quadruped_symmetry::SagittalMirror mirror = quadruped_symmetry::deriveMoveMirror();
-  return std::make_unique<quadruped_mpo::Agent>(config, quadruped_mpo::MpoMirror{mirror.observation, mirror.action});
-}
-
-// Runs a program to its end; its exit status (-1 if it could not start).
-int runProgram(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    std::vector<std::string> copy = args;
-    for (std::string& s : copy) argv.push_back(&s[0]);
-    argv.push_back(nullptr);
-    execvp(argv[0], argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  if (pid < 0 || waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 }  // namespace
 
 TEST(LearnerFromBag, TheBagGivesTheSameReplayAsTheLiveRun) {
   // The live run ends on its own; the learner closes its bag as it finishes.
-  ASSERT_TRUE(waitForDone(dir() + "/live", 120.0)) << "the live learner did not finish";
-  const std::string bag = dir() + "/training.bag";
+  ASSERT_TRUE(waitForDone(testDir() + "/live", 120.0)) << "the live learner did not finish";
+  const std::string bag = testDir() + "/training.bag";
   ASSERT_TRUE(fileExists(bag)) << "the learner wrote no " << bag;
 
   // Offline: no sim, no master needed, no option but the output: the bag carries the live run's.
-  const std::string offline = dir() + "/offline";
+  const std::string offline = testDir() + "/offline";
   ASSERT_EQ(runProgram({"rosrun", "quadruped_mpo", "train_from_bag", "--bag", bag, "--output-dir", offline, "--quiet"}), 0);
   const auto counts = readKeyValues(offline + "/done");
-  const auto live_done = readKeyValues(dir() + "/live/done");
+  const auto live_done = readKeyValues(testDir() + "/live/done");
   std::cout << "train_from_bag: steps_read " << counts.at("steps_read") << ", steps_fed " << counts.at("steps_fed")
             << ", actions_read " << counts.at("actions_read") << ", missing_actions " << counts.at("missing_actions")
             << "\n";
@@ -91,11 +51,10 @@ TEST(LearnerFromBag, TheBagGivesTheSameReplayAsTheLiveRun) {
   EXPECT_EQ(counts.at("interrupted_episodes"), "0");
 
   // The two replays, transition by transition.
-  const auto live_agent = makeAgent(), bag_agent = makeAgent();
+  const auto live_agent = loadAgent(testDir() + "/live/checkpoint.bin");
+  const auto bag_agent = loadAgent(offline + "/checkpoint.bin");
   quadruped_mpo::Agent& live = *live_agent;
   quadruped_mpo::Agent& from_bag = *bag_agent;
-  live.load(dir() + "/live/checkpoint.bin");
-  from_bag.load(offline + "/checkpoint.bin");
   ASSERT_EQ(live.replaySize(), 300);
   ASSERT_EQ(from_bag.replaySize(), live.replaySize());
   int differing = 0;
@@ -112,7 +71,7 @@ TEST(LearnerFromBag, TheBagGivesTheSameReplayAsTheLiveRun) {
 
   // Same seed, same data, same lockstep schedule: the same curve (wall-clock rate aside).
   std::string difference;
-  const Csv live_curve = readCsv(dir() + "/live/learning_curve.csv");
+  const Csv live_curve = readCsv(testDir() + "/live/learning_curve.csv");
   const Csv offline_curve = readCsv(offline + "/learning_curve.csv");
   EXPECT_EQ(live_curve.rows.size(), offline_curve.rows.size());
   EXPECT_EQ(curveDifferences(live_curve, offline_curve, &difference), 0) << difference;
@@ -129,7 +88,7 @@ std::map<std::string, std::string> runFiles(const std::string& run) {
 }
 
 TEST(LearnerFromBag, EvaluateGaitSymmetryAndThePlayerReadTheNodesAndTheBagsRunsAndWriteNothing) {
-  const std::string live = dir() + "/live", offline = dir() + "/offline";
+  const std::string live = testDir() + "/live", offline = testDir() + "/offline";
   ASSERT_TRUE(fileExists(offline + "/checkpoint.bin")) << "the first test made no offline run";
   const auto live_before = runFiles(live), offline_before = runFiles(offline);
   for (const std::string& run : {live, offline}) {
@@ -147,17 +106,17 @@ TEST(LearnerFromBag, EvaluateGaitSymmetryAndThePlayerReadTheNodesAndTheBagsRunsA
   EXPECT_EQ(runFiles(live), live_before);
   EXPECT_EQ(runFiles(offline), offline_before);
   // A missing checkpoint is named (1), a missing option is a usage error (2).
-  EXPECT_EQ(runProgram({"rosrun", "quadruped_mpo", "evaluate", "--checkpoint", dir() + "/none/checkpoint.bin"}), 1);
+  EXPECT_EQ(runProgram({"rosrun", "quadruped_mpo", "evaluate", "--checkpoint", testDir() + "/none/checkpoint.bin"}), 1);
   EXPECT_EQ(runProgram({"rosrun", "quadruped_mpo", "evaluate", "--episodes", "2"}), 2);
 }
 
 TEST(LearnerFromBag, ABadBagIsRefusedNamingIt) {
-  const std::string not_a_bag = dir() + "/not_a.bag";
+  const std::string not_a_bag = testDir() + "/not_a.bag";
   std::ofstream(not_a_bag) << "this is not a bag";
   EXPECT_EQ(runProgram({"rosrun", "quadruped_mpo", "train_from_bag", "--bag", not_a_bag, "--output-dir",
-                        dir() + "/bad", "--quiet"}),
+                        testDir() + "/bad", "--quiet"}),
             1);
-  EXPECT_EQ(runProgram({"rosrun", "quadruped_mpo", "train_from_bag", "--output-dir", dir() + "/bad"}), 2);
+  EXPECT_EQ(runProgram({"rosrun", "quadruped_mpo", "train_from_bag", "--output-dir", testDir() + "/bad"}), 2);
 }
 
 int main(int argc, char** argv) {

@@ -119,6 +119,26 @@ TEST_F(CheckpointConfigTest, RefusesAShapeOrConditionThatDiffersByName) {
   }
 }
 
+// A checkpoint read alone: every field the file's, the shapes too.
+TEST_F(CheckpointConfigTest, AloneEveryFieldIsTheFiles) {
+  AgentConfig saved = tinyConfig();
+  saved.mpo.policy_layers = {12, 6};
+  saved.mpo.replay_size = 700;
+  saved.mpo.augmentation = true;
+  Agent agent(saved, testing::toyMirror());
+  ToyEnv env(10);
+  testing::runEpisodes(agent, env, 3);
+  agent.save(path_);
+  AgentConfig config = checkpointConfig(path_);
+  EXPECT_EQ(agentCheckpointFingerprint(config), readAgentCheckpointFingerprint(path_));
+  // Not recorded (the Move environment's, 47, by default): the toy observation's.
+  config.upright_index = tinyConfig().upright_index;
+  EXPECT_EQ(config.mpo.policy_layers, (std::vector<int>{12, 6}));
+  EXPECT_TRUE(config.mpo.augmentation);
+  Agent loaded(config, testing::toyMirror());
+  EXPECT_NO_THROW(loaded.load(path_));
+}
+
 TEST_F(CheckpointConfigTest, DamagedOrMissingFilesAreRefusedByName) {
   saveTrained(tinyConfig(), 2);
   std::string bytes = quadruped_common::readWholeFile(path_);

@@ -33,4 +33,9 @@ const std::vector<std::string>& checkpointShapeFields();
 AgentConfig checkpointConfig(const std::string& path, const AgentConfig& requested,
                              std::vector<std::string>* taken = nullptr);
 
+// Every field the checkpoint's, its shapes too (a tool or a test that reads a checkpoint alone);
+// what a checkpoint does not record (upright_index, the schedule) is AgentConfig's default.
+// std::runtime_error as above.
+AgentConfig checkpointConfig(const std::string& path);
+
 }  // namespace quadruped_mpo

@@ -107,4 +107,20 @@ AgentConfig checkpointConfig(const std::string& path, const AgentConfig& request
   return config;
 }
 
+AgentConfig checkpointConfig(const std::string& path) {
+  // The shapes from the file first, so that nothing is checked against a request.
+  const std::map<std::string, std::string> saved = fingerprintValues(readAgentCheckpointFingerprint(path), path);
+  AgentConfig shapes;
+  forEachMpoField(shapes.mpo, [&](const FieldInfo& info, auto& field) {
+    const auto line = saved.find(info.name);
+    if (!isShapeField(info.name) || line == saved.end()) return;
+    try {
+      parseField(info.name, line->second, &field);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error("agent checkpoint '" + path + "': its config listing has a bad value: " + e.what());
+    }
+  });
+  return checkpointConfig(path, shapes);
+}
+
 }  // namespace quadruped_mpo
