@@ -48,6 +48,14 @@ AgentConfig checkpointConfig(const std::string& path, const AgentConfig& request
 
   // The value the file gives a field: its line, or the default where the listing leaves a field
   // out at its default. Shape fields must equal the request's; the others are taken.
+  // A saved value parsed into a field; a bad one is the file's fault, named as such.
+  auto parseSaved = [&](const char* name, const std::string& text, auto* field) {
+    try {
+      parseField(name, text, field);
+    } catch (const std::invalid_argument& e) {
+      fail(std::string("its config listing has a bad value: ") + e.what());
+    }
+  };
   auto take = [&](const FieldInfo& info, const std::string& default_text, auto* field) {
     const auto line = saved.find(info.name);
     if (line == saved.end() && info.listed_at_default) fail("its config listing has no " + std::string(info.name));
@@ -58,11 +66,7 @@ AgentConfig checkpointConfig(const std::string& path, const AgentConfig& request
       fail(std::string(info.name) + ": the checkpoint has " + value + ", this run " + asked +
            " (it shapes the networks, the replay or the condition)");
     }
-    try {
-      parseField(info.name, value, field);
-    } catch (const std::invalid_argument& e) {
-      fail(std::string("its config listing has a bad value: ") + e.what());
-    }
+    parseSaved(info.name, value, field);
     changes.push_back(std::string(info.name) + "=" + value + " (asked: " + asked + ")");
   };
   std::vector<std::string> default_texts;
@@ -78,7 +82,7 @@ AgentConfig checkpointConfig(const std::string& path, const AgentConfig& request
     const auto line = saved.find("exploration_correlation");
     const float asked = config.exploration_correlation;
     float value = defaults.exploration_correlation;
-    if (line != saved.end()) parseField("exploration_correlation", line->second, &value);
+    if (line != saved.end()) parseSaved("exploration_correlation", line->second, &value);
     if (value != asked) {
       changes.push_back("exploration_correlation=" + fieldText(value) + " (asked: " + fieldText(asked) + ")");
       config.exploration_correlation = value;
@@ -88,11 +92,7 @@ AgentConfig checkpointConfig(const std::string& path, const AgentConfig& request
     const auto line = saved.find("learner_steps_per_env_step");
     if (line == saved.end()) fail("its config listing has no learner_steps_per_env_step");
     double ratio = 0;
-    try {
-      parseField("learner_steps_per_env_step", line->second, &ratio);
-    } catch (const std::invalid_argument& e) {
-      fail(std::string("its config listing has a bad value: ") + e.what());
-    }
+    parseSaved("learner_steps_per_env_step", line->second, &ratio);
     const double asked = requested.learnerStepsPerEnvironmentStep();
     config.learner_steps_per_env_step = ratio == config.mpo.learnerStepsPerEnvironmentStep() ? 0.0 : ratio;
     if (ratio != asked) {
