@@ -102,7 +102,7 @@ endif()
 # and B (sim.launch ns:=simb), joined by a veth pair. A plain gtest, not a rostest: rostest's
 # master would be outside the namespaces. Skipped, saying why, where namespaces cannot be made.
 # ---------------------------------------------------------------------------------------------
-if(CATKIN_ENABLE_TESTING AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_learner_two_hosts.cpp)
+if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_learner_two_hosts test/test_learner_two_hosts.cpp TIMEOUT 240)
   target_include_directories(test_learner_two_hosts SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_learner_two_hosts ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})

@@ -116,6 +116,10 @@ add_library(quadruped_mpo_agent
   src/agent/presets.cpp
   src/agent/config_file.cpp
   src/agent/training_statistics.cpp
+  src/agent/actor.cpp
+  src/agent/update_schedule.cpp
+  src/agent/evaluation_schedule.cpp
+  src/agent/statistics_log.cpp
   src/agent/agent.cpp
   src/agent/agent_checkpoint.cpp
   src/agent/checkpoint_config.cpp
@@ -168,6 +172,9 @@ if(CATKIN_ENABLE_TESTING)
   # The agent's schedule, evaluation episodes, determinism and checkpoints (tiny networks).
   catkin_add_gtest(test_agent test/test_agent.cpp)
   target_link_libraries(test_agent quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
+  # Agent's parts alone: the update and evaluation schedules, one actor's episode.
+  catkin_add_gtest(test_agent_parts test/test_agent_parts.cpp)
+  target_link_libraries(test_agent_parts quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
   # Settings as YAML: the presets' files, a user's --config, refusals by file and key.
   catkin_add_gtest(test_config_file test/test_config_file.cpp)
   target_link_libraries(test_config_file quadruped_mpo_experiment ${GTEST_MAIN_LIBRARIES})
@@ -258,7 +265,7 @@ include(fuzz/fuzz.cmake)
 # where the Slurm packages are missing); the local and Slurm curves equal, a cancelled task
 # resumed. About 50 s. Links no library of this package: it drives the programs.
 # ---------------------------------------------------------------------------------------------
-if(CATKIN_ENABLE_TESTING AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_study_slurm.cpp)
+if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_study_slurm test/test_study_slurm.cpp TIMEOUT 300)
   target_link_libraries(test_study_slurm ${GTEST_MAIN_LIBRARIES})
   add_dependencies(test_study_slurm train_move)

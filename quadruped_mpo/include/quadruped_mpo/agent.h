@@ -1,5 +1,8 @@
-// The actor/learner loop of every training path, ROS-free and MuJoCo-free: it owns the learner,
-// the replay, the n-step adder and the schedule, and is fed environment steps one at a time. The
+// The actor/learner loop of every training path, ROS-free and MuJoCo-free, fed environment steps
+// one at a time. It composes its parts as Acme does: the learner and the replay, the actors
+// (actor.h: acting, exploration, n-step adder), the update schedule (update_schedule.h), the
+// evaluation schedule (evaluation_schedule.h), the statistics (statistics_log.h) and the
+// checkpoint (agent_checkpoint.cpp); itself it keeps the counters and the locks. The
 // in-process runner (experiment.h) and the ROS learner node both drive this class, so in lockstep
 // the same seed and config give the same learning curve on either path.
 //
@@ -12,9 +15,7 @@
 
 #include <Eigen/Core>
 
-#include <chrono>
 #include <cstdint>
-#include <deque>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -22,12 +23,15 @@
 #include <string>
 #include <vector>
 
+#include "quadruped_mpo/actor.h"
 #include "quadruped_mpo/agent_config.h"
+#include "quadruped_mpo/evaluation_schedule.h"
 #include "quadruped_mpo/mirror_augmentation.h"
 #include "quadruped_mpo/mpo_learner.h"
-#include "quadruped_mpo/n_step_adder.h"
 #include "quadruped_mpo/replay_buffer.h"
+#include "quadruped_mpo/statistics_log.h"
 #include "quadruped_mpo/training_statistics.h"
+#include "quadruped_mpo/update_schedule.h"
 
 namespace quadruped_mpo {
 
@@ -109,17 +113,11 @@ class Agent {
   bool betweenEpisodes() const;
   // Whether actor 0's running episode (or, between its episodes, its next one) is an evaluation episode.
   bool evaluating() const;
-  // The reset seed for the next episode (between episodes; quadruped_common::episodeSeed): a training
-  // episode gets episode id episodes() of the config's seed, as the sim node's own sequence would;
-  // an evaluation episode the j-th seed of one fixed set (j = its place in its block, ids from
-  // kEvaluationSeedBase of kEvaluationSetSeed, whatever the run's seed), so every evaluation of
-  // every run measures its policy from the same start states. The in-process runner and the ROS
-  // learner node both reset with it.
+  // The reset seed for the next episode (between episodes; EvaluationSchedule::nextSeed). The
+  // in-process runner and the ROS learner node both reset with it.
   std::uint64_t nextEpisodeSeed() const;
-  static constexpr std::uint64_t kEvaluationSeedBase = std::uint64_t{1} << 62;
-  static constexpr std::uint64_t kEvaluationSetSeed = 20190606;
   // The reset seed of the j-th start state of the evaluation set.
-  static std::uint64_t evaluationSeed(int j);
+  static std::uint64_t evaluationSeed(int j) { return EvaluationSchedule::evaluationSeed(j); }
 
   const AgentConfig& config() const { return config_; }
   std::int64_t gradientSteps() const;
@@ -139,7 +137,7 @@ class Agent {
   const std::optional<MpoMirror>& mirror() const { return mirror_; }
 
  private:
-  // Counters a checkpoint restores (all of the agent's state besides learner, replay and rng).
+  // The episode and step counts a checkpoint restores (the parts keep their own).
   struct Counters {
     std::int64_t environment_steps = 0;
     std::int64_t evaluation_steps = 0;
@@ -147,52 +145,25 @@ class Agent {
     std::int64_t training_episodes = 0;
     std::int64_t evaluation_episodes = 0;
     std::int64_t interrupted_episodes = 0;
-    std::int64_t training_since_evaluation = 0;  // training episodes since the last evaluation block
-    std::int64_t evaluations_in_block = 0;       // evaluation episodes of the running block
-    std::int64_t ready_steps = 0;                // training steps taken with the replay ready
-    std::int64_t scheduled_updates = 0;          // lockstep updates run for those steps
-    std::int64_t foreign_steps = 0;              // steps reached by an action not the agent's
+    std::int64_t foreign_steps = 0;  // steps reached by an action not the agent's
   };
 
-  // One actor's running episode (actor 0 is the only one in-process and the one that evaluates).
-  struct ActorEpisode {
-    ActorEpisode(ReplayBuffer* replay, const NStepConfig& n_step, int action_dim, float correlation)
-        : adder(replay, n_step), noise(action_dim, correlation), action(Eigen::VectorXf::Zero(action_dim)) {}
-    NStepAdder adder;                     // its n-step transitions into the shared replay
-    ExplorationNoise noise;               // its training episodes' exploration, restarted each episode
-    bool running = false;
-    bool evaluation = false;
-    int steps = 0;
-    double return_sum = 0.0;
-    double start_upright = 0.0;            // torso_upright at its first step (NaN without upright_index)
-    std::vector<float> evaluation_states;  // observations of an evaluation episode, column-major (mirror error)
-    Eigen::VectorXf observation;           // the step's observation in float32
-    Eigen::VectorXf action;                // the action returned by its last observe()
-  };
-
-  // The actor's episode, created on first use; std::invalid_argument out of [0, kMaxActors).
-  ActorEpisode& actorLocked(int actor);
+  // The actor, created on first use; std::invalid_argument out of [0, kMaxActors).
+  Actor& actorLocked(int actor);
   // Forgets every actor's episode (after a load).
   void resetActorsLocked();
   bool anyRunningLocked() const;
   const Eigen::VectorXf& observeLocked(int actor, const float* observation, int size, const StepInfo& info);
-  void validateStep(const ActorEpisode& episode, const float* observation, int size, const StepInfo& info) const;
-  void beginEpisode(int actor, ActorEpisode& episode);
+  void validateStep(const Actor& actor, const float* observation, int size, const StepInfo& info) const;
   // observation[upright_index] (NaN without one).
   double uprightOf(const Eigen::VectorXf& observation) const;
-  bool nextEpisodeEvaluates() const;
-  void finishEpisode(ActorEpisode& episode);
-  void interruptLocked(ActorEpisode& episode);
-  // Lockstep: the gradient steps due after this training step.
-  void runDueUpdates();
+  void finishEpisode(Actor& actor);
+  void interruptLocked(Actor& actor);
   bool learnerStepLocked();
-  // The action at the episode's observation: the learner's (lockstep: its acting stream,
-  // reproducible) or the snapshot actor's (free-running: never waits for an update).
-  void act(ActorEpisode& episode, bool sample);
-  // After an update, under the state lock: the counters rows report and the free actor's policy.
+  // After an update, under the state lock: the statistics, the counters rows report and the
+  // free actors' policy.
   void publishUpdate(const MpoStatistics& stats);
   StatisticsRow countersRow() const;
-  std::string serializeAgentState() const;
 
   AgentConfig config_;
   std::optional<MpoMirror> mirror_;
@@ -202,26 +173,18 @@ class Agent {
   std::mt19937_64 replay_rng_;
   TransitionBatch batch_;
   Counters counters_;
-  StatisticsAccumulator accumulator_;
-  EvaluationBlock evaluation_block_;  // the running evaluation block's episodes (checkpointed)
-  std::deque<StatisticsRow> rows_;
+  UpdateSchedule updates_;
+  EvaluationSchedule evaluations_;
+  StatisticsLog statistics_;
+  ActingPolicy acting_policy_;
 
-  // The actors' running episodes (unique_ptr: an adder points at the replay, and a reference
-  // handed out must survive another actor's creation).
-  std::vector<std::unique_ptr<ActorEpisode>> actors_;
-
-  // Wall time and gradient step of the previous row (gradient steps per second; not checkpointed).
-  std::chrono::steady_clock::time_point row_time_;
-  std::int64_t row_gradient_step_ = 0;
+  // The actors (unique_ptr: an adder points at the replay, and a reference handed out must survive
+  // another actor's creation).
+  std::vector<std::unique_ptr<Actor>> actors_;
 
   // The learner's counters as of the last published update (readable without the learner).
   std::int64_t learner_steps_ = 0;
   std::int64_t skipped_updates_ = 0;
-  // Free-running: the policy observe() acts with, a copy of the learner's after each update, and its
-  // own sampling stream (not checkpointed: free-running runs are not reproducible anyway).
-  GaussianPolicy<float> actor_policy_;
-  GaussianPolicy<float>::Workspace actor_ws_;
-  std::mt19937_64 actor_rng_;
 
   // Lock order: learner_mutex_ (whole learnerStep, save, load) before mutex_ (all other state).
   mutable std::mutex learner_mutex_;

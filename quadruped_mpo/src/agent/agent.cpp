@@ -39,20 +39,21 @@ Agent::Agent(const AgentConfig& config, std::optional<MpoMirror> mirror)
       replay_(config_.mpo.observation_dim, config_.mpo.action_dim, replayConfig(config_.mpo)),
       n_step_config_(nStepConfig(config_.mpo)),
       replay_rng_(quadruped_common::seededEngine(config_.mpo.seed, 3)),
-      row_time_(std::chrono::steady_clock::now()),
-      actor_policy_(learner_.policy()),
-      actor_rng_(quadruped_common::seededEngine(config_.mpo.seed, 4)) {
+      updates_(config_.learnerStepsPerEnvironmentStep()),
+      evaluations_(config_.evaluation_interval, config_.evaluation_episodes),
+      acting_policy_(&learner_, config_.schedule == LearnerSchedule::kLockstep,
+                     quadruped_common::seededEngine(config_.mpo.seed, 4)) {
   actorLocked(0);
 }
 
-Agent::ActorEpisode& Agent::actorLocked(int actor) {
+Actor& Agent::actorLocked(int actor) {
   if (actor < 0 || actor >= kMaxActors) {
     throw std::invalid_argument("Agent: actor " + std::to_string(actor) + " is outside [0, " +
                                 std::to_string(kMaxActors) + ")");
   }
   while (static_cast<int>(actors_.size()) <= actor) {
-    actors_.push_back(std::make_unique<ActorEpisode>(&replay_, n_step_config_, config_.mpo.action_dim,
-                                                     config_.exploration_correlation));
+    actors_.push_back(
+        std::make_unique<Actor>(&replay_, n_step_config_, config_.mpo.action_dim, config_.exploration_correlation));
   }
   return *actors_[static_cast<std::size_t>(actor)];
 }
@@ -63,8 +64,8 @@ void Agent::resetActorsLocked() {
 }
 
 bool Agent::anyRunningLocked() const {
-  for (const auto& episode : actors_) {
-    if (episode->running) return true;
+  for (const auto& actor : actors_) {
+    if (actor->running()) return true;
   }
   return false;
 }
@@ -85,7 +86,7 @@ const Eigen::VectorXf& Agent::observe(const double* observation, int size, const
   return observeLocked(0, converted.data(), size, info);
 }
 
-void Agent::validateStep(const ActorEpisode& episode, const float* observation, int size, const StepInfo& info) const {
+void Agent::validateStep(const Actor& actor, const float* observation, int size, const StepInfo& info) const {
   // Sizes and values first: a refused step must change nothing.
   if (size != config_.mpo.observation_dim) {
     rejectStep("observation has " + std::to_string(size) + " entries, expected " +
@@ -101,122 +102,77 @@ void Agent::validateStep(const ActorEpisode& episode, const float* observation, 
     if (info.last) rejectStep("a step cannot be both first and last");
     return;
   }
-  if (!episode.running) throw std::logic_error("Agent::observe: a non-first step arrived outside an episode");
+  if (!actor.running()) throw std::logic_error("Agent::observe: a non-first step arrived outside an episode");
   const std::string violation = stepRuleViolation(info.reward, info.discount, info.last, info.truncated);
   if (!violation.empty()) rejectStep(violation);
 }
 
-const Eigen::VectorXf& Agent::observeLocked(int actor, const float* observation, int size, const StepInfo& info) {
-  ActorEpisode& episode = actorLocked(actor);
-  validateStep(episode, observation, size, info);
-  episode.observation = Eigen::Map<const Eigen::VectorXf>(observation, size);
+const Eigen::VectorXf& Agent::observeLocked(int index, const float* observation, int size, const StepInfo& info) {
+  Actor& actor = actorLocked(index);
+  validateStep(actor, observation, size, info);
+  actor.observation() = Eigen::Map<const Eigen::VectorXf>(observation, size);
 
   if (info.first) {
-    beginEpisode(actor, episode);
+    // A first step inside an episode: the sim restarted; the episode is cut where it is (an
+    // interruption never changes the kind: only finished episodes move the schedule). Only actor 0
+    // evaluates: one evaluation stream from the fixed start states, whatever else runs.
+    interruptLocked(actor);
+    actor.begin(index == 0 && evaluations_.nextEvaluates(), uprightOf(actor.observation()));
   } else if (info.foreign_action) {
-    // Another action than ours reached this step: no transition. The training chain ends at the
-    // step before (bootstrapping from it) and starts afresh here; the episode goes on.
-    ++episode.steps;
-    episode.return_sum += info.reward;
+    // Another action than ours reached this step: no transition; the episode goes on.
+    actor.recordForeign(info.reward, info.last);
     ++counters_.foreign_steps;
-    if (!episode.evaluation) {
-      episode.adder.truncateEpisode();
-      if (!info.last) episode.adder.observeFirst(episode.observation);
-    }
   } else {
     // The step completes a transition: into the replay (training) or only into the return (evaluation).
-    ++episode.steps;
-    episode.return_sum += info.reward;
-    if (episode.evaluation) {
+    actor.record(info.reward, info.discount, info.last, info.truncated);
+    if (actor.evaluation()) {
       ++counters_.evaluation_steps;
     } else {
-      episode.adder.add(episode.action, info.reward, info.discount, episode.observation, info.last, info.truncated);
       ++counters_.environment_steps;
-      if (replay_.ready()) ++counters_.ready_steps;
-      if (config_.schedule == LearnerSchedule::kLockstep) runDueUpdates();
+      updates_.countStep(replay_.ready());
+      // Lockstep: the gradient steps due after this training step.
+      if (config_.schedule == LearnerSchedule::kLockstep) {
+        for (std::int64_t due = updates_.takeDue(); due > 0; --due) learnerStepLocked();
+      }
     }
   }
 
   // After a last step there is nothing to act on: zeros answer the lockstep handshake.
   if (info.last) {
-    finishEpisode(episode);
-    episode.action.setZero();
-    return episode.action;
+    finishEpisode(actor);
+    actor.action().setZero();
+    return actor.action();
   }
-  if (episode.evaluation) {
-    episode.evaluation_states.insert(episode.evaluation_states.end(), observation, observation + size);
-  }
-  act(episode, /*sample=*/!episode.evaluation);
-  return episode.action;
+  actor.keepState();
+  actor.act(acting_policy_);
+  return actor.action();
 }
 
 void Agent::interruptEpisode() {
   std::lock_guard<std::mutex> lock(mutex_);
-  for (auto& episode : actors_) interruptLocked(*episode);
+  for (auto& actor : actors_) interruptLocked(*actor);
 }
 
-void Agent::interruptLocked(ActorEpisode& episode) {
-  if (!episode.running) return;
-  if (!episode.evaluation) episode.adder.truncateEpisode();
-  ++counters_.interrupted_episodes;
-  episode.running = false;
-  episode.steps = 0;
-  episode.return_sum = 0.0;
-  episode.evaluation_states.clear();
-  episode.action.setZero();
+void Agent::interruptLocked(Actor& actor) {
+  if (actor.cut()) ++counters_.interrupted_episodes;
 }
 
 void Agent::setTakenAction(const float* action, int size) { setTakenAction(0, action, size); }
 
-void Agent::setTakenAction(int actor, const float* action, int size) {
+void Agent::setTakenAction(int index, const float* action, int size) {
   std::lock_guard<std::mutex> lock(mutex_);
-  ActorEpisode& episode = actorLocked(actor);
-  if (!episode.running) {
+  Actor& actor = actorLocked(index);
+  if (!actor.running()) {
     throw std::logic_error("Agent::setTakenAction: no episode is running (after a last step or before a first)");
   }
   const Eigen::Map<const Eigen::VectorXf> taken(action, size);
   requireFiniteVector(taken, config_.mpo.action_dim, "taken action");
-  episode.action = taken;
-}
-
-void Agent::act(ActorEpisode& episode, bool sample) {
-  if (config_.schedule == LearnerSchedule::kLockstep) {
-    episode.action = sample ? learner_.act(episode.observation, &episode.noise) : learner_.act(episode.observation, false);
-    return;
-  }
-  actor_policy_.forward(actor_ws_, episode.observation);
-  episode.action = actor_ws_.mean.col(0);
-  if (sample) episode.action += actor_ws_.stddev.col(0).cwiseProduct(episode.noise.next(actor_rng_));
-}
-
-void Agent::beginEpisode(int actor, ActorEpisode& episode) {
-  // A first step inside an episode: the sim restarted; the episode is cut where it is.
-  interruptLocked(episode);
-  // (An interruption never changes the kind: only finished episodes move the schedule.) Only
-  // actor 0 evaluates: one evaluation stream from the fixed start states, whatever else runs.
-  episode.evaluation = actor == 0 && nextEpisodeEvaluates();
-  if (!episode.evaluation) episode.adder.observeFirst(episode.observation);
-  episode.running = true;
-  episode.steps = 0;
-  episode.return_sum = 0.0;
-  episode.start_upright = uprightOf(episode.observation);
-  episode.noise.restart();
-  episode.evaluation_states.clear();
+  actor.action() = taken;
 }
 
 double Agent::uprightOf(const Eigen::VectorXf& observation) const {
   return config_.upright_index < 0 ? std::numeric_limits<double>::quiet_NaN()
                                    : static_cast<double>(observation(config_.upright_index));
-}
-
-void Agent::runDueUpdates() {
-  // Integer count of updates due after ready_steps steps: no drift of a running fraction.
-  const double ratio = config_.learnerStepsPerEnvironmentStep();
-  const auto due = static_cast<std::int64_t>(std::floor(ratio * static_cast<double>(counters_.ready_steps) + 1e-9));
-  while (counters_.scheduled_updates < due) {
-    learnerStepLocked();
-    ++counters_.scheduled_updates;
-  }
 }
 
 bool Agent::learnerStep() {
@@ -245,63 +201,46 @@ bool Agent::learnerStepLocked() {
 }
 
 void Agent::publishUpdate(const MpoStatistics& stats) {
-  accumulator_.add(stats);
+  statistics_.addUpdate(stats);
   learner_steps_ = learner_.steps();
   skipped_updates_ = learner_.skippedUpdates();
-  if (config_.schedule == LearnerSchedule::kFreeRunning) {
-    actor_policy_.network().parameters() = learner_.policyParameters();
-  }
+  acting_policy_.refresh();
 }
 
-void Agent::finishEpisode(ActorEpisode& episode) {
-  episode.running = false;
+void Agent::finishEpisode(Actor& actor) {
+  actor.finish();
   ++counters_.episodes;
   StatisticsRow row = countersRow();
-  row.start_upright = episode.start_upright;
-  row.end_upright = uprightOf(episode.observation);
-  if (episode.evaluation) {
+  row.start_upright = actor.startUpright();
+  row.end_upright = uprightOf(actor.observation());
+  if (actor.evaluation()) {
     ++counters_.evaluation_episodes;
-    evaluation_block_.add(episode.return_sum, row.start_upright, row.end_upright);
-    // The block of evaluation episodes ends after evaluation_episodes of them; its last row says
-    // how the block went.
-    if (++counters_.evaluations_in_block >= config_.evaluation_episodes) {
-      counters_.evaluations_in_block = 0;
-      counters_.training_since_evaluation = 0;
-      evaluation_block_.take(&row);
-    }
+    statistics_.addEvaluation(actor.returnSum(), row.start_upright, row.end_upright);
+    // The block's last row says how the block went.
+    if (evaluations_.evaluationFinished()) statistics_.closeBlock(&row);
   } else {
     ++counters_.training_episodes;
-    ++counters_.training_since_evaluation;
+    evaluations_.trainingFinished();
   }
   row.episode = counters_.episodes;
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  row.evaluation = episode.evaluation;
-  row.episode_steps = episode.steps;
-  row.episode_return = episode.evaluation ? nan : episode.return_sum;
-  row.evaluation_return = episode.evaluation ? episode.return_sum : nan;
-  accumulator_.take(&row);
+  row.evaluation = actor.evaluation();
+  row.episode_steps = actor.steps();
+  row.episode_return = actor.evaluation() ? nan : actor.returnSum();
+  row.evaluation_return = actor.evaluation() ? actor.returnSum() : nan;
+  statistics_.takeMeans(&row);
   // An evaluation row measures the mirror error of the acting policy on the states its episode visited.
-  if (episode.evaluation) {
-    const int states = static_cast<int>(episode.evaluation_states.size()) / config_.mpo.observation_dim;
-    const Eigen::Map<const Eigen::MatrixXf> visited(episode.evaluation_states.data(), config_.mpo.observation_dim,
-                                                    states);
+  if (actor.evaluation()) {
+    const int states = static_cast<int>(actor.visited().size()) / config_.mpo.observation_dim;
     if (!mirror_ || states == 0) {
       row.policy_mirror_error = nan;
-    } else if (config_.schedule == LearnerSchedule::kLockstep) {
-      row.policy_mirror_error = learner_.mirrorError(visited, *mirror_);
     } else {
-      row.policy_mirror_error = policyMirrorError(actor_policy_, actor_ws_, *mirror_, visited);
+      const Eigen::Map<const Eigen::MatrixXf> visited(actor.visited().data(), config_.mpo.observation_dim, states);
+      row.policy_mirror_error = acting_policy_.mirrorError(visited, *mirror_);
     }
   }
-  // Gradient steps per second of wall time since the previous row.
-  const auto now = std::chrono::steady_clock::now();
-  const double seconds = std::chrono::duration<double>(now - row_time_).count();
-  const std::int64_t updates = row.gradient_step - row_gradient_step_;
-  row.gradient_steps_per_second = (updates > 0 && seconds > 0) ? static_cast<double>(updates) / seconds : nan;
-  row_time_ = now;
-  row_gradient_step_ = row.gradient_step;
-  rows_.push_back(row);
+  statistics_.push(row);
 }
 
 StatisticsRow Agent::countersRow() const {
@@ -317,26 +256,19 @@ StatisticsRow Agent::countersRow() const {
 
 bool Agent::popRow(StatisticsRow* row) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (rows_.empty()) return false;
-  *row = rows_.front();
-  rows_.pop_front();
-  return true;
+  return statistics_.pop(row);
 }
 
 StatisticsRow Agent::currentStatistics() const {
   std::lock_guard<std::mutex> lock(mutex_);
   StatisticsRow row = countersRow();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const ActorEpisode& first_actor = *actors_.front();
-  row.evaluation = first_actor.running && first_actor.evaluation;
-  row.episode_steps = first_actor.steps;
+  const Actor& first_actor = *actors_.front();
+  row.evaluation = first_actor.running() && first_actor.evaluation();
+  row.episode_steps = first_actor.steps();
   row.episode_return = nan;
   row.evaluation_return = nan;
-  StatisticsAccumulator copy = accumulator_;
-  copy.take(&row);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - row_time_).count();
-  const std::int64_t updates = row.gradient_step - row_gradient_step_;
-  row.gradient_steps_per_second = (updates > 0 && seconds > 0) ? static_cast<double>(updates) / seconds : nan;
+  statistics_.peek(&row);
   return row;
 }
 
@@ -347,22 +279,13 @@ bool Agent::betweenEpisodes() const {
 
 bool Agent::evaluating() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  const ActorEpisode& first_actor = *actors_.front();
-  return first_actor.running ? first_actor.evaluation : nextEpisodeEvaluates();
+  const Actor& first_actor = *actors_.front();
+  return first_actor.running() ? first_actor.evaluation() : evaluations_.nextEvaluates();
 }
 
 std::uint64_t Agent::nextEpisodeSeed() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (nextEpisodeEvaluates()) return evaluationSeed(static_cast<int>(counters_.evaluations_in_block));
-  return quadruped_common::episodeSeed(config_.mpo.seed, static_cast<std::uint64_t>(counters_.episodes));
-}
-
-std::uint64_t Agent::evaluationSeed(int j) {
-  return quadruped_common::episodeSeed(kEvaluationSetSeed, kEvaluationSeedBase + static_cast<std::uint64_t>(j));
-}
-
-bool Agent::nextEpisodeEvaluates() const {
-  return config_.evaluation_interval > 0 && counters_.training_since_evaluation >= config_.evaluation_interval;
+  return evaluations_.nextSeed(config_.mpo.seed, counters_.episodes);
 }
 
 std::int64_t Agent::gradientSteps() const {

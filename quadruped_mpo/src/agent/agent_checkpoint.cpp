@@ -119,14 +119,14 @@ void Agent::save(const std::string& path) const {
   w.putString(agentCheckpointFingerprint(config_));
   const Counters& c = counters_;
   for (std::int64_t value : {c.environment_steps, c.evaluation_steps, c.episodes, c.training_episodes,
-                             c.evaluation_episodes, c.interrupted_episodes, c.training_since_evaluation,
-                             c.evaluations_in_block, c.ready_steps, c.scheduled_updates}) {
+                             c.evaluation_episodes, c.interrupted_episodes, evaluations_.trainingSinceEvaluation(),
+                             evaluations_.evaluationsInBlock(), updates_.readySteps(), updates_.scheduledUpdates()}) {
     w.put(value);
   }
-  const std::vector<double> sums = accumulator_.state();
+  const std::vector<double> sums = statistics_.accumulator().state();
   w.put<std::uint64_t>(sums.size());
   for (double value : sums) w.put(value);
-  const std::vector<double> block = evaluation_block_.state();
+  const std::vector<double> block = statistics_.block().state();
   w.put<std::uint64_t>(block.size());
   for (double value : block) w.put(value);
   w.put(c.foreign_steps);
@@ -157,9 +157,10 @@ void Agent::load(const std::string& path) {
     fail("was saved with another config: " + firstDifference(saved_fingerprint, own_fingerprint));
   }
   Counters c;
+  std::int64_t training_since_evaluation = 0, evaluations_in_block = 0, ready_steps = 0, scheduled_updates = 0;
   for (std::int64_t* value : {&c.environment_steps, &c.evaluation_steps, &c.episodes, &c.training_episodes,
-                              &c.evaluation_episodes, &c.interrupted_episodes, &c.training_since_evaluation,
-                              &c.evaluations_in_block, &c.ready_steps, &c.scheduled_updates}) {
+                              &c.evaluation_episodes, &c.interrupted_episodes, &training_since_evaluation,
+                              &evaluations_in_block, &ready_steps, &scheduled_updates}) {
     *value = r.get<std::int64_t>("counters");
   }
   // The count is checked before it sizes anything: a forged one must not allocate (or throw length_error).
@@ -202,30 +203,23 @@ void Agent::load(const std::string& path) {
   // lockstep updates due) must agree with each other and with the replay, or a forged file could
   // make the first step run for ever.
   for (const std::int64_t value : {c.environment_steps, c.evaluation_steps, c.episodes, c.training_episodes,
-                                   c.evaluation_episodes, c.interrupted_episodes, c.training_since_evaluation,
-                                   c.evaluations_in_block, c.ready_steps, c.scheduled_updates, c.foreign_steps}) {
+                                   c.evaluation_episodes, c.interrupted_episodes, training_since_evaluation,
+                                   evaluations_in_block, ready_steps, scheduled_updates, c.foreign_steps}) {
     if (value < 0) fail("has a negative counter");
   }
   if (c.episodes != c.training_episodes + c.evaluation_episodes) fail("has episode counters that do not add up");
-  if (evaluation_block.episodes() != c.evaluations_in_block) {
+  if (evaluation_block.episodes() != evaluations_in_block) {
     fail("has an evaluation block of " + std::to_string(evaluation_block.episodes()) + " episodes where its counters say " +
-         std::to_string(c.evaluations_in_block));
+         std::to_string(evaluations_in_block));
   }
   // Every training step put one transition into the replay (all flushed between episodes).
-  if (c.environment_steps != replay.totalAdded() || c.ready_steps > c.environment_steps) {
-    fail("has step counters (" + std::to_string(c.environment_steps) + " env steps, " + std::to_string(c.ready_steps) +
+  if (c.environment_steps != replay.totalAdded() || ready_steps > c.environment_steps) {
+    fail("has step counters (" + std::to_string(c.environment_steps) + " env steps, " + std::to_string(ready_steps) +
          " ready) that do not match its replay (" + std::to_string(replay.totalAdded()) + " transitions added)");
   }
   if (config_.schedule == LearnerSchedule::kLockstep) {
-    const double ratio = config_.learnerStepsPerEnvironmentStep();
-    // Checked before it is converted: a forged step count times the ratio may exceed any integer.
-    const double due_steps = std::floor(ratio * static_cast<double>(c.ready_steps) + 1e-9);
-    if (!(due_steps < 9.0e18)) fail("has " + std::to_string(c.ready_steps) + " ready steps, more than a run can hold");
-    const auto due = static_cast<std::int64_t>(due_steps);
-    if (c.scheduled_updates != due) {
-      fail("has " + std::to_string(c.scheduled_updates) + " lockstep updates run for " + std::to_string(c.ready_steps) +
-           " ready steps, where the schedule gives " + std::to_string(due));
-    }
+    const std::string wrong = updates_.check(ready_steps, scheduled_updates);
+    if (!wrong.empty()) fail(wrong);
   }
 
   // The learner last: it keeps its state when it refuses, and nothing can fail after it.
@@ -243,14 +237,12 @@ void Agent::load(const std::string& path) {
   resetActorsLocked();
   replay_rng_ = rng;
   counters_ = c;
-  accumulator_ = accumulator;
-  evaluation_block_ = evaluation_block;
-  rows_.clear();
-  row_time_ = std::chrono::steady_clock::now();
+  evaluations_.restore(training_since_evaluation, evaluations_in_block);
+  updates_.restore(ready_steps, scheduled_updates);
   learner_steps_ = learner_.steps();
   skipped_updates_ = learner_.skippedUpdates();
-  row_gradient_step_ = learner_steps_;
-  actor_policy_ = learner_.policy();
+  statistics_.restore(accumulator, evaluation_block, learner_steps_);
+  acting_policy_.reset();
 }
 
 }  // namespace quadruped_mpo

@@ -1,0 +1,69 @@
+#include "quadruped_mpo/actor.h"
+
+namespace quadruped_mpo {
+
+ActingPolicy::ActingPolicy(MpoLearner* learner, bool lockstep, std::mt19937_64 rng)
+    : learner_(learner), lockstep_(lockstep), copy_(learner->policy()), rng_(rng) {}
+
+void ActingPolicy::act(const Eigen::VectorXf& observation, ExplorationNoise* noise, bool sample,
+                       Eigen::VectorXf* action) {
+  if (lockstep_) {
+    *action = sample ? learner_->act(observation, noise) : learner_->act(observation, false);
+    return;
+  }
+  copy_.forward(ws_, observation);
+  *action = ws_.mean.col(0);
+  if (sample) *action += ws_.stddev.col(0).cwiseProduct(noise->next(rng_));
+}
+
+void ActingPolicy::refresh() {
+  if (!lockstep_) copy_.network().parameters() = learner_->policyParameters();
+}
+
+void ActingPolicy::reset() { copy_ = learner_->policy(); }
+
+double ActingPolicy::mirrorError(const Eigen::MatrixXf& states, const MpoMirror& mirror) {
+  if (lockstep_) return learner_->mirrorError(states, mirror);
+  return policyMirrorError(copy_, ws_, mirror, states);
+}
+
+Actor::Actor(ReplayBuffer* replay, const NStepConfig& n_step, int action_dim, float correlation)
+    : adder_(replay, n_step), noise_(action_dim, correlation), action_(Eigen::VectorXf::Zero(action_dim)) {}
+
+void Actor::begin(bool evaluation, double start_upright) {
+  evaluation_ = evaluation;
+  if (!evaluation_) adder_.observeFirst(observation_);
+  running_ = true;
+  steps_ = 0;
+  return_sum_ = 0.0;
+  start_upright_ = start_upright;
+  noise_.restart();
+  visited_.clear();
+}
+
+void Actor::record(double reward, double discount, bool last, bool truncated) {
+  ++steps_;
+  return_sum_ += reward;
+  if (!evaluation_) adder_.add(action_, reward, discount, observation_, last, truncated);
+}
+
+void Actor::recordForeign(double reward, bool last) {
+  ++steps_;
+  return_sum_ += reward;
+  if (evaluation_) return;
+  adder_.truncateEpisode();
+  if (!last) adder_.observeFirst(observation_);
+}
+
+bool Actor::cut() {
+  if (!running_) return false;
+  if (!evaluation_) adder_.truncateEpisode();
+  running_ = false;
+  steps_ = 0;
+  return_sum_ = 0.0;
+  visited_.clear();
+  action_.setZero();
+  return true;
+}
+
+}  // namespace quadruped_mpo
