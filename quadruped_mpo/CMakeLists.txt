@@ -252,7 +252,7 @@ target_link_libraries(train_from_bag quadruped_mpo_bag_feed quadruped_mpo_experi
 install(TARGETS train_from_bag RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_learner_node_logic nodes/test/test_learner_node_logic.cpp)
+  catkin_add_gtest(test_learner_node_logic test/test_learner_node_logic.cpp)
   target_link_libraries(test_learner_node_logic quadruped_mpo_node_logic quadruped_mpo_agent quadruped_move_mirror ${GTEST_MAIN_LIBRARIES})
 endif()
 

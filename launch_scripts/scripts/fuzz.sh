@@ -23,6 +23,8 @@ build=$repo/build_fuzz
 # target -> package (the corpus is <package>/fuzz/corpus/<target>, a dictionary <package>/fuzz/*.dict).
 declare -A package=([fuzz_urdf_mirror]=quadruped_symmetry [fuzz_checkpoint]=quadruped_mpo [fuzz_sim_inputs]=quadruped_sim [fuzz_agent_steps]=quadruped_mpo [fuzz_policy_file]=quadruped_mpo)
 declare -A dictionary=([fuzz_urdf_mirror]=urdf.dict)
+# Seed folders read besides the corpus (the test fixtures themselves, not copies of them).
+declare -A seeds=([fuzz_urdf_mirror]="quadruped_symmetry/test/fixtures quadruped_sim/urdf")
 targets=("$@")
 ((${#targets[@]})) || targets=(fuzz_urdf_mirror fuzz_checkpoint fuzz_agent_steps fuzz_sim_inputs fuzz_policy_file)
 for t in "${targets[@]}"; do
@@ -73,7 +75,9 @@ for t in "${targets[@]}"; do
   [ -n "${dictionary[$t]:-}" ] && options+=(-dict="$repo/${package[$t]}/fuzz/${dictionary[$t]}")
   echo "fuzz: $t for ${seconds} s (corpus $corpus, findings $found)"
   set +e
-  "$binary" "${options[@]}" "$found" "$corpus" 2>&1 | tee "$build/$t.log" | grep -E '^#[0-9]+ *(INITED|DONE|pulse)|ERROR|SUMMARY|invariant|stat::'
+  seed_dirs=()
+  for dir in ${seeds[$t]:-}; do seed_dirs+=("$repo/$dir"); done
+  "$binary" "${options[@]}" "$found" "$corpus" "${seed_dirs[@]}" 2>&1 | tee "$build/$t.log" | grep -E '^#[0-9]+ *(INITED|DONE|pulse)|ERROR|SUMMARY|invariant|stat::'
   status=${PIPESTATUS[0]}
   set -e
   if [ "$status" != 0 ]; then

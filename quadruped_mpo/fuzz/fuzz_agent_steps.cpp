@@ -16,7 +16,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "quadruped_sim/fuzz_input.h"
+#include "quadruped_fuzz/fuzz_input.h"
 
 #include "fuzz_setup.h"
 #include "quadruped_mpo/agent.h"
@@ -28,9 +28,9 @@ namespace fz = quadruped_mpo::fuzz;
 namespace {
 
 // An oracle failure: abort so that libFuzzer (and the corpus test) reports it with the input.
-void require(bool ok, const char* what) { quadruped_sim::fuzzRequire(ok, "fuzz_agent_steps", what); }
+void require(bool ok, const char* what) { quadruped_fuzz::fuzzRequire(ok, "fuzz_agent_steps", what); }
 
-using Bytes = quadruped_sim::FuzzInput;
+using Bytes = quadruped_fuzz::FuzzInput;
 
 // Mostly well-formed values (so that episodes run), sometimes raw bit patterns (NaN, inf, 1e308).
 double value(Bytes& in) {

@@ -16,7 +16,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "quadruped_sim/fuzz_input.h"
+#include "quadruped_fuzz/fuzz_input.h"
 
 #include "quadruped_sim/action_gate.h"
 #include "quadruped_sim/move_env.h"
@@ -24,9 +24,9 @@
 namespace {
 
 // An oracle failure: abort so that libFuzzer (and the corpus test) reports it with the input.
-void require(bool ok, const char* what) { quadruped_sim::fuzzRequire(ok, "fuzz_sim_inputs", what); }
+void require(bool ok, const char* what) { quadruped_fuzz::fuzzRequire(ok, "fuzz_sim_inputs", what); }
 
-using Bytes = quadruped_sim::FuzzInput;
+using Bytes = quadruped_fuzz::FuzzInput;
 
 bool allFinite(const std::vector<double>& v) {
   for (double x : v) {

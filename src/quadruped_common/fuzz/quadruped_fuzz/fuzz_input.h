@@ -11,7 +11,7 @@
 #include <cstring>
 #include <vector>
 
-namespace quadruped_sim {
+namespace quadruped_fuzz {
 
 // Reads values off the input; zeros once it is used up.
 class FuzzInput {
@@ -47,4 +47,4 @@ inline void fuzzRequire(bool ok, const char* target, const char* what) {
   }
 }
 
-}  // namespace quadruped_sim
+}  // namespace quadruped_fuzz

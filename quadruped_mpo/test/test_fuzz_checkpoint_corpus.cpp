@@ -16,12 +16,12 @@
 #include "quadruped_common/atomic_file.h"
 #include "quadruped_mpo/agent.h"
 #include "quadruped_mpo/mpo_learner.h"
-#include "quadruped_sim/fuzz_corpus.h"
+#include "quadruped_fuzz/fuzz_corpus.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
 TEST(CheckpointCorpus, EveryFileRunsThroughTheTarget) {
-  const std::size_t files = quadruped_sim::replayCorpus(FUZZ_CORPUS_DIR, &LLVMFuzzerTestOneInput);
+  const std::size_t files = quadruped_fuzz::replayCorpus(FUZZ_CORPUS_DIR, &LLVMFuzzerTestOneInput);
   // The committed seeds at least: an emptied or moved corpus must not pass as clean.
   EXPECT_GE(files, static_cast<std::size_t>(FUZZ_CORPUS_MIN_FILES)) << FUZZ_CORPUS_DIR;
 }
@@ -41,7 +41,7 @@ TEST(CheckpointCorpus, TheWrittenCheckpointsStillLoad) {
   namespace fz = quadruped_mpo::fuzz;
   const std::string path = ::testing::TempDir() + "corpus_checkpoint_" + std::to_string(::getpid()) + ".bin";
   int learners = 0, agents = 0, learners_loaded = 0, agents_loaded = 0;
-  for (const std::string& name : quadruped_sim::corpusFiles(FUZZ_CORPUS_DIR)) {
+  for (const std::string& name : quadruped_fuzz::corpusFiles(FUZZ_CORPUS_DIR)) {
     std::ifstream in(name, std::ios::binary);
     const std::string input((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (input.size() < 2 || input[0] % fz::kModes == fz::kReplay) continue;

@@ -10,12 +10,12 @@
 #include <string>
 
 #include "quadruped_mpo/policy_file.h"
-#include "quadruped_sim/fuzz_corpus.h"
+#include "quadruped_fuzz/fuzz_corpus.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
 TEST(PolicyFileCorpus, EveryFileRunsThroughTheTarget) {
-  const std::size_t files = quadruped_sim::replayCorpus(FUZZ_CORPUS_DIR, &LLVMFuzzerTestOneInput);
+  const std::size_t files = quadruped_fuzz::replayCorpus(FUZZ_CORPUS_DIR, &LLVMFuzzerTestOneInput);
   EXPECT_GE(files, static_cast<std::size_t>(FUZZ_CORPUS_MIN_FILES)) << FUZZ_CORPUS_DIR;
 }
 
@@ -28,7 +28,7 @@ TEST(PolicyFileCorpus, EmptyAndOneByteInputsAreHandled) {
 // The seeds named seed_* are valid files (the fuzzer's start): they read as they are.
 TEST(PolicyFileCorpus, TheSeedsRead) {
   int seeds = 0;
-  for (const std::string& name : quadruped_sim::corpusFiles(FUZZ_CORPUS_DIR)) {
+  for (const std::string& name : quadruped_fuzz::corpusFiles(FUZZ_CORPUS_DIR)) {
     if (name.find("/seed_") == std::string::npos) continue;
     ++seeds;
     EXPECT_NO_THROW(quadruped_mpo::readPolicyFile(name)) << name;

@@ -1,6 +1,6 @@
 // Replays a libFuzzer corpus directory through a fuzz target's entry point without libFuzzer, so
 // that every seed and every crash the fuzzers found is a regression test of the normal suite.
-// Header-only and gtest-free: the packages' corpus tests (fuzz/test_*_corpus.cpp) call it.
+// Header-only and gtest-free: the packages' corpus tests (test/test_fuzz_*_corpus.cpp) call it.
 #pragma once
 
 #include <algorithm>
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace quadruped_sim {
+namespace quadruped_fuzz {
 
 using FuzzTarget = int (*)(const std::uint8_t* data, std::size_t size);
 
@@ -43,4 +43,4 @@ inline std::size_t replayCorpus(const std::string& dir, FuzzTarget target) {
   return files.size();
 }
 
-}  // namespace quadruped_sim
+}  // namespace quadruped_fuzz

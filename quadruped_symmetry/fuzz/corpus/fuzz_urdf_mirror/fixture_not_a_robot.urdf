@@ -1,2 +1,0 @@
-<?xml version="1.0"?>
-<sdf version="1.6"><model name="box"><link name="body"/></model></sdf>
