@@ -34,37 +34,65 @@ import subprocess
 import sys
 import time
 
-# Budgets and sizes of the presets. small: the end-to-end test (seconds on 2 cores, tiny networks,
-# 50-step episodes). study: the report's figure, sized to about an hour and a half on two
-# dedicated cores: at the default ratio (1/2 at batch 256, 1/4 at 512) bench_agent_loop measured
-# 440-580 env steps/s of the training loop per core of a Zen 5 with these networks
-# (quadruped_mpo/doc/benchmarks.md), so a 100k-step run takes 3-4 CPU minutes plus its evaluation
-# episodes, and 40 runs on 2 cores ~75-80 minutes (more on a shared or older machine;
-# --extra "--samples-per-insert 32", Acme's ratio, does a quarter of the gradient steps).
-# Both use Adam 3e-4 instead of the reference 1e-4: at 1e-4 a 100k-step run did not improve on
-# standing (~500), at 3e-4 it walked (~800 from upright starts) by 50k steps.
-PRESETS = {
-    "small": {
-        "tasks": "walk,run", "batches": "256,512", "conditions": "normal,augmented", "seeds": "0,1",
-        "env_steps": 600, "gradient_steps": 0, "eval_interval": 3, "eval_episodes": 1, "episode_steps": 50,
-        "min_replay": 100, "policy_layers": "16,16", "critic_layers": "16,16", "num_samples": 8,
-        "learning_rate": 3e-4, "checkpoint_every": 200,
-    },
-    "study": {
-        "tasks": "walk,run", "batches": "256,512", "conditions": "normal,augmented", "seeds": "0,1,2,3,4",
-        "env_steps": 100000, "gradient_steps": 0, "eval_interval": 5, "eval_episodes": 10, "episode_steps": 1000,
-        "min_replay": 1000, "policy_layers": "64,64", "critic_layers": "128,128", "num_samples": 20,
-        "learning_rate": 3e-4, "checkpoint_every": 10000,
-    },
-    # The grid alone: every hyper-parameter, the evaluation schedule and the checkpoint period are
-    # train_move's own defaults (the fixed evaluation set), nothing restated here.
-    "defaults": {
-        "tasks": "walk,run", "batches": "256", "conditions": "normal,augmented", "seeds": "501,502,503",
-        "env_steps": 500000, "gradient_steps": None, "eval_interval": None, "eval_episodes": None,
-        "episode_steps": None, "min_replay": None, "policy_layers": None, "critic_layers": None,
-        "num_samples": None, "learning_rate": None, "checkpoint_every": None,
-    },
-}
+# The study presets: launch_scripts/config/study/NAME.yaml (grid, run budget, agent settings).
+PRESET_GRID_KEYS = ("tasks", "batches", "conditions", "seeds")
+PRESET_RUN_KEYS = ("env_steps", "gradient_steps", "episode_steps", "checkpoint_every")
+SETTINGS_FILE = "study_settings.yaml"
+# The options that override a setting of the preset's for every run.
+OVERRIDE_KEYS = ("eval_interval", "eval_episodes", "min_replay", "policy_layers", "critic_layers", "num_samples",
+                 "learning_rate")
+
+
+def preset_directory():
+    """The study presets' folder: $QUADRUPED_STUDY_PRESET_DIR, the source tree's, or the installed
+    quadruped_launch package's."""
+    explicit = os.environ.get("QUADRUPED_STUDY_PRESET_DIR")
+    if explicit:
+        return explicit
+    source = os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "launch_scripts", "config", "study")
+    if os.path.isdir(source):
+        return os.path.normpath(source)
+    try:
+        share = subprocess.run(["rospack", "find", "quadruped_launch"], capture_output=True, text=True,
+                               check=False).stdout.strip()
+    except OSError:
+        share = ""
+    return os.path.join(share, "config", "study") if share else source
+
+
+def preset_names(directory):
+    try:
+        return sorted(name[:-5] for name in os.listdir(directory) if name.endswith(".yaml"))
+    except OSError:
+        return []
+
+
+def load_preset(directory, name):
+    """The preset's grid and run values (as the options' strings and numbers) and its settings
+    (agent fields, for train_move --config). Exits naming the file and the key for a bad one."""
+    import yaml  # Debian's python3-yaml
+    path = os.path.join(directory, name + ".yaml")
+    try:
+        with open(path) as f:
+            data = yaml.safe_load(f) or {}
+    except (OSError, yaml.YAMLError) as e:
+        sys.exit("run_study: study preset %s: %s" % (path, e))
+    if not isinstance(data, dict):
+        sys.exit("run_study: study preset %s is not a mapping" % path)
+    unknown = set(data) - {"grid", "run", "settings"}
+    if unknown:
+        sys.exit("run_study: study preset %s: unknown section(s) %s (grid, run, settings)" % (path, ", ".join(sorted(unknown))))
+    values = {}
+    for section, keys in (("grid", PRESET_GRID_KEYS), ("run", PRESET_RUN_KEYS)):
+        entries = data.get(section) or {}
+        for key, value in entries.items():
+            if key not in keys:
+                sys.exit("run_study: study preset %s: %s.%s is not one of %s" % (path, section, key, ", ".join(keys)))
+            values[key] = ",".join(str(v) for v in value) if isinstance(value, list) else value
+    settings = data.get("settings") or {}
+    if not isinstance(settings, dict):
+        sys.exit("run_study: study preset %s: settings is not a mapping" % path)
+    return values, settings
 
 
 # train_move's --condition values (agent_config.h).
@@ -98,7 +126,8 @@ def find_executable(name, explicit):
 
 def parse_args(argv):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--preset", choices=sorted(PRESETS), default="small")
+    parser.add_argument("--preset", default="small",
+                        help="a study preset of launch_scripts/config/study (%s)" % ", ".join(preset_names(preset_directory())))
     parser.add_argument("--output-dir", required=True)
     parser.add_argument("--backend", default="local", help="local (processes here, the default) | slurm (one job array)")
     parser.add_argument("--jobs", type=int, help="parallel runs (local: default one per core; slurm: array tasks at "
@@ -154,9 +183,16 @@ def parse_args(argv):
     if args.jobs is None and args.backend == "local":
         args.jobs = os.cpu_count() or 1
     # Preset values fill what was not given.
-    for key, value in PRESETS[args.preset].items():
+    directory = preset_directory()
+    if args.preset not in preset_names(directory):
+        parser.error("unknown --preset %r (the files of %s: %s)" % (args.preset, directory, ", ".join(preset_names(directory))))
+    values, args.settings = load_preset(directory, args.preset)
+    for key, value in values.items():
         if getattr(args, key) is None:
             setattr(args, key, value)
+    for key in PRESET_GRID_KEYS + ("env_steps",):
+        if getattr(args, key) is None:
+            parser.error("--%s is not given and the %s preset has none" % (key.replace("_", "-"), args.preset))
     if args.jobs is not None and args.jobs < 1:
         parser.error("--jobs must be >= 1, got %d" % args.jobs)
     for task in split(args.tasks):
@@ -176,9 +212,13 @@ def run_name(task, condition, batch, seed):
 
 
 def command(args, train_move, task, condition, batch, seed, run_dir):
-    cmd = [train_move, "--task", task, "--condition", condition, "--batch-size", str(batch),
-           "--seed", str(seed), "--env-steps", str(args.env_steps)]
-    # The options the preset or the command line set; the others are train_move's defaults.
+    cmd = [train_move]
+    if args.settings:
+        cmd += ["--config", os.path.join(os.path.abspath(args.output_dir), SETTINGS_FILE)]
+    cmd += ["--task", task, "--condition", condition, "--batch-size", str(batch),
+            "--seed", str(seed), "--env-steps", str(args.env_steps)]
+    # The options the preset or the command line set; the others are the settings file's or
+    # train_move's defaults.
     for flag, value in (("--gradient-steps", args.gradient_steps), ("--evaluation-interval", args.eval_interval),
                         ("--evaluation-episodes", args.eval_episodes), ("--episode-steps", args.episode_steps),
                         ("--min-replay-size", args.min_replay), ("--policy-layers", args.policy_layers),
@@ -386,14 +426,22 @@ def main(argv):
                  % (args.tasks, args.batches, args.conditions, args.seeds))
     output_dir = os.path.abspath(args.output_dir) if args.backend == "slurm" else args.output_dir
     commands = [command(args, train_move, *g, os.path.join(output_dir, run_name(*g))) for g in grid]
+    os.makedirs(args.output_dir, exist_ok=True)
+    # The preset's agent settings, which every run reads (train_move --config; a dry run's script too).
+    if args.settings:
+        import yaml
+        with open(os.path.join(args.output_dir, SETTINGS_FILE + ".tmp"), "w") as f:
+            f.write("# run_study.py --preset %s: the agent settings of every run of this study\n" % args.preset)
+            yaml.safe_dump(args.settings, f, default_flow_style=None, sort_keys=False)
+        os.replace(os.path.join(args.output_dir, SETTINGS_FILE + ".tmp"), os.path.join(args.output_dir, SETTINGS_FILE))
     if args.backend == "slurm" and args.dry_run:
         submit_slurm(args, grid, commands)
         return 0
 
-    os.makedirs(args.output_dir, exist_ok=True)
-    # The grid and its budgets, for the record (and the plot's title).
-    manifest = {key: getattr(args, key) for key in PRESETS["study"]}
-    manifest.update(preset=args.preset, runs=[run_name(*g) for g in grid], extra=args.extra, backend=args.backend)
+    # The grid, its budgets and settings, for the record (and the plot's title).
+    manifest = {key: getattr(args, key) for key in PRESET_GRID_KEYS + PRESET_RUN_KEYS + OVERRIDE_KEYS}
+    manifest.update(preset=args.preset, settings=args.settings, runs=[run_name(*g) for g in grid], extra=args.extra,
+                    backend=args.backend)
     with open(os.path.join(args.output_dir, "study.json.tmp"), "w") as f:
         json.dump(manifest, f, indent=1)
     os.replace(os.path.join(args.output_dir, "study.json.tmp"), os.path.join(args.output_dir, "study.json"))

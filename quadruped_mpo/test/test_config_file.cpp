@@ -43,6 +43,38 @@ TEST_F(ConfigFileTest, EveryPresetFileSetsKnownFieldsThatValidate) {
   EXPECT_EQ(describe(presetConfig("default")), describe(AgentConfig()));
 }
 
+// run_study.py's presets (launch_scripts/config/study/): their settings are fields of the tables
+// that validate and move away from the defaults (a setting restating its default is not one).
+TEST_F(ConfigFileTest, EveryStudyPresetsSettingsAreFieldsThatValidate) {
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(presetDirectory() + "/study")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    AgentConfig config;
+    EXPECT_NO_THROW(applyConfigFile(entry.path().string(), &config, "settings")) << entry.path();
+    EXPECT_NO_THROW(config.validate()) << entry.path();
+    // Each key on its own changes its field.
+    const AgentConfig defaults;
+    std::ifstream in(entry.path());
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("  ", 0) != 0 || line.find(':') == std::string::npos || line.find("settings") != std::string::npos) continue;
+      const std::string key = line.substr(2, line.find(':') - 2);
+      bool differs = true;
+      forEachAgentField(defaults, [&](const FieldInfo& info, const auto& default_value) {
+        if (key != info.name) return;
+        forEachAgentField(config, [&](const FieldInfo& other, const auto& value) {
+          if (other.name == info.name) differs = fieldText(value) != fieldText(default_value);
+        });
+      });
+      EXPECT_TRUE(differs) << entry.path() << ": " << key << " restates its default";
+    }
+  }
+  EXPECT_EQ(files, 3) << "small, study, defaults";
+  AgentConfig config;
+  EXPECT_THROW(applyConfigFile(presetDirectory() + "/study/small.yaml", &config), std::invalid_argument)
+      << "the whole file is no settings file: its grid is not a field";
+}
+
 TEST_F(ConfigFileTest, AFileSetsFieldsByNameAndTrainMoveReadsIt) {
   write("critic_layers: [256, 256]\nsamples_per_insert: 256\ndivide_epsilon_mean_by_action_dim: true\n"
         "evaluation_interval: 10\npolicy_layers: 32,32\n");

@@ -14,7 +14,9 @@ namespace quadruped_mpo {
 // true/false or 0/1). Throws std::invalid_argument naming the file and the key for a file that does
 // not parse or is not a mapping, an unknown key, a key set by the condition (augmentation, ...), or a
 // value not of the field's type; config is unchanged then. The caller validates the result.
-void applyConfigFile(const std::string& path, AgentConfig* config);
+// With a section, the mapping under that top-level key instead of the whole file (a study preset's
+// `settings`, launch_scripts/config/study/); a missing or null section sets nothing.
+void applyConfigFile(const std::string& path, AgentConfig* config, const std::string& section = "");
 
 // Where the presets are: $QUADRUPED_PRESET_DIR when set, else the installed quadruped_launch
 // share's config/, else the source tree's launch_scripts/config/.

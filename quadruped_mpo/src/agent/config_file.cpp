@@ -31,12 +31,16 @@ std::string fieldTextOf(const YAML::Node& node, const std::string& where) {
 
 }  // namespace
 
-void applyConfigFile(const std::string& path, AgentConfig* config) {
+void applyConfigFile(const std::string& path, AgentConfig* config, const std::string& section) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument("config file '" + path + "': " + e.what());
+  }
+  if (!section.empty()) {
+    if (!root.IsMap()) throw std::invalid_argument("config file '" + path + "' is not a mapping of sections");
+    root = root[section];
   }
   if (root.IsNull()) return;  // an empty file sets nothing
   if (!root.IsMap()) throw std::invalid_argument("config file '" + path + "' is not a mapping of settings to values");
