@@ -191,7 +191,7 @@ inline quadruped_mpo::ExperimentConfig inProcessConfig(const ros::NodeHandle& pn
   pnh.getParam("episode_steps", episode_steps);
   pnh.getParam("evaluation_episodes", evaluation_episodes);
   pnh.getParam("learning_rate", learning_rate);
-  config.condition = quadruped_mpo::parseCondition(condition);
+  config.agent.mpo.condition = quadruped_mpo::parseCondition(condition);
   config.agent.mpo.policy_layers = parseLayers(policy);
   config.agent.mpo.critic_layers = parseLayers(critic);
   config.agent.mpo.seed = static_cast<std::uint64_t>(seed);

@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
     const quadruped_mpo::PolicyEvaluation result =
         quadruped_mpo::evaluatePolicy(run, quadruped_mpo::evaluationSetSeeds(episodes));
     std::printf("checkpoint: %s (%s, %s, %lld env steps, %lld gradient steps)\n", checkpoint.c_str(),
-                quadruped_sim::toString(run.config.task), quadruped_mpo::toString(run.config.condition),
+                quadruped_sim::toString(run.config.task), quadruped_mpo::toString(run.config.agent.mpo.condition),
                 static_cast<long long>(run.environment_steps), static_cast<long long>(run.gradient_steps));
     std::printf("episodes: %d of the fixed evaluation set x %d steps, returns:", episodes, run.config.episode_steps);
     for (double r : result.returns) std::printf(" %.1f", r);

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
     const quadruped_mpo::PolicyFile file = quadruped_mpo::policyFileOf(run);
     quadruped_mpo::writePolicyFile(output, file);
     std::cout << "export_policy: " << checkpoint << " -> " << output << " (" << quadruped_sim::toString(run.config.task)
-              << ", " << quadruped_mpo::toString(run.config.condition) << ", policy "
+              << ", " << quadruped_mpo::toString(run.config.agent.mpo.condition) << ", policy "
               << quadruped_mpo::fieldText(file.policy_layers) << ", " << file.parameters.size() << " parameters, "
               << run.environment_steps << " env steps, " << run.gradient_steps << " gradient steps)\n";
   } catch (const std::exception& e) {

@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
     const quadruped_mpo::PolicyEvaluation result = quadruped_mpo::evaluatePolicy(run, seeds);
     const quadruped_mpo::ExperimentConfig& config = run.config;
     std::printf("run: %s (%s, %s, batch %d, seed %llu), %lld gradient steps\n", run_dir.c_str(),
-                quadruped_sim::toString(config.task), quadruped_mpo::toString(config.condition),
+                quadruped_sim::toString(config.task), quadruped_mpo::toString(config.agent.mpo.condition),
                 config.agent.mpo.batch_size, static_cast<unsigned long long>(config.agent.mpo.seed),
                 static_cast<long long>(run.gradient_steps));
     std::printf("episodes: %d x %d steps, returns:", episodes, config.episode_steps);

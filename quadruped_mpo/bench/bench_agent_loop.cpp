@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
       config.mpo.policy_layers = policy_layers;
       config.mpo.critic_layers = critic_layers;
       config.mpo.batch_size = batch;
-      config.mpo.augmentation = augmented;
+      config.mpo.condition = augmented ? quadruped_mpo::Condition::kAugmented : quadruped_mpo::Condition::kNormal;
       config.mpo.seed = 1;
       config.evaluation_interval = 0;
       config.schedule = quadruped_mpo::LearnerSchedule::kFreeRunning;

@@ -227,10 +227,7 @@ int main(int argc, char** argv) {
         for (const std::string& mode : split(modes)) {
           MpoConfig config = sizes;
           config.batch_size = b;
-          // The condition's switch (the agent's applyCondition; the bench links the core only).
-          config.augmentation = mode == "augmented";
-          config.mirror_loss = mode == "mirror_loss";
-          config.equivariant = mode == "equivariant";
+          config.condition = quadruped_mpo::parseCondition(mode);
           std::mt19937_64 rng(0);
           // Every mode gets the mirror, so each reports the mirror-error statistic.
           const MpoMirror mirror{randomMirror(config.observation_dim, rng), randomMirror(config.action_dim, rng)};

@@ -138,7 +138,7 @@ class LearnerNode {
     ParamReader reader(pnh, kNode);
     agent_config_ = readAgentConfig(&reader);
     config_ = readNodeConfig(&reader);
-    if (quadruped_mpo::conditionOf(agent_config_.mpo) != quadruped_mpo::Condition::kNormal && !config_.use_mirror) {
+    if (agent_config_.mpo.condition != quadruped_mpo::Condition::kNormal && !config_.use_mirror) {
       throw std::invalid_argument(std::string("parameter ~use_mirror = false, but ~condition = ") + condition() +
                                   " needs the mirror map");
     }
@@ -187,7 +187,7 @@ class LearnerNode {
     return true;
   }
 
-  const char* condition() const { return quadruped_mpo::toString(quadruped_mpo::conditionOf(agent_config_.mpo)); }
+  const char* condition() const { return quadruped_mpo::toString(agent_config_.mpo.condition); }
 
   // Starts sim k's next episode with a reset whose first step goes to the agent (actor k) at once.
   // Sim 0 resets with the seed the agent gives (the in-process runner resets with the same, and

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "parameter_errors.h"
 #include "quadruped_mpo/agent_fields.h"
@@ -23,15 +24,18 @@ quadruped_mpo::AgentConfig readAgentConfig(ParamReader* reader) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("parameter ~preset: ") + e.what());
   }
+  // Every field by its name; the condition's switches come from ~condition below.
   quadruped_mpo::forEachAgentField(config, [&](const quadruped_mpo::FieldInfo& info, auto& field) {
-    reader->read(info.name, &field);
+    if constexpr (!std::is_same_v<std::decay_t<decltype(field)>, quadruped_mpo::ConditionSwitch<quadruped_mpo::Condition>>) {
+      reader->read(info.name, &field);
+    }
   });
   std::string condition = "normal";
   std::string mode = "lockstep";
   reader->read("condition", &condition);
   reader->read("mode", &mode);
   try {
-    quadruped_mpo::applyCondition(quadruped_mpo::parseCondition(condition), config.mpo);
+    config.mpo.condition = quadruped_mpo::parseCondition(condition);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("parameter ~condition: ") + e.what());
   }
@@ -151,7 +155,7 @@ quadruped_mpo::TrainingRunConfig nodeRunConfig(const LearnerNodeConfig& node, co
   run.environment_step_budget = node.max_environment_steps;
   run.gradient_step_budget = node.max_gradient_steps;
   run.checkpoint_every_steps = node.checkpoint_every_steps;
-  const char* condition = quadruped_mpo::toString(quadruped_mpo::conditionOf(agent.mpo));
+  const char* condition = quadruped_mpo::toString(agent.mpo.condition);
   std::ostringstream description;
   description << "condition=" << condition << "\nsim_namespaces=" << sim_names
               << "\nlearning=" << (node.learning ? "true" : "false")

@@ -64,7 +64,7 @@ quadruped_mpo::TrainingRunConfig nodeRunConfig(const LearnerNodeConfig& node, co
 
 // The agent's config from the private parameters of pnh: ~preset (default | paper) gives the values
 // the others start from, then every field of the table (agent_fields.h), then
-// ~condition (normal | augmented | mirror_loss | equivariant: mpo's switches, applyCondition) and ~mode (lockstep | free: the schedule).
+// ~condition (normal | augmented | mirror_loss | equivariant: MpoConfig::condition) and ~mode (lockstep | free: the schedule).
 // Validated: std::invalid_argument names the first bad parameter and its value.
 quadruped_mpo::AgentConfig readAgentConfig(ParamReader* reader);
 

@@ -56,7 +56,7 @@ class PolicyPlayer {
     // The run's agent, read only.
     run_ = quadruped_mpo::loadRun(checkpoint, run_task);
     ROS_INFO("%s: %s (%s, %s, %lld env steps of training): the mean policy, from the evaluation set's starts", kNode,
-             checkpoint.c_str(), quadruped_sim::toString(run_.config.task), quadruped_mpo::toString(run_.config.condition),
+             checkpoint.c_str(), quadruped_sim::toString(run_.config.task), quadruped_mpo::toString(run_.config.agent.mpo.condition),
              static_cast<long long>(run_.environment_steps));
     sims_.push_back(std::make_unique<quadruped_mpo_node::SimChannel>(
         nh, sim_namespace, [this](const quadruped_msgs::EnvStep& msg) { onStep(msg); }));

@@ -99,7 +99,7 @@ int run(const BagArguments& args) {
   run_config.start = quadruped_mpo::RunStart::kFresh;
   run_config.start_options = "--overwrite replaces it; a bag run starts afresh";
   run_config.description = "bag=" + args.bag + "\nstep_topic=" + args.step_topic + "\naction_topic=" +
-                           args.action_topic + "\ncondition=" + quadruped_mpo::toString(config.condition) + '\n';
+                           args.action_topic + "\ncondition=" + quadruped_mpo::toString(config.agent.mpo.condition) + '\n';
   run_config.arguments = args.experiment_arguments;
   quadruped_mpo::TrainingRun::LineSink lines;
   if (config.progress) lines = [](const std::string& line) { std::cout << "train_from_bag: " << line << '\n'; };

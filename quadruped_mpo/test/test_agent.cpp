@@ -195,7 +195,7 @@ TEST(Agent, EveryRunEvaluatesFromTheSameStartStatesWhateverItsSeedOrCondition) {
   auto seedsOf = [](std::uint64_t seed, bool augmented) {
     AgentConfig config = tinyConfig();
     config.mpo.seed = seed;
-    config.mpo.augmentation = augmented;
+    config.mpo.condition = augmented ? Condition::kAugmented : Condition::kNormal;
     config.evaluation_interval = 1;
     config.evaluation_episodes = 3;
     Agent agent(config, toyMirror());
@@ -400,7 +400,7 @@ TEST(Agent, TheSameSeedGivesTheSameRowsAndAnotherSeedOthers) {
   auto run = [](std::uint64_t seed, bool augmented) {
     AgentConfig config = tinyConfig();
     config.mpo.seed = seed;
-    config.mpo.augmentation = augmented;
+    config.mpo.condition = augmented ? Condition::kAugmented : Condition::kNormal;
     Agent agent(config, toyMirror());
     ToyEnv env(20);
     runEpisodes(agent, env, 5);

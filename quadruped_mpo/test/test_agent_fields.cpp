@@ -21,11 +21,14 @@ TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
   std::set<std::string> names, flags;
   const AgentConfig config;
   const std::string text = describe(config);
-  // Every field away from its default (describe() does not validate: the three switches at once).
+  // Every field away from its default, in one of two configs (one condition each).
   AgentConfig changed;
-  changed.mpo.mirror_loss = changed.mpo.equivariant = changed.mpo.critic_layer_norm = true;
+  changed.mpo.condition = Condition::kMirrorLoss;
+  changed.mpo.critic_layer_norm = true;
   changed.mpo.mirror_loss_weight = 0.5f;
-  const std::string changed_text = describe(changed);
+  AgentConfig equivariant = changed;
+  equivariant.mpo.condition = Condition::kEquivariant;
+  const std::string changed_text = describe(changed) + describe(equivariant);
   int fields = 0;
   forEachAgentField(config, [&](const FieldInfo& info, const auto&) {
     ++fields;
@@ -57,34 +60,56 @@ TEST(AgentFields, TheDefaultDescriptionIsStable) {
   // The fields of the conditions beyond the paper follow when set, in the table's order.
   const std::string head = describe(MpoConfig());
   MpoConfig mirror_loss;
-  mirror_loss.mirror_loss = true;
+  mirror_loss.condition = Condition::kMirrorLoss;
   mirror_loss.mirror_loss_weight = 0.25f;
   EXPECT_EQ(describe(mirror_loss), head + "mirror_loss=1\nmirror_loss_weight=0.25\n");
   MpoConfig equivariant;
-  equivariant.equivariant = true;
+  equivariant.condition = Condition::kEquivariant;
   EXPECT_EQ(describe(equivariant), head + "equivariant=1\n");
 }
 
-TEST(AgentFields, ConditionsSetTheirSwitchAndAreParsedByName) {
+TEST(AgentFields, ConditionsAreParsedByNameAndReadAsTheirSwitches) {
   for (Condition c : {Condition::kNormal, Condition::kAugmented, Condition::kMirrorLoss, Condition::kEquivariant}) {
     EXPECT_EQ(parseCondition(toString(c)), c) << toString(c);
     MpoConfig mpo;
-    mpo.equivariant = true;  // cleared unless it is the condition's
-    applyCondition(c, mpo);
-    EXPECT_EQ(conditionOf(mpo), c) << toString(c);
+    mpo.condition = c;
     EXPECT_NO_THROW(mpo.validate()) << toString(c);
+    // The fingerprint's three lines: the condition's switch on, the others off.
+    int on = 0;
+    const MpoConfig& view = mpo;
+    forEachMpoField(view, [&](const FieldInfo& info, const auto& field) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(field)>, ConditionSwitch<const Condition>>) {
+        if (fieldText(field) == "1") {
+          ++on;
+          EXPECT_EQ(std::string(info.name), c == Condition::kAugmented ? "augmentation" : toString(c));
+        }
+      }
+    });
+    EXPECT_EQ(on, c == Condition::kNormal ? 0 : 1) << toString(c);
   }
+  // A switch read from a checkpoint's lines: on sets its condition, off clears only its own.
+  MpoConfig mpo;
+  forEachMpoField(mpo, [&](const FieldInfo& info, auto& field) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(field)>, ConditionSwitch<Condition>>) {
+      if (std::string(info.name) == "mirror_loss") parseField(info.name, "1", &field);
+    }
+  });
+  EXPECT_EQ(mpo.condition, Condition::kMirrorLoss);
+  forEachMpoField(mpo, [&](const FieldInfo& info, auto& field) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(field)>, ConditionSwitch<Condition>>) {
+      if (std::string(info.name) != "mirror_loss") parseField(info.name, "0", &field);
+    }
+  });
+  EXPECT_EQ(mpo.condition, Condition::kMirrorLoss) << "another switch's 0 leaves the condition";
   const std::vector<std::string> base{"--output-dir", "/tmp/unused", "--env-steps", "10"};
   std::vector<std::string> arguments = base;
   arguments.insert(arguments.end(), {"--condition", "mirror_loss", "--mirror-loss-weight", "3.5"});
   const ExperimentArguments parsed = parseExperimentArguments(arguments);
-  EXPECT_EQ(parsed.config.condition, Condition::kMirrorLoss);
-  EXPECT_TRUE(parsed.config.agent.mpo.mirror_loss);
-  EXPECT_FALSE(parsed.config.agent.mpo.augmentation || parsed.config.agent.mpo.equivariant);
+  EXPECT_EQ(parsed.config.agent.mpo.condition, Condition::kMirrorLoss);
   EXPECT_EQ(parsed.config.agent.mpo.mirror_loss_weight, 3.5f);
   arguments = base;
   arguments.insert(arguments.end(), {"--condition", "equivariant"});
-  EXPECT_TRUE(parseExperimentArguments(arguments).config.agent.mpo.equivariant);
+  EXPECT_EQ(parseExperimentArguments(arguments).config.agent.mpo.condition, Condition::kEquivariant);
 }
 
 TEST(AgentFields, SavedArgumentsRebuildTheConfig) {
@@ -117,7 +142,7 @@ TEST(AgentFields, EveryFieldIsAnOptionOfTrainMove) {
       field.push_back(3);
     } else if constexpr (std::is_same_v<T, float> || std::is_same_v<T, double>) {
       field = field * T(0.5) + T(0.125);
-    } else {
+    } else if constexpr (std::is_arithmetic_v<T>) {
       field = field + 1;
     }
     arguments.insert(arguments.end(), {flagOf(info), fieldText(field)});

@@ -90,8 +90,7 @@ class CheckpointTest : public ::testing::Test {
 
 TEST_F(CheckpointTest, ResumedLearnerContinuesBitIdentically) { expectResumesBitIdentically(config_, std::nullopt, 31); }
 
-// Each condition that needs the mirror (its switch set directly: the agent's applyCondition is not
-// in the core library) resumes bit-identically, and its file is refused by a learner of another
+// Each condition that needs the mirror resumes bit-identically, and its file is refused by a learner of another
 // condition, naming the switch: the condition is part of the config listing.
 TEST_F(CheckpointTest, EveryConditionResumesBitIdenticallyAndIsPartOfTheConfig) {
   using quadruped_symmetry::SignedPermutation;
@@ -99,15 +98,15 @@ TEST_F(CheckpointTest, EveryConditionResumesBitIdenticallyAndIsPartOfTheConfig) 
   const MpoMirror mirror{SignedPermutation({1, 0, 2}, {1, 1, -1}), SignedPermutation({1, 0}, {1, 1})};
   struct Case {
     const char* name;
-    bool MpoConfig::*flag;
+    Condition condition;
     const char* listed;
   };
-  for (const Case& c : {Case{"augmented", &MpoConfig::augmentation, "augmentation=1"},
-                        Case{"mirror_loss", &MpoConfig::mirror_loss, "mirror_loss=1"},
-                        Case{"equivariant", &MpoConfig::equivariant, "equivariant=1"}}) {
+  for (const Case& c : {Case{"augmented", Condition::kAugmented, "augmentation=1"},
+                        Case{"mirror_loss", Condition::kMirrorLoss, "mirror_loss=1"},
+                        Case{"equivariant", Condition::kEquivariant, "equivariant=1"}}) {
     SCOPED_TRACE(c.name);
     MpoConfig config = config_;
-    config.*c.flag = true;
+    config.condition = c.condition;
     config.mirror_loss_weight = 2.0f;  // listed in every condition once away from its default
     expectResumesBitIdentically(config, mirror, 41);
     // Another condition (here the normal one, with the same weight) refuses the file by the switch.

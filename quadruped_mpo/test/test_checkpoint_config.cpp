@@ -103,7 +103,7 @@ TEST_F(CheckpointConfigTest, RefusesAShapeOrConditionThatDiffersByName) {
       {"critic_layers", [](AgentConfig& c) { c.mpo.critic_layers = {8, 8}; }},
       {"replay_size", [](AgentConfig& c) { c.mpo.replay_size = 2000; }},
       {"observation_dim", [](AgentConfig& c) { c.mpo.observation_dim = 5; }},
-      {"augmentation", [](AgentConfig& c) { c.mpo.augmentation = true; }},
+      {"augmentation", [](AgentConfig& c) { c.mpo.condition = Condition::kAugmented; }},
   };
   for (const Case& k : cases) {
     AgentConfig asked = tinyConfig();
@@ -124,7 +124,7 @@ TEST_F(CheckpointConfigTest, AloneEveryFieldIsTheFiles) {
   AgentConfig saved = tinyConfig();
   saved.mpo.policy_layers = {12, 6};
   saved.mpo.replay_size = 700;
-  saved.mpo.augmentation = true;
+  saved.mpo.condition = Condition::kAugmented;
   Agent agent(saved, testing::toyMirror());
   ToyEnv env(10);
   testing::runEpisodes(agent, env, 3);
@@ -134,7 +134,7 @@ TEST_F(CheckpointConfigTest, AloneEveryFieldIsTheFiles) {
   // Not recorded (the Move environment's, 47, by default): the toy observation's.
   config.upright_index = tinyConfig().upright_index;
   EXPECT_EQ(config.mpo.policy_layers, (std::vector<int>{12, 6}));
-  EXPECT_TRUE(config.mpo.augmentation);
+  EXPECT_EQ(config.mpo.condition, Condition::kAugmented);
   Agent loaded(config, testing::toyMirror());
   EXPECT_NO_THROW(loaded.load(path_));
 }

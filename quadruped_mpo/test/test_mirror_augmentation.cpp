@@ -121,7 +121,7 @@ TEST(MirrorAugmentation, AugmentedLearnerBecomesMoreSymmetric) {
   }
   MpoConfig config = testing::smallConfig(task);
   MpoLearner normal(config, mirror);
-  config.augmentation = true;
+  config.condition = Condition::kAugmented;
   MpoLearner augmented(config, mirror);
   std::mt19937_64 data(21);
   MpoStatistics normal_stats, augmented_stats;

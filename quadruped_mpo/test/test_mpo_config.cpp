@@ -49,7 +49,7 @@ TEST(MpoConfig, DefaultsAreTheChosenOnesAndThePaperPresetTheReference) {
   EXPECT_EQ(c.replay_size, 1000000);
   EXPECT_EQ(c.min_replay_size, 1000);
   EXPECT_DOUBLE_EQ(c.learnerStepsPerEnvironmentStep(), 1.0 / 8);
-  EXPECT_FALSE(c.augmentation);
+  EXPECT_EQ(c.condition, Condition::kNormal);
   // Only the fields the project changed differ; an unknown preset is refused by name.
   EXPECT_EQ(presetConfig("default").mpo.policy_layers, d.policy_layers);
   try {
@@ -93,10 +93,6 @@ TEST(MpoConfig, EachBadFieldIsNamedWithItsValue) {
       {[](MpoConfig& c) { c.mirror_loss_weight = -0.5f; }, "mirror_loss_weight = -0.5"},
       {[](MpoConfig& c) { c.mirror_loss_weight = std::nanf(""); }, "mirror_loss_weight = nan"},
       {[](MpoConfig& c) { c.mirror_loss_weight = std::numeric_limits<float>::infinity(); }, "mirror_loss_weight = inf"},
-      // One condition at a time.
-      {[](MpoConfig& c) { c.augmentation = c.equivariant = true; },
-       "augmentation, mirror_loss, equivariant = 1, 0, 1 is invalid: at most one"},
-      {[](MpoConfig& c) { c.mirror_loss = c.equivariant = true; }, "augmentation, mirror_loss, equivariant = 0, 1, 1"},
   };
   for (const Case& k : cases) {
     MpoConfig c;

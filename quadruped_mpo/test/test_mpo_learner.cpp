@@ -130,7 +130,7 @@ TEST(MpoLearner, TheThreadCountDoesNotChangeTheNumbers) {
   // one thread: one or two threads give the same bits.
   const Bandit task = linearBandit();
   MpoConfig config = smallConfig(task);
-  config.augmentation = true;
+  config.condition = Condition::kAugmented;
   const MpoMirror mirror{quadruped_symmetry::SignedPermutation({1, 0, 2}, {1, 1, -1}),
                          quadruped_symmetry::SignedPermutation({0, 1}, {1, -1})};
   Eigen::VectorXf parameters[2];
@@ -254,7 +254,7 @@ TEST(MpoLearner, TargetsAreCopiedEveryPeriod) {
 TEST(MpoLearner, AugmentationNeedsAMirrorOfTheRightSize) {
   const Bandit task = linearBandit();
   MpoConfig config = smallConfig(task);
-  config.augmentation = true;
+  config.condition = Condition::kAugmented;
   EXPECT_THROW(MpoLearner{config}, std::invalid_argument);
   MpoMirror wrong{quadruped_symmetry::SignedPermutation::identity(4), quadruped_symmetry::SignedPermutation::identity(2)};
   EXPECT_THROW(MpoLearner(config, wrong), std::invalid_argument);

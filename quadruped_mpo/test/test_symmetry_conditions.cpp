@@ -229,11 +229,10 @@ TEST(SymmetryConditions, EquivariantAndMirrorLossLearnersAreSymmetric) {
   const MpoMirror mirror = testing::swapMirror();
   MpoConfig config = testing::smallConfig(task);
   MpoLearner normal(config, mirror);
-  config.mirror_loss = true;
+  config.condition = Condition::kMirrorLoss;
   // At the default weight (1).
   MpoLearner penalised(config, mirror);
-  config.mirror_loss = false;
-  config.equivariant = true;
+  config.condition = Condition::kEquivariant;
   MpoLearner equivariant(config, mirror);
   EXPECT_THROW({ MpoLearner no_mirror(config); }, std::invalid_argument);
   std::mt19937_64 data(21);

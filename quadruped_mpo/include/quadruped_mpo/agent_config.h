@@ -22,21 +22,6 @@ enum class LearnerSchedule {
 LearnerSchedule parseLearnerSchedule(const std::string& name);
 const char* toString(LearnerSchedule schedule);
 
-// The ways of teaching the learner its symmetry, one MpoConfig switch each: plain MPO; the
-// paper's mirrored data (augmentation); a mirror penalty on the policy mean (mirror_loss, weighted
-// by mirror_loss_weight); policy and critic symmetric by construction (equivariant).
-enum class Condition { kNormal, kAugmented, kMirrorLoss, kEquivariant };
-
-// Parses "normal", "augmented", "mirror_loss" or "equivariant"; throws std::invalid_argument
-// naming the bad value.
-Condition parseCondition(const std::string& name);
-const char* toString(Condition condition);
-
-// Sets the condition's switch in mpo and clears the others' (the weight stays as it is).
-void applyCondition(Condition condition, MpoConfig& mpo);
-// The condition mpo's switches make (kNormal when none is on; validate() refuses several).
-Condition conditionOf(const MpoConfig& mpo);
-
 struct AgentConfig {
   MpoConfig mpo;
 

@@ -17,8 +17,7 @@ namespace quadruped_mpo {
 
 struct ExperimentConfig {
   quadruped_sim::Task task = quadruped_sim::Task::kWalk;
-  Condition condition = Condition::kNormal;  // sets agent.mpo's switches (applyCondition)
-  int episode_steps = 1000;                  // 1000 is the control suite's 20 s episode
+  int episode_steps = 1000;  // 1000 is the control suite's 20 s episode
   // How the policy's actions reach the actuators (quadruped_sim/action_mapping.h).
   quadruped_sim::ActionSpace action_space = quadruped_sim::MoveEnvConfig().action_space;
   // Batch size, seed (learner and episode seeds alike), networks, schedule, evaluation interval.

@@ -10,6 +10,18 @@
 
 namespace quadruped_mpo {
 
+// The ways of teaching the learner its symmetry: plain MPO; the paper's mirrored data
+// (augmented: mirror_augmentation.h); a penalty mirror_loss_weight * E||mu(M_s s) - M_a mu(s)||^2
+// on the M-step (mirror_loss: mirror_loss.h); policy and critic symmetric by construction
+// (equivariant: equivariant_networks.h). One at a time: the combinations are not conditions of
+// the study, and some are redundant (mirrored data changes nothing for an invariant critic).
+enum class Condition { kNormal, kAugmented, kMirrorLoss, kEquivariant };
+
+// Parses "normal", "augmented", "mirror_loss" or "equivariant"; throws std::invalid_argument
+// naming the bad value.
+Condition parseCondition(const std::string& name);
+const char* toString(Condition condition);
+
 struct MpoConfig {
   // Problem sizes: the quadruped's observation (observation_layout.h) and its 12 joints.
   int observation_dim = 78;
@@ -70,16 +82,12 @@ struct MpoConfig {
   float samples_per_insert = 128.0f;
 
   std::uint64_t seed = 0;
-  // The ways of teaching the learner its symmetry, one at a time (each needs a mirror at
-  // construction; set by the condition, agent_config.h): the paper's mirrored data
-  // (mirror_augmentation.h), a penalty mirror_loss_weight * E||mu(M_s s) - M_a mu(s)||^2 on the
-  // M-step (mirror_loss.h), and policy and critic symmetric by construction (equivariant_networks.h).
-  bool augmentation = false;
-  bool mirror_loss = false;
+  // The way of teaching the learner its symmetry (Condition above; each but kNormal needs a mirror at
+  // construction).
+  Condition condition = Condition::kNormal;
   // Not tuned: 1 puts the penalty's gradient on the scale of the M-step's at the initial stddev
   // (0.7); the comparison on walk is to sweep it. Read only by the mirror_loss condition.
   float mirror_loss_weight = 1.0f;
-  bool equivariant = false;
 
   // Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;

@@ -51,6 +51,18 @@ inline std::string fieldCheckFailure(FieldCheck check, int value) {
 inline std::string fieldCheckFailure(FieldCheck, bool) { return {}; }
 inline std::string fieldCheckFailure(FieldCheck, std::uint64_t) { return {}; }
 
+// One condition of MpoConfig::condition seen as an on/off field: on when the condition is it.
+// Setting it on makes the condition it; setting it off makes a config of that condition normal
+// and leaves another condition as it is.
+template <typename Value>  // Condition, or const Condition for a const config
+struct ConditionSwitch {
+  Value* condition;
+  Condition which;
+  bool on() const { return *condition == which; }
+};
+inline std::string fieldCheckFailure(FieldCheck, const ConditionSwitch<Condition>&) { return {}; }
+inline std::string fieldCheckFailure(FieldCheck, const ConditionSwitch<const Condition>&) { return {}; }
+
 // Calls visit(info, field) for every MpoConfig field in describe(MpoConfig)'s order (the
 // checkpoint fingerprint's: do not reorder). Config is MpoConfig or const MpoConfig.
 template <typename Config, typename Visitor>
@@ -93,19 +105,24 @@ void forEachMpoField(Config& m, Visitor&& visit) {
   visit(FieldInfo{"min_replay_size", "--min-replay", "transitions before learning starts"}, m.min_replay_size);
   visit(FieldInfo{"samples_per_insert", nullptr, "replay ratio", FieldCheck::kPositive}, m.samples_per_insert);
   visit(FieldInfo{"seed", nullptr, "learner and episode seeds"}, m.seed);
-  // Set by the condition (normal | augmented | mirror_loss | equivariant), not on their own.
+  // The condition as three on/off lines (the checkpoints' fingerprints list them so), set by the
+  // condition (normal | augmented | mirror_loss | equivariant), not on their own.
+  using Value = std::conditional_t<std::is_const_v<Config>, const Condition, Condition>;
+  ConditionSwitch<Value> augmentation{&m.condition, Condition::kAugmented};
+  ConditionSwitch<Value> mirror_loss{&m.condition, Condition::kMirrorLoss};
+  ConditionSwitch<Value> equivariant{&m.condition, Condition::kEquivariant};
   visit(FieldInfo{"augmentation", nullptr, "mirrored data (the augmented condition)", FieldCheck::kAny, true, false},
-        m.augmentation);
+        augmentation);
   visit(FieldInfo{"mirror_loss", nullptr, "the mirror penalty on the policy mean (the mirror_loss condition)",
                   FieldCheck::kAny, false, false},
-        m.mirror_loss);
+        mirror_loss);
   visit(FieldInfo{"mirror_loss_weight", nullptr,
                   "weight of E||mu(M s) - M mu(s)||^2 in the mirror_loss condition, >= 0",
                   FieldCheck::kNonNegative, false},
         m.mirror_loss_weight);
   visit(FieldInfo{"equivariant", nullptr, "symmetrised policy and critic (the equivariant condition)",
                   FieldCheck::kAny, false, false},
-        m.equivariant);
+        equivariant);
   visit(FieldInfo{"critic_layer_norm", nullptr, "LayerNorm in every hidden layer of the critic, 0|1", FieldCheck::kAny,
                   false},
         m.critic_layer_norm);
@@ -119,6 +136,10 @@ std::string fieldText(double value);
 std::string fieldText(bool value);
 std::string fieldText(std::uint64_t value);
 std::string fieldText(const std::vector<int>& value);
+template <typename Value>
+std::string fieldText(const ConditionSwitch<Value>& value) {
+  return value.on() ? "1" : "0";
+}
 
 // Parses text into a field; throws std::invalid_argument naming what (the flag or parameter) and
 // the text when it is not a value of the field's type (e.g. "1.5" for an integer, "x" for a float).
@@ -128,5 +149,6 @@ void parseField(const std::string& what, const std::string& text, double* value)
 void parseField(const std::string& what, const std::string& text, bool* value);
 void parseField(const std::string& what, const std::string& text, std::uint64_t* value);
 void parseField(const std::string& what, const std::string& text, std::vector<int>* value);
+void parseField(const std::string& what, const std::string& text, ConditionSwitch<Condition>* value);
 
 }  // namespace quadruped_mpo

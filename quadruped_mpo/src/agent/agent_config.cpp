@@ -18,41 +18,6 @@ const char* toString(LearnerSchedule schedule) {
   return schedule == LearnerSchedule::kLockstep ? "lockstep" : "free";
 }
 
-Condition parseCondition(const std::string& name) {
-  for (Condition c : {Condition::kNormal, Condition::kAugmented, Condition::kMirrorLoss, Condition::kEquivariant}) {
-    if (name == toString(c)) return c;
-  }
-  throw std::invalid_argument("condition '" + name +
-                              "' is unknown: expected normal, augmented, mirror_loss or equivariant");
-}
-
-const char* toString(Condition condition) {
-  switch (condition) {
-    case Condition::kAugmented:
-      return "augmented";
-    case Condition::kMirrorLoss:
-      return "mirror_loss";
-    case Condition::kEquivariant:
-      return "equivariant";
-    case Condition::kNormal:
-      break;
-  }
-  return "normal";
-}
-
-void applyCondition(Condition condition, MpoConfig& mpo) {
-  mpo.augmentation = condition == Condition::kAugmented;
-  mpo.mirror_loss = condition == Condition::kMirrorLoss;
-  mpo.equivariant = condition == Condition::kEquivariant;
-}
-
-Condition conditionOf(const MpoConfig& mpo) {
-  if (mpo.augmentation) return Condition::kAugmented;
-  if (mpo.mirror_loss) return Condition::kMirrorLoss;
-  if (mpo.equivariant) return Condition::kEquivariant;
-  return Condition::kNormal;
-}
-
 void AgentConfig::validate() const {
   mpo.validate();
   // Each own field on its own, by the check the table declares for it.

@@ -30,6 +30,7 @@ const char* placeholder(std::uint64_t) { return "N"; }
 const char* placeholder(float) { return "X"; }
 const char* placeholder(double) { return "X"; }
 const char* placeholder(bool) { return "0|1"; }
+const char* placeholder(const ConditionSwitch<const Condition>&) { return "0|1"; }
 const char* placeholder(const std::vector<int>&) { return "A,B,..."; }
 template <typename T>
 std::string readable(const T& value) {

@@ -27,6 +27,7 @@ std::string shown(const T& value) {
   out << value;
   return out.str();
 }
+std::string shown(const ConditionSwitch<const Condition>& value) { return fieldText(value); }
 std::string shown(const std::vector<int>& layers) {
   if (layers.empty()) return "[]";
   for (int size : layers) {
@@ -37,6 +38,28 @@ std::string shown(const std::vector<int>& layers) {
 
 }  // namespace
 
+Condition parseCondition(const std::string& name) {
+  for (Condition c : {Condition::kNormal, Condition::kAugmented, Condition::kMirrorLoss, Condition::kEquivariant}) {
+    if (name == toString(c)) return c;
+  }
+  throw std::invalid_argument("condition '" + name +
+                              "' is unknown: expected normal, augmented, mirror_loss or equivariant");
+}
+
+const char* toString(Condition condition) {
+  switch (condition) {
+    case Condition::kAugmented:
+      return "augmented";
+    case Condition::kMirrorLoss:
+      return "mirror_loss";
+    case Condition::kEquivariant:
+      return "equivariant";
+    case Condition::kNormal:
+      break;
+  }
+  return "normal";
+}
+
 void MpoConfig::validate() const {
   // Each field on its own, by the check the table declares for it.
   forEachMpoField(*this, [](const FieldInfo& info, const auto& value) {
@@ -46,13 +69,6 @@ void MpoConfig::validate() const {
   // Across fields.
   if (min_replay_size < 1 || min_replay_size > replay_size) {
     reject("min_replay_size", min_replay_size, "must be in [1, replay_size]");
-  }
-  // One condition at a time: the combinations are not conditions of the study, and some are
-  // redundant (mirrored data changes nothing for an invariant critic but its cost).
-  if (static_cast<int>(augmentation) + static_cast<int>(mirror_loss) + static_cast<int>(equivariant) > 1) {
-    reject("augmentation, mirror_loss, equivariant",
-           std::to_string(augmentation) + ", " + std::to_string(mirror_loss) + ", " + std::to_string(equivariant),
-           "at most one of them may be on (one condition)");
   }
 }
 

@@ -110,6 +110,16 @@ void parseField(const std::string& what, const std::string& text, bool* value) {
   }
 }
 
+void parseField(const std::string& what, const std::string& text, ConditionSwitch<Condition>* value) {
+  bool on = false;
+  parseField(what, text, &on);
+  if (on) {
+    *value->condition = value->which;
+  } else if (value->on()) {
+    *value->condition = Condition::kNormal;
+  }
+}
+
 void parseField(const std::string& what, const std::string& text, std::uint64_t* value) {
   unsigned long long parsed = 0;
   // strtoull takes "-1" as 2^64-1: a seed is written without a sign.

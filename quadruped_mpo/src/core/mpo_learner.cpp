@@ -89,8 +89,8 @@ Eigen::VectorXf dualValues(const Eigen::VectorXf& raw) {
 
 MpoLearner::MpoLearner(const MpoConfig& config, std::optional<MpoMirror> mirror)
     : config_((config.validate(), config)),
-      augmentation_(config.augmentation, std::move(mirror), config.observation_dim, config.action_dim),
-      mirror_loss_(config.mirror_loss, config.mirror_loss_weight, augmentation_.mirror(), config.observation_dim,
+      augmentation_(config.condition == Condition::kAugmented, std::move(mirror), config.observation_dim, config.action_dim),
+      mirror_loss_(config.condition == Condition::kMirrorLoss, config.mirror_loss_weight, augmentation_.mirror(), config.observation_dim,
                    config.action_dim) {
   const int obs = config_.observation_dim, act = config_.action_dim;
   State& s = state_;
@@ -101,7 +101,7 @@ MpoLearner::MpoLearner(const MpoConfig& config, std::optional<MpoMirror> mirror)
   s.policy.network().initialize(s.learner_rng, config_.init_scale, config_.output_init_scale);
   s.critic.network().initialize(s.learner_rng, config_.init_scale, config_.output_init_scale);
   // Before the copies: the targets are symmetrised alike (and so is every later copy of the policy).
-  makeEquivariant(config_.equivariant, augmentation_.mirror(), s.policy, s.critic);
+  makeEquivariant(config_.condition == Condition::kEquivariant, augmentation_.mirror(), s.policy, s.critic);
   s.target_policy = s.policy;
   s.target_critic = s.critic;
   s.policy_adam = AdamState(s.policy.network().numParameters());

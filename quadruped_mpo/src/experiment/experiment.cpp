@@ -12,9 +12,7 @@ namespace quadruped_mpo {
 
 
 void ExperimentConfig::validate() const {
-  AgentConfig agent_config = agent;
-  applyCondition(condition, agent_config.mpo);
-  agent_config.validate();
+  agent.validate();
   quadruped_sim::MoveEnvConfig env;
   env.episode_steps = episode_steps;
   env.validate();
@@ -56,7 +54,7 @@ TrainingRunConfig trainingRunConfig(const ExperimentConfig& config) {
   run.gradient_step_budget = config.gradient_step_budget;
   run.checkpoint_every_steps = config.checkpoint_every_steps;
   std::ostringstream description;
-  description << "task=" << quadruped_sim::toString(config.task) << "\ncondition=" << toString(config.condition)
+  description << "task=" << quadruped_sim::toString(config.task) << "\ncondition=" << toString(config.agent.mpo.condition)
               << "\nepisode_steps=" << config.episode_steps
               << "\naction_space=" << quadruped_sim::toString(config.action_space)
               << "\nenvironment_step_budget=" << config.environment_step_budget
@@ -69,7 +67,6 @@ TrainingRunConfig trainingRunConfig(const ExperimentConfig& config) {
 RunSummary runExperiment(const ExperimentConfig& config_in, std::ostream& progress) {
   config_in.validate();
   ExperimentConfig config = config_in;
-  applyCondition(config.condition, config.agent.mpo);
 
   // Environment, mirror, agent, and the run around them (fresh, resumed or done already).
   quadruped_sim::MoveEnvConfig env_config;
@@ -92,7 +89,7 @@ RunSummary runExperiment(const ExperimentConfig& config_in, std::ostream& progre
   TrainingRun run(trainingRunConfig(config), &agent, lines);
   if (!run.open()) return run.summary();  // done already
   if (config.progress) {
-    progress << "train_move: " << quadruped_sim::toString(config.task) << ", " << toString(config.condition)
+    progress << "train_move: " << quadruped_sim::toString(config.task) << ", " << toString(config.agent.mpo.condition)
              << ", batch " << config.agent.mpo.batch_size << ", seed " << config.agent.mpo.seed << ", "
              << config.agent.learnerStepsPerEnvironmentStep() << " gradient steps per env step -> "
              << config.output_dir

@@ -26,7 +26,7 @@ std::string runUsage() {
       << "  --config FILE.yaml           settings by name (the fields below), after the preset, before the\n"
       << "                               other options\n"
       << "  --task walk|run              Move task (" << quadruped_sim::toString(run.task) << ")\n"
-      << "  --condition C                normal|augmented|mirror_loss|equivariant (" << toString(run.condition) << ")\n"
+      << "  --condition C                normal|augmented|mirror_loss|equivariant (" << toString(run.agent.mpo.condition) << ")\n"
       << "                               plain MPO, mirrored data, a mirror penalty on the policy mean\n"
       << "                               (--mirror-loss-weight), or a symmetrised policy and critic\n"
       << "  --env-steps N                budget of training environment steps (0: none)\n"
@@ -98,7 +98,7 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
     const std::string& value = arguments[++i];
     if (arg == "--preset" || arg == "--config") continue;  // applied above
     if (arg == "--task") config.task = quadruped_sim::parseTask(value);
-    else if (arg == "--condition") config.condition = parseCondition(value);
+    else if (arg == "--condition") config.agent.mpo.condition = parseCondition(value);
     else if (arg == "--env-steps") config.environment_step_budget = parseInteger(arg, value);
     else if (arg == "--gradient-steps") config.gradient_step_budget = parseInteger(arg, value);
     else if (arg == "--episode-steps") parseField(arg, value, &config.episode_steps);
@@ -135,7 +135,6 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
     }
   }
   if (parsed.threads < 1) throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(parsed.threads));
-  applyCondition(config.condition, config.agent.mpo);
   config.validate();
   return parsed;
 }

@@ -61,7 +61,7 @@ LoadedRun loadPolicyFile(const std::string& path, std::optional<quadruped_sim::T
   LoadedRun run;
   try {
     run.config.task = quadruped_sim::parseTask(file.task);
-    run.config.condition = parseCondition(file.condition);
+    run.config.agent.mpo.condition = parseCondition(file.condition);
     run.config.action_space = quadruped_sim::parseActionSpace(file.action_space.c_str());
   } catch (const std::invalid_argument& e) {
     fail(e.what());
@@ -71,7 +71,6 @@ LoadedRun loadPolicyFile(const std::string& path, std::optional<quadruped_sim::T
   run.config.agent.mpo.observation_dim = file.observation_dim;
   run.config.agent.mpo.action_dim = file.action_dim;
   run.config.agent.mpo.policy_layers = file.policy_layers;
-  applyCondition(run.config.condition, run.config.agent.mpo);
   quadruped_sim::MoveEnv env(envConfig(run.config));
   run.mirror = quadruped_symmetry::deriveMoveMirror(env);
   if (file.observation_names != observationNames(env)) fail("its observation layout differs from the Move environment's");
@@ -88,7 +87,7 @@ LoadedRun loadPolicyFile(const std::string& path, std::optional<quadruped_sim::T
       file.action_mirror_permutation != run.mirror.action.perm() || file.action_mirror_signs != run.mirror.action.sign()) {
     fail("its mirror differs from the one the model's URDF gives");
   }
-  if (file.symmetrised != run.config.agent.mpo.equivariant) fail("symmetrised does not match its condition " + file.condition);
+  if (file.symmetrised != (run.config.agent.mpo.condition == Condition::kEquivariant)) fail("symmetrised does not match its condition " + file.condition);
   run.policy = policyOf(file);
   run.environment_steps = file.environment_steps;
   run.gradient_steps = file.gradient_steps;
@@ -135,7 +134,7 @@ PolicyFile policyFileOf(const LoadedRun& run) {
   file.policy_layers = mpo.policy_layers;
   file.init_stddev = mpo.init_stddev;
   file.min_stddev = mpo.min_stddev;
-  file.symmetrised = mpo.equivariant;
+  file.symmetrised = mpo.condition == Condition::kEquivariant;
   file.parameters = run.policy.network().parameters();
   file.observation_names = observationNames(env);
   for (const quadruped_sim::ActuatorInfo& a : env.actuators()) {
@@ -149,7 +148,7 @@ PolicyFile policyFileOf(const LoadedRun& run) {
   file.action_mirror_permutation = run.mirror.action.perm();
   file.action_mirror_signs = run.mirror.action.sign();
   file.task = quadruped_sim::toString(run.config.task);
-  file.condition = toString(run.config.condition);
+  file.condition = toString(mpo.condition);
   file.environment_steps = run.environment_steps;
   file.gradient_steps = run.gradient_steps;
   return file;
