@@ -20,9 +20,9 @@
 
 #include <memory>
 
-#include "quadruped_mpo/agent.h"
-#include "quadruped_mpo/checkpoint_config.h"
-#include "quadruped_mpo/experiment.h"
+#include "quadruped_mpo/agent/agent.h"
+#include "quadruped_mpo/agent/checkpoint_config.h"
+#include "quadruped_mpo/experiment/experiment.h"
 #include "quadruped_symmetry/move_mirror.h"
 #include "sim_client.h"
 

@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "learner_test_helpers.h"
-#include "quadruped_mpo/agent.h"
+#include "quadruped_mpo/agent/agent.h"
 #include "quadruped_symmetry/move_mirror.h"
 
 using namespace quadruped_launch_test;

@@ -14,7 +14,7 @@
 
 #include "learner_test_helpers.h"
 #include "node_api.h"
-#include "quadruped_mpo/agent.h"
+#include "quadruped_mpo/agent/agent.h"
 #include "quadruped_symmetry/move_mirror.h"
 
 using namespace quadruped_launch_test;

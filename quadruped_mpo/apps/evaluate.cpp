@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/mpo_fields.h"
-#include "quadruped_mpo/policy_evaluation.h"
+#include "quadruped_mpo/core/mpo_fields.h"
+#include "quadruped_mpo/experiment/policy_evaluation.h"
 
 namespace {
 

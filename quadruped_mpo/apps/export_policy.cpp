@@ -10,9 +10,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "quadruped_mpo/policy_evaluation.h"
-#include "quadruped_mpo/mpo_fields.h"
-#include "quadruped_mpo/policy_file.h"
+#include "quadruped_mpo/experiment/policy_evaluation.h"
+#include "quadruped_mpo/core/mpo_fields.h"
+#include "quadruped_mpo/experiment/policy_file.h"
 
 namespace {
 

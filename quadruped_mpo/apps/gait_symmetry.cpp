@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "quadruped_common/seeds.h"
-#include "quadruped_mpo/mpo_fields.h"
-#include "quadruped_mpo/policy_evaluation.h"
+#include "quadruped_mpo/core/mpo_fields.h"
+#include "quadruped_mpo/experiment/policy_evaluation.h"
 
 int main(int argc, char** argv) {
   std::string run_dir;

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/experiment_arguments.h"
+#include "quadruped_mpo/experiment/experiment_arguments.h"
 
 int main(int argc, char** argv) {
   const std::vector<std::string> arguments(argv + 1, argv + argc);

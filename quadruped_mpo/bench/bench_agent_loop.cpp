@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/experiment.h"
-#include "quadruped_mpo/mpo_fields.h"
+#include "quadruped_mpo/experiment/experiment.h"
+#include "quadruped_mpo/core/mpo_fields.h"
 #include "quadruped_sim/seed_sequence.h"
 
 namespace {

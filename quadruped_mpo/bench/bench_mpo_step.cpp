@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/mpo_fields.h"
-#include "quadruped_mpo/mpo_learner.h"
-#include "quadruped_mpo/product_precision.h"
-#include "quadruped_mpo/replay_buffer.h"
+#include "quadruped_mpo/core/mpo_fields.h"
+#include "quadruped_mpo/core/mpo_learner.h"
+#include "quadruped_mpo/core/product_precision.h"
+#include "quadruped_mpo/core/replay_buffer.h"
 
 namespace {
 

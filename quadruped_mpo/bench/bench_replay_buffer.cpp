@@ -7,8 +7,8 @@
 #include <random>
 #include <string>
 
-#include "quadruped_mpo/n_step_adder.h"
-#include "quadruped_mpo/replay_buffer.h"
+#include "quadruped_mpo/core/n_step_adder.h"
+#include "quadruped_mpo/core/replay_buffer.h"
 
 namespace {
 

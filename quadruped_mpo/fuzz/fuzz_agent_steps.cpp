@@ -19,9 +19,9 @@
 #include "quadruped_fuzz/fuzz_input.h"
 
 #include "fuzz_setup.h"
-#include "quadruped_mpo/agent.h"
-#include "quadruped_mpo/n_step_adder.h"
-#include "quadruped_mpo/replay_buffer.h"
+#include "quadruped_mpo/agent/agent.h"
+#include "quadruped_mpo/core/n_step_adder.h"
+#include "quadruped_mpo/core/replay_buffer.h"
 
 namespace fz = quadruped_mpo::fuzz;
 

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "quadruped_mpo/policy_file.h"
+#include "quadruped_mpo/experiment/policy_file.h"
 
 namespace {
 

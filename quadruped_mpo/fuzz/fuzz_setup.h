@@ -11,8 +11,8 @@
 #include <cstdint>
 #include <string>
 
-#include "quadruped_mpo/agent_config.h"
-#include "quadruped_mpo/replay_buffer.h"
+#include "quadruped_mpo/agent/agent_config.h"
+#include "quadruped_mpo/core/replay_buffer.h"
 
 namespace quadruped_mpo {
 namespace fuzz {

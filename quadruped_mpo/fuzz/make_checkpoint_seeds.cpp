@@ -7,9 +7,9 @@
 
 #include "fuzz_setup.h"
 #include "quadruped_common/atomic_file.h"
-#include "quadruped_mpo/agent.h"
-#include "quadruped_mpo/mpo_learner.h"
-#include "quadruped_mpo/replay_buffer.h"
+#include "quadruped_mpo/agent/agent.h"
+#include "quadruped_mpo/core/mpo_learner.h"
+#include "quadruped_mpo/core/replay_buffer.h"
 
 namespace fz = quadruped_mpo::fuzz;
 

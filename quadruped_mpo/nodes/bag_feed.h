@@ -9,7 +9,7 @@
 #include <functional>
 #include <string>
 
-#include "quadruped_mpo/agent.h"
+#include "quadruped_mpo/agent/agent.h"
 
 namespace quadruped_mpo_node {
 

@@ -4,7 +4,7 @@
 
 #include <quadruped_msgs/EnvStep.h>
 
-#include "quadruped_mpo/agent.h"
+#include "quadruped_mpo/agent/agent.h"
 
 namespace quadruped_mpo_node {
 

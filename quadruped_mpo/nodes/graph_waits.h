@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/mirror_augmentation.h"
+#include "quadruped_mpo/core/mirror_augmentation.h"
 #include "sim_channel.h"
 
 namespace quadruped_mpo_node {

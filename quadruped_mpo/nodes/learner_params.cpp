@@ -8,9 +8,9 @@
 #include <type_traits>
 
 #include "parameter_errors.h"
-#include "quadruped_mpo/agent_fields.h"
-#include "quadruped_mpo/presets.h"
-#include "quadruped_mpo/product_precision.h"
+#include "quadruped_mpo/agent/agent_fields.h"
+#include "quadruped_mpo/agent/presets.h"
+#include "quadruped_mpo/core/product_precision.h"
 
 namespace quadruped_mpo_node {
 

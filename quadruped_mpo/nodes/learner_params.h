@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/agent_config.h"
-#include "quadruped_mpo/training_run.h"
+#include "quadruped_mpo/agent/agent_config.h"
+#include "quadruped_mpo/agent/training_run.h"
 
 namespace quadruped_mpo_node {
 

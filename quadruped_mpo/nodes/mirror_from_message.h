@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "quadruped_mpo/mirror_augmentation.h"
+#include "quadruped_mpo/core/mirror_augmentation.h"
 
 namespace quadruped_mpo_node {
 

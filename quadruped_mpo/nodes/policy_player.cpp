@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "quadruped_common/param_reader.h"
-#include "quadruped_mpo/policy_evaluation.h"
+#include "quadruped_mpo/experiment/policy_evaluation.h"
 #include "graph_waits.h"
 #include "sim_channel.h"
 

@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "quadruped_mpo/training_statistics.h"
+#include "quadruped_mpo/agent/training_statistics.h"
 
 namespace quadruped_mpo_node {
 

@@ -23,8 +23,8 @@
 
 #include "bag_feed.h"
 #include "bag_recorder.h"
-#include "quadruped_mpo/experiment_arguments.h"
-#include "quadruped_mpo/training_run.h"
+#include "quadruped_mpo/experiment/experiment_arguments.h"
+#include "quadruped_mpo/agent/training_run.h"
 #include "quadruped_symmetry/move_mirror.h"
 
 namespace {

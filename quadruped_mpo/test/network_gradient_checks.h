@@ -5,8 +5,8 @@
 #include <Eigen/Core>
 
 #include "finite_difference.h"
-#include "quadruped_mpo/critic.h"
-#include "quadruped_mpo/gaussian_policy.h"
+#include "quadruped_mpo/core/critic.h"
+#include "quadruped_mpo/core/gaussian_policy.h"
 
 namespace quadruped_mpo {
 namespace testing {

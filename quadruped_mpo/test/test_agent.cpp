@@ -19,8 +19,8 @@
 #include "quadruped_common/atomic_file.h"
 #include "quadruped_common/crc32.h"
 #include "quadruped_common/file_size_limit.h"
-#include "quadruped_mpo/agent.h"
-#include "quadruped_mpo/training_run.h"
+#include "quadruped_mpo/agent/agent.h"
+#include "quadruped_mpo/agent/training_run.h"
 #include "quadruped_common/seeds.h"
 #include "toy_agent_env.h"
 

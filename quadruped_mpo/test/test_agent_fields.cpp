@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/agent_fields.h"
-#include "quadruped_mpo/experiment_arguments.h"
-#include "quadruped_mpo/presets.h"
+#include "quadruped_mpo/agent/agent_fields.h"
+#include "quadruped_mpo/experiment/experiment_arguments.h"
+#include "quadruped_mpo/agent/presets.h"
 
 namespace quadruped_mpo {
 namespace {

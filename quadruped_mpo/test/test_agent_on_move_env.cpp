@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "quadruped_mpo/agent.h"
-#include "quadruped_mpo/experiment.h"
+#include "quadruped_mpo/agent/agent.h"
+#include "quadruped_mpo/experiment/experiment.h"
 #include "quadruped_sim/move_env.h"
 
 namespace quadruped_mpo {

@@ -4,9 +4,9 @@
 
 #include <set>
 
-#include "quadruped_mpo/actor.h"
-#include "quadruped_mpo/evaluation_schedule.h"
-#include "quadruped_mpo/update_schedule.h"
+#include "quadruped_mpo/agent/actor.h"
+#include "quadruped_mpo/agent/evaluation_schedule.h"
+#include "quadruped_mpo/agent/update_schedule.h"
 
 namespace quadruped_mpo {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "quadruped_common/atomic_file.h"
 #include "quadruped_common/crc32.h"
-#include "quadruped_mpo/mpo_learner.h"
+#include "quadruped_mpo/core/mpo_learner.h"
 #include "toy_tasks.h"
 
 namespace quadruped_mpo {

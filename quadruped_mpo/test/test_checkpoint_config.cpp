@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "quadruped_common/atomic_file.h"
-#include "quadruped_mpo/checkpoint_config.h"
+#include "quadruped_mpo/agent/checkpoint_config.h"
 #include "toy_agent_env.h"
 
 namespace quadruped_mpo {

@@ -11,10 +11,10 @@
 #include <fstream>
 #include <string>
 
-#include "quadruped_mpo/agent_fields.h"
-#include "quadruped_mpo/config_file.h"
-#include "quadruped_mpo/experiment_arguments.h"
-#include "quadruped_mpo/presets.h"
+#include "quadruped_mpo/agent/agent_fields.h"
+#include "quadruped_mpo/agent/config_file.h"
+#include "quadruped_mpo/experiment/experiment_arguments.h"
+#include "quadruped_mpo/agent/presets.h"
 
 namespace quadruped_mpo {
 namespace {

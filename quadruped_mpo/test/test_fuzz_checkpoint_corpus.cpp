@@ -14,8 +14,8 @@
 
 #include "fuzz_setup.h"
 #include "quadruped_common/atomic_file.h"
-#include "quadruped_mpo/agent.h"
-#include "quadruped_mpo/mpo_learner.h"
+#include "quadruped_mpo/agent/agent.h"
+#include "quadruped_mpo/core/mpo_learner.h"
 #include "quadruped_fuzz/fuzz_corpus.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);

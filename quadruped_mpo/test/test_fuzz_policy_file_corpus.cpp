@@ -9,7 +9,7 @@
 #include <iterator>
 #include <string>
 
-#include "quadruped_mpo/policy_file.h"
+#include "quadruped_mpo/experiment/policy_file.h"
 #include "quadruped_fuzz/fuzz_corpus.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);

@@ -6,10 +6,10 @@
 
 #include "finite_difference.h"
 #include "network_gradient_checks.h"
-#include "quadruped_mpo/critic.h"
-#include "quadruped_mpo/gaussian_policy.h"
-#include "quadruped_mpo/layers.h"
-#include "quadruped_mpo/mlp.h"
+#include "quadruped_mpo/core/critic.h"
+#include "quadruped_mpo/core/gaussian_policy.h"
+#include "quadruped_mpo/core/layers.h"
+#include "quadruped_mpo/core/mlp.h"
 
 namespace quadruped_mpo {
 namespace {

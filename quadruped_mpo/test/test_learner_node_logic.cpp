@@ -5,7 +5,7 @@
 #include "applied_action.h"
 #include "mirror_from_message.h"
 #include "parameter_errors.h"
-#include "quadruped_mpo/agent_config.h"
+#include "quadruped_mpo/agent/agent_config.h"
 #include "quadruped_symmetry/move_mirror.h"
 #include "step_stream.h"
 

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "quadruped_mpo/mirror_augmentation.h"
-#include "quadruped_mpo/mpo_learner.h"
+#include "quadruped_mpo/core/mirror_augmentation.h"
+#include "quadruped_mpo/core/mpo_learner.h"
 #include "toy_tasks.h"
 
 namespace quadruped_mpo {

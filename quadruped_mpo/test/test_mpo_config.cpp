@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/mpo_config.h"
-#include "quadruped_mpo/presets.h"
+#include "quadruped_mpo/core/mpo_config.h"
+#include "quadruped_mpo/agent/presets.h"
 
 namespace quadruped_mpo {
 namespace {

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 
-#include "quadruped_mpo/adam.h"
-#include "quadruped_mpo/mpo_learner.h"
-#include "quadruped_mpo/random_normal.h"
+#include "quadruped_mpo/core/adam.h"
+#include "quadruped_mpo/core/mpo_learner.h"
+#include "quadruped_mpo/core/random_normal.h"
 #include "toy_tasks.h"
 
 namespace quadruped_mpo {

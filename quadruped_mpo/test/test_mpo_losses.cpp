@@ -6,9 +6,9 @@
 #include <random>
 
 #include "finite_difference.h"
-#include "quadruped_mpo/critic.h"
-#include "quadruped_mpo/gaussian_policy.h"
-#include "quadruped_mpo/mpo_losses.h"
+#include "quadruped_mpo/core/critic.h"
+#include "quadruped_mpo/core/gaussian_policy.h"
+#include "quadruped_mpo/core/mpo_losses.h"
 
 namespace quadruped_mpo {
 namespace {

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "quadruped_mpo/n_step_adder.h"
+#include "quadruped_mpo/core/n_step_adder.h"
 #include "replay_test_helpers.h"
 
 namespace quadruped_mpo {

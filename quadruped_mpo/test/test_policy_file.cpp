@@ -16,9 +16,9 @@
 
 #include "quadruped_common/atomic_file.h"
 #include "quadruped_common/crc32.h"
-#include "quadruped_mpo/experiment_arguments.h"
-#include "quadruped_mpo/policy_evaluation.h"
-#include "quadruped_mpo/policy_file.h"
+#include "quadruped_mpo/experiment/experiment_arguments.h"
+#include "quadruped_mpo/experiment/policy_evaluation.h"
+#include "quadruped_mpo/experiment/policy_file.h"
 
 namespace quadruped_mpo {
 namespace {

@@ -7,10 +7,10 @@
 
 #include <random>
 
-#include "quadruped_mpo/experiment_arguments.h"
-#include "quadruped_mpo/layers.h"
-#include "quadruped_mpo/mlp.h"
-#include "quadruped_mpo/product_precision.h"
+#include "quadruped_mpo/experiment/experiment_arguments.h"
+#include "quadruped_mpo/core/layers.h"
+#include "quadruped_mpo/core/mlp.h"
+#include "quadruped_mpo/core/product_precision.h"
 
 namespace quadruped_mpo {
 namespace {

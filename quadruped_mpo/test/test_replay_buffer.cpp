@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "quadruped_common/crc32.h"
-#include "quadruped_mpo/replay_buffer.h"
+#include "quadruped_mpo/core/replay_buffer.h"
 #include "replay_test_helpers.h"
 
 namespace quadruped_mpo {

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "quadruped_common/atomic_file.h"
-#include "quadruped_mpo/training_statistics.h"
+#include "quadruped_mpo/agent/training_statistics.h"
 
 namespace {
 

@@ -10,10 +10,10 @@
 
 #include "finite_difference.h"
 #include "network_gradient_checks.h"
-#include "quadruped_mpo/equivariant_networks.h"
-#include "quadruped_mpo/mirror_augmentation.h"
-#include "quadruped_mpo/mirror_loss.h"
-#include "quadruped_mpo/mpo_learner.h"
+#include "quadruped_mpo/core/equivariant_networks.h"
+#include "quadruped_mpo/core/mirror_augmentation.h"
+#include "quadruped_mpo/core/mirror_loss.h"
+#include "quadruped_mpo/core/mpo_learner.h"
 #include "toy_tasks.h"
 
 namespace quadruped_mpo {

@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "quadruped_common/atomic_file.h"
-#include "quadruped_mpo/learner_thread.h"
-#include "quadruped_mpo/training_run.h"
+#include "quadruped_mpo/agent/learner_thread.h"
+#include "quadruped_mpo/agent/training_run.h"
 #include "toy_agent_env.h"
 
 namespace quadruped_mpo {

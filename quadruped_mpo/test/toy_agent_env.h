@@ -8,7 +8,7 @@
 #include <cmath>
 #include <vector>
 
-#include "quadruped_mpo/agent.h"
+#include "quadruped_mpo/agent/agent.h"
 
 namespace quadruped_mpo {
 namespace testing {

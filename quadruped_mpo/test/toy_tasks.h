@@ -7,9 +7,9 @@
 #include <functional>
 #include <random>
 
-#include "quadruped_mpo/mpo_config.h"
-#include "quadruped_mpo/mpo_learner.h"
-#include "quadruped_mpo/transition_batch.h"
+#include "quadruped_mpo/core/mpo_config.h"
+#include "quadruped_mpo/core/mpo_learner.h"
+#include "quadruped_mpo/core/transition_batch.h"
 
 namespace quadruped_mpo {
 namespace testing {

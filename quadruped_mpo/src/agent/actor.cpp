@@ -1,4 +1,4 @@
-#include "quadruped_mpo/actor.h"
+#include "quadruped_mpo/agent/actor.h"
 
 namespace quadruped_mpo {
 

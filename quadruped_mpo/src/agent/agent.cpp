@@ -1,11 +1,11 @@
-#include "quadruped_mpo/agent.h"
+#include "quadruped_mpo/agent/agent.h"
 
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
-#include "quadruped_mpo/random_normal.h"
+#include "quadruped_mpo/core/random_normal.h"
 #include "quadruped_common/seeds.h"
 
 namespace quadruped_mpo {

@@ -14,8 +14,8 @@
 #include "quadruped_common/atomic_file.h"
 #include "quadruped_common/byte_codec.h"
 #include "quadruped_common/crc32.h"
-#include "quadruped_mpo/agent.h"
-#include "quadruped_mpo/checkpoint_config.h"
+#include "quadruped_mpo/agent/agent.h"
+#include "quadruped_mpo/agent/checkpoint_config.h"
 
 namespace quadruped_mpo {
 

@@ -1,6 +1,6 @@
-#include "quadruped_mpo/agent_config.h"
+#include "quadruped_mpo/agent/agent_config.h"
 
-#include "quadruped_mpo/agent_fields.h"
+#include "quadruped_mpo/agent/agent_fields.h"
 
 #include <cmath>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "quadruped_mpo/agent_fields.h"
+#include "quadruped_mpo/agent/agent_fields.h"
 
 #include <cstdint>
 #include <iomanip>

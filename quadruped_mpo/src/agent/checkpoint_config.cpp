@@ -1,11 +1,11 @@
-#include "quadruped_mpo/checkpoint_config.h"
+#include "quadruped_mpo/agent/checkpoint_config.h"
 
 #include <algorithm>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
-#include "quadruped_mpo/agent_fields.h"
+#include "quadruped_mpo/agent/agent_fields.h"
 
 namespace quadruped_mpo {
 

@@ -1,4 +1,4 @@
-#include "quadruped_mpo/config_file.h"
+#include "quadruped_mpo/agent/config_file.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "quadruped_mpo/agent_fields.h"
+#include "quadruped_mpo/agent/agent_fields.h"
 
 namespace quadruped_mpo {
 

@@ -1,4 +1,4 @@
-#include "quadruped_mpo/evaluation_schedule.h"
+#include "quadruped_mpo/agent/evaluation_schedule.h"
 
 #include "quadruped_common/seeds.h"
 

@@ -1,4 +1,4 @@
-#include "quadruped_mpo/learner_thread.h"
+#include "quadruped_mpo/agent/learner_thread.h"
 
 #include <chrono>
 #include <stdexcept>

@@ -1,10 +1,10 @@
-#include "quadruped_mpo/presets.h"
+#include "quadruped_mpo/agent/presets.h"
 
 #include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
-#include "quadruped_mpo/config_file.h"
+#include "quadruped_mpo/agent/config_file.h"
 
 namespace quadruped_mpo {
 

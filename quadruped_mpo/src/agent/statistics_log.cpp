@@ -1,4 +1,4 @@
-#include "quadruped_mpo/statistics_log.h"
+#include "quadruped_mpo/agent/statistics_log.h"
 
 #include <limits>
 

@@ -1,4 +1,4 @@
-#include "quadruped_mpo/training_run.h"
+#include "quadruped_mpo/agent/training_run.h"
 
 #include <algorithm>
 #include <chrono>

@@ -1,4 +1,4 @@
-#include "quadruped_mpo/training_statistics.h"
+#include "quadruped_mpo/agent/training_statistics.h"
 
 #include <cmath>
 #include <limits>

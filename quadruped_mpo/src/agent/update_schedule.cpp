@@ -1,4 +1,4 @@
-#include "quadruped_mpo/update_schedule.h"
+#include "quadruped_mpo/agent/update_schedule.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "quadruped_mpo/adam.h"
+#include "quadruped_mpo/core/adam.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,9 +1,9 @@
-#include "quadruped_mpo/critic.h"
+#include "quadruped_mpo/core/critic.h"
 
 #include <stdexcept>
 #include <string>
 
-#include "quadruped_mpo/equivariant_networks.h"
+#include "quadruped_mpo/core/equivariant_networks.h"
 
 namespace quadruped_mpo {
 

@@ -1,9 +1,9 @@
-#include "quadruped_mpo/equivariant_networks.h"
+#include "quadruped_mpo/core/equivariant_networks.h"
 
 #include <stdexcept>
 #include <string>
 
-#include "quadruped_mpo/mirror_augmentation.h"
+#include "quadruped_mpo/core/mirror_augmentation.h"
 
 namespace quadruped_mpo {
 

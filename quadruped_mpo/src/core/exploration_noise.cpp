@@ -1,8 +1,8 @@
-#include "quadruped_mpo/exploration_noise.h"
+#include "quadruped_mpo/core/exploration_noise.h"
 
 #include <cmath>
 
-#include "quadruped_mpo/random_normal.h"
+#include "quadruped_mpo/core/random_normal.h"
 
 namespace quadruped_mpo {
 

@@ -1,9 +1,9 @@
-#include "quadruped_mpo/gaussian_policy.h"
+#include "quadruped_mpo/core/gaussian_policy.h"
 
 #include <cmath>
 
-#include "quadruped_mpo/equivariant_networks.h"
-#include "quadruped_mpo/layers.h"
+#include "quadruped_mpo/core/equivariant_networks.h"
+#include "quadruped_mpo/core/layers.h"
 
 namespace quadruped_mpo {
 

@@ -11,7 +11,7 @@
 #include "quadruped_common/atomic_file.h"
 #include "quadruped_common/byte_codec.h"
 #include "quadruped_common/crc32.h"
-#include "quadruped_mpo/mpo_learner.h"
+#include "quadruped_mpo/core/mpo_learner.h"
 
 namespace quadruped_mpo {
 

@@ -1,4 +1,4 @@
-#include "quadruped_mpo/mirror_augmentation.h"
+#include "quadruped_mpo/core/mirror_augmentation.h"
 
 #include <stdexcept>
 #include <string>

@@ -1,10 +1,10 @@
-#include "quadruped_mpo/mlp.h"
+#include "quadruped_mpo/core/mlp.h"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "quadruped_mpo/layers.h"
+#include "quadruped_mpo/core/layers.h"
 
 namespace quadruped_mpo {
 

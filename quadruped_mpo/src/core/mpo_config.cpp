@@ -1,6 +1,6 @@
-#include "quadruped_mpo/mpo_config.h"
+#include "quadruped_mpo/core/mpo_config.h"
 
-#include "quadruped_mpo/mpo_fields.h"
+#include "quadruped_mpo/core/mpo_fields.h"
 
 #include <cmath>
 #include <sstream>

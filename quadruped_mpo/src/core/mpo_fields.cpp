@@ -1,4 +1,4 @@
-#include "quadruped_mpo/mpo_fields.h"
+#include "quadruped_mpo/core/mpo_fields.h"
 
 #include <cctype>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "quadruped_mpo/mpo_learner.h"
+#include "quadruped_mpo/core/mpo_learner.h"
 
 #include "quadruped_common/seeds.h"
 
@@ -14,9 +14,9 @@
 #include <omp.h>
 #endif
 
-#include "quadruped_mpo/equivariant_networks.h"
-#include "quadruped_mpo/mpo_losses.h"
-#include "quadruped_mpo/random_normal.h"
+#include "quadruped_mpo/core/equivariant_networks.h"
+#include "quadruped_mpo/core/mpo_losses.h"
+#include "quadruped_mpo/core/random_normal.h"
 
 namespace quadruped_mpo {
 

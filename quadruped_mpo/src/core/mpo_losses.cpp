@@ -1,10 +1,10 @@
-#include "quadruped_mpo/mpo_losses.h"
+#include "quadruped_mpo/core/mpo_losses.h"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "quadruped_mpo/layers.h"
+#include "quadruped_mpo/core/layers.h"
 
 namespace quadruped_mpo {
 

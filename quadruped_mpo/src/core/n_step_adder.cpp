@@ -1,4 +1,4 @@
-#include "quadruped_mpo/n_step_adder.h"
+#include "quadruped_mpo/core/n_step_adder.h"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "quadruped_mpo/product_precision.h"
+#include "quadruped_mpo/core/product_precision.h"
 
 #include <algorithm>
 #include <atomic>

@@ -1,4 +1,4 @@
-#include "quadruped_mpo/random_normal.h"
+#include "quadruped_mpo/core/random_normal.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "quadruped_mpo/replay_buffer.h"
+#include "quadruped_mpo/core/replay_buffer.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,11 +1,11 @@
-#include "quadruped_mpo/experiment.h"
+#include "quadruped_mpo/experiment/experiment.h"
 
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
-#include "quadruped_mpo/checkpoint_config.h"
+#include "quadruped_mpo/agent/checkpoint_config.h"
 #include "quadruped_symmetry/move_mirror.h"
 
 namespace quadruped_mpo {

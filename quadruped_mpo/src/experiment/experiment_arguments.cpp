@@ -1,4 +1,4 @@
-#include "quadruped_mpo/experiment_arguments.h"
+#include "quadruped_mpo/experiment/experiment_arguments.h"
 
 #include <cstdint>
 #include <limits>
@@ -6,9 +6,9 @@
 #include <stdexcept>
 
 #include "quadruped_common/atomic_file.h"
-#include "quadruped_mpo/agent_fields.h"
-#include "quadruped_mpo/config_file.h"
-#include "quadruped_mpo/presets.h"
+#include "quadruped_mpo/agent/agent_fields.h"
+#include "quadruped_mpo/agent/config_file.h"
+#include "quadruped_mpo/agent/presets.h"
 
 namespace quadruped_mpo {
 

@@ -1,13 +1,13 @@
-#include "quadruped_mpo/policy_evaluation.h"
+#include "quadruped_mpo/experiment/policy_evaluation.h"
 
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
 
-#include "quadruped_mpo/checkpoint_config.h"
-#include "quadruped_mpo/experiment_arguments.h"
-#include "quadruped_mpo/mirror_augmentation.h"
+#include "quadruped_mpo/agent/checkpoint_config.h"
+#include "quadruped_mpo/experiment/experiment_arguments.h"
+#include "quadruped_mpo/core/mirror_augmentation.h"
 #include "quadruped_symmetry/move_mirror.h"
 
 namespace quadruped_mpo {

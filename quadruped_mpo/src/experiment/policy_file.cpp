@@ -1,4 +1,4 @@
-#include "quadruped_mpo/policy_file.h"
+#include "quadruped_mpo/experiment/policy_file.h"
 
 #include <cmath>
 #include <cstring>
@@ -10,8 +10,8 @@
 #include "quadruped_common/atomic_file.h"
 #include "quadruped_common/byte_codec.h"
 #include "quadruped_common/crc32.h"
-#include "quadruped_mpo/layers.h"
-#include "quadruped_mpo/mpo_fields.h"
+#include "quadruped_mpo/core/layers.h"
+#include "quadruped_mpo/core/mpo_fields.h"
 
 namespace quadruped_mpo {
 

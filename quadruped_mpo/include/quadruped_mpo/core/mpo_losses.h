@@ -4,7 +4,7 @@
 // (column j * N + i), as the learner draws them.
 #pragma once
 
-#include "quadruped_mpo/eigen_types.h"
+#include "quadruped_mpo/core/eigen_types.h"
 
 namespace quadruped_mpo {
 

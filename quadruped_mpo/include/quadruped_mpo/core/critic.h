@@ -4,8 +4,8 @@
 #include <optional>
 #include <vector>
 
-#include "quadruped_mpo/mlp.h"
-#include "quadruped_mpo/mpo_mirror.h"
+#include "quadruped_mpo/core/mlp.h"
+#include "quadruped_mpo/core/mpo_mirror.h"
 
 namespace quadruped_mpo {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/transition_batch.h"
+#include "quadruped_mpo/core/transition_batch.h"
 
 namespace quadruped_mpo {
 

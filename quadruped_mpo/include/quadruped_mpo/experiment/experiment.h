@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/agent.h"
-#include "quadruped_mpo/mirror_augmentation.h"
-#include "quadruped_mpo/training_run.h"
+#include "quadruped_mpo/agent/agent.h"
+#include "quadruped_mpo/core/mirror_augmentation.h"
+#include "quadruped_mpo/agent/training_run.h"
 #include "quadruped_sim/move_env.h"
 
 namespace quadruped_mpo {

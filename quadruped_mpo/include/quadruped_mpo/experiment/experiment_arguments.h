@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/experiment.h"
-#include "quadruped_mpo/product_precision.h"
+#include "quadruped_mpo/experiment/experiment.h"
+#include "quadruped_mpo/core/product_precision.h"
 
 namespace quadruped_mpo {
 

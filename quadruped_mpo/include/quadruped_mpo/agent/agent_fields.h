@@ -6,8 +6,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "quadruped_mpo/agent_config.h"
-#include "quadruped_mpo/mpo_fields.h"
+#include "quadruped_mpo/agent/agent_config.h"
+#include "quadruped_mpo/core/mpo_fields.h"
 
 namespace quadruped_mpo {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/agent_config.h"
+#include "quadruped_mpo/agent/agent_config.h"
 
 namespace quadruped_mpo {
 

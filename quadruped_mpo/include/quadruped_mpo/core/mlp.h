@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "quadruped_mpo/eigen_types.h"
+#include "quadruped_mpo/core/eigen_types.h"
 
 namespace quadruped_mpo {
 

@@ -23,15 +23,15 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/actor.h"
-#include "quadruped_mpo/agent_config.h"
-#include "quadruped_mpo/evaluation_schedule.h"
-#include "quadruped_mpo/mirror_augmentation.h"
-#include "quadruped_mpo/mpo_learner.h"
-#include "quadruped_mpo/replay_buffer.h"
-#include "quadruped_mpo/statistics_log.h"
-#include "quadruped_mpo/training_statistics.h"
-#include "quadruped_mpo/update_schedule.h"
+#include "quadruped_mpo/agent/actor.h"
+#include "quadruped_mpo/agent/agent_config.h"
+#include "quadruped_mpo/agent/evaluation_schedule.h"
+#include "quadruped_mpo/core/mirror_augmentation.h"
+#include "quadruped_mpo/core/mpo_learner.h"
+#include "quadruped_mpo/core/replay_buffer.h"
+#include "quadruped_mpo/agent/statistics_log.h"
+#include "quadruped_mpo/agent/training_statistics.h"
+#include "quadruped_mpo/agent/update_schedule.h"
 
 namespace quadruped_mpo {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/mpo_learner.h"
+#include "quadruped_mpo/core/mpo_learner.h"
 
 namespace quadruped_mpo {
 

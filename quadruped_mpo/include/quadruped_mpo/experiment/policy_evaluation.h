@@ -21,10 +21,10 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/agent.h"
-#include "quadruped_mpo/experiment.h"
-#include "quadruped_mpo/gaussian_policy.h"
-#include "quadruped_mpo/policy_file.h"
+#include "quadruped_mpo/agent/agent.h"
+#include "quadruped_mpo/experiment/experiment.h"
+#include "quadruped_mpo/core/gaussian_policy.h"
+#include "quadruped_mpo/experiment/policy_file.h"
 #include "quadruped_symmetry/sagittal_mirror.h"
 
 namespace quadruped_mpo {

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <deque>
 
-#include "quadruped_mpo/training_statistics.h"
+#include "quadruped_mpo/agent/training_statistics.h"
 
 namespace quadruped_mpo {
 

@@ -13,10 +13,10 @@
 
 #include <optional>
 
-#include "quadruped_mpo/critic.h"
-#include "quadruped_mpo/eigen_types.h"
-#include "quadruped_mpo/gaussian_policy.h"
-#include "quadruped_mpo/mpo_mirror.h"
+#include "quadruped_mpo/core/critic.h"
+#include "quadruped_mpo/core/eigen_types.h"
+#include "quadruped_mpo/core/gaussian_policy.h"
+#include "quadruped_mpo/core/mpo_mirror.h"
 
 namespace quadruped_mpo {
 

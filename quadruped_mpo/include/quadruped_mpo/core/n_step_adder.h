@@ -8,7 +8,7 @@
 #include <deque>
 #include <string>
 
-#include "quadruped_mpo/replay_buffer.h"
+#include "quadruped_mpo/core/replay_buffer.h"
 
 namespace quadruped_mpo {
 

@@ -6,7 +6,7 @@
 #include <atomic>
 #include <thread>
 
-#include "quadruped_mpo/agent.h"
+#include "quadruped_mpo/agent/agent.h"
 
 namespace quadruped_mpo {
 

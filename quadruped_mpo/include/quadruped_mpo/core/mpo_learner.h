@@ -15,14 +15,14 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/exploration_noise.h"
-#include "quadruped_mpo/adam.h"
-#include "quadruped_mpo/critic.h"
-#include "quadruped_mpo/gaussian_policy.h"
-#include "quadruped_mpo/mirror_augmentation.h"
-#include "quadruped_mpo/mirror_loss.h"
-#include "quadruped_mpo/mpo_config.h"
-#include "quadruped_mpo/transition_batch.h"
+#include "quadruped_mpo/core/exploration_noise.h"
+#include "quadruped_mpo/core/adam.h"
+#include "quadruped_mpo/core/critic.h"
+#include "quadruped_mpo/core/gaussian_policy.h"
+#include "quadruped_mpo/core/mirror_augmentation.h"
+#include "quadruped_mpo/core/mirror_loss.h"
+#include "quadruped_mpo/core/mpo_config.h"
+#include "quadruped_mpo/core/transition_batch.h"
 
 namespace quadruped_mpo {
 

@@ -13,8 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include "quadruped_mpo/agent.h"
-#include "quadruped_mpo/training_statistics.h"
+#include "quadruped_mpo/agent/agent.h"
+#include "quadruped_mpo/agent/training_statistics.h"
 
 namespace quadruped_common {
 class CsvWriter;

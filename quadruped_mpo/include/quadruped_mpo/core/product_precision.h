@@ -9,7 +9,7 @@
 
 #include <string>
 
-#include "quadruped_mpo/eigen_types.h"
+#include "quadruped_mpo/core/eigen_types.h"
 
 namespace quadruped_mpo {
 

@@ -12,7 +12,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "quadruped_mpo/mpo_config.h"
+#include "quadruped_mpo/core/mpo_config.h"
 
 namespace quadruped_mpo {
 

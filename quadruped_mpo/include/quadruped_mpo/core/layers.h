@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "quadruped_mpo/eigen_types.h"
-#include "quadruped_mpo/product_precision.h"
+#include "quadruped_mpo/core/eigen_types.h"
+#include "quadruped_mpo/core/product_precision.h"
 
 namespace quadruped_mpo {
 

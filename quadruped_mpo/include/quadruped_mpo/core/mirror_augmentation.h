@@ -10,8 +10,8 @@
 
 #include <optional>
 
-#include "quadruped_mpo/gaussian_policy.h"
-#include "quadruped_mpo/mpo_mirror.h"
+#include "quadruped_mpo/core/gaussian_policy.h"
+#include "quadruped_mpo/core/mpo_mirror.h"
 #include "quadruped_symmetry/signed_permutation.h"
 
 namespace quadruped_mpo {

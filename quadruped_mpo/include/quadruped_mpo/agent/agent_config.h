@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "quadruped_mpo/mpo_config.h"
+#include "quadruped_mpo/core/mpo_config.h"
 
 namespace quadruped_mpo {
 

@@ -8,12 +8,12 @@
 #include <random>
 #include <vector>
 
-#include "quadruped_mpo/exploration_noise.h"
-#include "quadruped_mpo/gaussian_policy.h"
-#include "quadruped_mpo/mirror_augmentation.h"
-#include "quadruped_mpo/mpo_learner.h"
-#include "quadruped_mpo/n_step_adder.h"
-#include "quadruped_mpo/replay_buffer.h"
+#include "quadruped_mpo/core/exploration_noise.h"
+#include "quadruped_mpo/core/gaussian_policy.h"
+#include "quadruped_mpo/core/mirror_augmentation.h"
+#include "quadruped_mpo/core/mpo_learner.h"
+#include "quadruped_mpo/core/n_step_adder.h"
+#include "quadruped_mpo/core/replay_buffer.h"
 
 namespace quadruped_mpo {
 

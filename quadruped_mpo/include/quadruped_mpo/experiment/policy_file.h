@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/gaussian_policy.h"
-#include "quadruped_mpo/mpo_mirror.h"
+#include "quadruped_mpo/core/gaussian_policy.h"
+#include "quadruped_mpo/core/mpo_mirror.h"
 
 namespace quadruped_mpo {
 
