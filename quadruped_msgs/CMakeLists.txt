@@ -8,6 +8,7 @@ add_message_files(FILES
   EnvStep.msg
   LearnerStatistics.msg
   MirrorMap.msg
+  ObservationLayout.msg
   RefusedActions.msg
 )
 add_service_files(FILES

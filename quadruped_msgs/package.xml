@@ -3,7 +3,7 @@
   <name>quadruped_msgs</name>
   <version>0.1.0</version>
   <description>Messages and services of the quadruped symmetry suite: bundled environment steps, actions,
-    the mirror map, learner statistics, reset and step services.</description>
+    the observation layout, the mirror map, learner statistics, reset and step services.</description>
   <maintainer email="quadruped-mirror@example.com">Quadruped symmetry team</maintainer>
   <license>BSD</license>
 

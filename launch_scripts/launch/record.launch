@@ -4,7 +4,7 @@
        steps to keep: sim.launch wait_for_subscribers:=2 driver:=true holds the first step until
        the driver and this recorder listen. rosbag record queues 100 messages per topic, so a
        lockstep run being recorded should not outrun it: driver_rate:=200 or so. -->
-  <arg name="bag" default="$(env HOME)/.ros/quadruped_sim.bag" doc="the bag's path"/>
+  <arg name="bag" default="$(eval (optenv('ROS_HOME', '') or env('HOME') + '/.ros') + '/quadruped_sim.bag')" doc="the bag's path; default: quadruped_sim.bag under ROS_HOME (~/.ros when unset)"/>
   <arg name="ns" default="root" doc="the sim's namespace (root: the root namespace)"/>
   <!-- Absolute topic names, so that the bag says which sim they came from. -->
   <arg name="prefix" value="$(eval '/' if arg('ns') in ('', 'root') else '/' + arg('ns').strip('/') + '/')"/>

@@ -27,7 +27,7 @@
   <arg name="episode_steps" default="1000" doc="environment steps per episode"/>
   <arg name="max_environment_steps" default="20000" doc="stop after the episode that reaches this many env steps; 0: until Ctrl-C"/>
   <arg name="max_gradient_steps" default="0" doc="stop after this many gradient steps; 0: no limit"/>
-  <arg name="output_dir" default="$(env HOME)/.ros/quadruped_train" doc="checkpoint, learning curve, configuration and done file"/>
+  <arg name="output_dir" default="$(eval (optenv('ROS_HOME', '') or env('HOME') + '/.ros') + '/quadruped_train')" doc="checkpoint, learning curve, configuration and done file; default: quadruped_train under ROS_HOME (~/.ros when unset)"/>
   <arg name="resume" default="none" doc="none: afresh | auto: output_dir's checkpoint if any | a checkpoint file"/>
   <arg name="overwrite" default="false" doc="resume none: replace the run output_dir holds (false: such a directory is refused)"/>
   <arg name="checkpoint_every_steps" default="20000" doc="env steps between periodic checkpoints (0: only at the end)"/>

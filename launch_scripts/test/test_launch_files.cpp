@@ -159,6 +159,27 @@ TEST(LaunchFiles, TrainAndLearnerShareTheLearnersDefaults) {
   EXPECT_TRUE(ends(line("--seed"), "(" + param(learner.output, "/learner/seed") + ")")) << line("--seed");
 }
 
+TEST(LaunchFiles, TheDefaultOutputIsUnderRosHome) {
+  // ROS_HOME when set (and not empty), else ~/.ros: the training run, its bag and record.launch's bag.
+  const std::string ros_home = ::testing::TempDir() + "quadruped_ros_home";
+  const std::string home = ::testing::TempDir() + "quadruped_home";
+  for (const auto& [env, expected] : {std::make_pair("ROS_HOME=" + ros_home, ros_home),
+                                      std::make_pair("ROS_HOME= HOME=" + home, home + "/.ros"),
+                                      std::make_pair("env -u ROS_HOME HOME=" + home, home + "/.ros")}) {
+    for (const std::string file : {"train.launch", "learner.launch"}) {
+      const ShellResult r = runShell(env + " roslaunch --dump-params quadruped_launch " + file);
+      ASSERT_EQ(r.status, 0) << env << " " << file << ":\n" << r.output;
+      EXPECT_EQ(param(r.output, "/learner/checkpoint_dir"), expected + "/quadruped_train") << env << " " << file;
+    }
+    const ShellResult train = runShell(env + " roslaunch --dump-params quadruped_launch train.launch record:=true");
+    EXPECT_EQ(param(train.output, "/learner/record_bag"), expected + "/quadruped_train/training.bag") << env;
+    const ShellResult record = runShell(env + " roslaunch --args /record quadruped_launch record.launch");
+    EXPECT_EQ(record.status, 0) << record.output;
+    EXPECT_NE(record.output.find("-O " + expected + "/quadruped_sim.bag "), std::string::npos) << env << ":\n"
+                                                                                              << record.output;
+  }
+}
+
 TEST(LaunchFiles, PlayWithRvizDrawsTheTwinBesideTheRobot) {
   // rviz:=true: the symmetry node publishing the twin, its robot_state_publisher and rviz on both
   // robots (mirror.rviz), one rviz only; without rviz none of them.

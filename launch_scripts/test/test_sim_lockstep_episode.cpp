@@ -1,13 +1,16 @@
 // Drives a lockstep sim_node through a full episode with seeded actions and checks every step
 // against quadruped_move_env run in this process with the same seed and actions: the node adds
 // transport, not physics. Then the episode ends truncated at its last step and the next action
-// starts the next episode of the seed sequence, later in sim time.
+// starts the next episode of the seed sequence, later in sim time. The observation's layout, sent
+// once and latched, names every value of a step.
 #include <gtest/gtest.h>
+#include <quadruped_msgs/ObservationLayout.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 
 #include "quadruped_sim/move_env.h"
 #include "quadruped_sim/seed_sequence.h"
+#include "shell_command.h"
 #include "sim_client.h"
 
 using quadruped_launch_test::SimClient;
@@ -95,6 +98,35 @@ TEST(SimLockstep, FullEpisodeEqualsTheLibraryAndEndsTruncated) {
   EXPECT_GT(next.header.stamp, last.header.stamp);
   EXPECT_EQ(differences(next, env.reset(next.seed), &why), 0) << "next episode's first step: " << why;
   EXPECT_EQ(sim.refused().count, 0u) << sim.refused().last_reason;
+}
+
+// After the episode above (a subscriber that comes late): the one latched layout message, each
+// value's name as the library has it, the blocks' ranges, and readable with rostopic echo.
+TEST(SimLockstep, ObservationLayoutIsLatchedWithEveryName) {
+  ros::NodeHandle nh;
+  std::vector<quadruped_msgs::ObservationLayout::ConstPtr> received;
+  ros::Subscriber sub = nh.subscribe<quadruped_msgs::ObservationLayout>(
+      "observation_layout", 10, [&](const quadruped_msgs::ObservationLayout::ConstPtr& m) { received.push_back(m); });
+  ASSERT_TRUE(spinUntil([&] { return !received.empty(); }, 30.0)) << "no latched " << sub.getTopic();
+  quadruped_launch_test::spinFor(1.0);
+  ASSERT_EQ(received.size(), 1u) << "sent more than once";
+  const quadruped_msgs::ObservationLayout& got = *received.front();
+
+  const quadruped_sim::MoveEnv env{quadruped_sim::MoveEnvConfig()};
+  ASSERT_EQ(got.names.size(), env.layout().size());
+  for (size_t i = 0; i < got.names.size(); ++i) {
+    EXPECT_EQ(got.names[i], quadruped_sim::entryName(env.layout()[i])) << "value " << i;
+  }
+  EXPECT_EQ(got.names[47], "torso_upright/torso/scalar/0");
+  const std::vector<std::string> blocks = {"egocentric_state", "torso_velocity", "torso_upright", "imu", "force_torque"};
+  EXPECT_EQ(got.blocks, blocks);
+  EXPECT_EQ(got.block_begin, (std::vector<uint32_t>{0, 44, 47, 48, 54}));
+  EXPECT_EQ(got.block_end, (std::vector<uint32_t>{44, 47, 48, 54, 78}));
+
+  const quadruped_launch_test::ShellResult echo = quadruped_launch_test::runShell(
+      "timeout 30 rostopic echo -n 1 " + sub.getTopic());
+  EXPECT_EQ(echo.status, 0) << echo.output;
+  EXPECT_NE(echo.output.find("egocentric_state/yaw_front_left/angle/0"), std::string::npos) << echo.output;
 }
 
 int main(int argc, char** argv) {

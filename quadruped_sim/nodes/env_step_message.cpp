@@ -26,4 +26,15 @@ void toEnvStepMsg(const TimeStep& step, uint64_t episode_id, uint64_t seed, cons
   msg->seed = seed;
 }
 
+quadruped_msgs::ObservationLayout toObservationLayoutMsg(const ObservationLayout& layout) {
+  quadruped_msgs::ObservationLayout msg;
+  for (const LayoutEntry& entry : layout) msg.names.push_back(entryName(entry));
+  for (const LayoutBlock& block : layoutBlocks(layout)) {
+    msg.blocks.push_back(block.name);
+    msg.block_begin.push_back(static_cast<uint32_t>(block.begin));
+    msg.block_end.push_back(static_cast<uint32_t>(block.end));
+  }
+  return msg;
+}
+
 }  // namespace quadruped_sim

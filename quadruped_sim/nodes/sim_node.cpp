@@ -98,8 +98,9 @@ std::string simNodeHelp() {
   return quadruped_common::NodeHelp(
              "quadruped_sim", "sim_node",
              "The MuJoCo Move environment on the ROS graph. Publishes step (quadruped_msgs/EnvStep, latched),\n"
-             "refused_actions, /clock and, with ~publish_robot, joint_states, tf world -> torso, odom\n"
-             "(nav_msgs/Odometry, ground truth), imu, torso_velocity, foot_force/<leg>. Subscribes to action\n"
+             "observation_layout (latched, once: the name of each observation value), refused_actions, /clock\n"
+             "and, with ~publish_robot, joint_states, tf world -> torso, odom (nav_msgs/Odometry, ground truth),\n"
+             "imu, torso_velocity, foot_force/<leg>. Subscribes to action\n"
              "(quadruped_msgs/Action answering a step) and command (std_msgs/Float64MultiArray: 12 values,\n"
              "no step id; paced: held, lockstep: answers the latest step; refused while a node answers the steps\n"
              "by Action, e.g. a learner). Each step says what reached it (applied_by, applied_action).\n"
@@ -178,6 +179,9 @@ class SimNode {
     if (config_.publish_robot) robot_ = std::make_unique<RobotTopics>(nh_, env_->model(), topics);
     step_pub_ = nh_.advertise<quadruped_msgs::EnvStep>("step", 100, /*latch=*/true);
     refused_pub_ = nh_.advertise<quadruped_msgs::RefusedActions>("refused_actions", 1, /*latch=*/true);
+    // What each observation value is, once (latched): a user reads a step by it.
+    layout_pub_ = nh_.advertise<quadruped_msgs::ObservationLayout>("observation_layout", 1, /*latch=*/true);
+    layout_pub_.publish(toObservationLayoutMsg(env_->layout()));
     if (config_.publish_clock) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     action_sub_ = nh_.subscribe("action", 10, &SimNode::onAction, this, ros::TransportHints().tcpNoDelay());
     command_sub_ = nh_.subscribe("command", 10, &SimNode::onCommand, this);
@@ -524,6 +528,7 @@ class SimNode {
 
   ros::Publisher step_pub_;
   ros::Publisher refused_pub_;
+  ros::Publisher layout_pub_;
   ros::Publisher clock_pub_;
   ros::Subscriber action_sub_;
   ros::Subscriber command_sub_;

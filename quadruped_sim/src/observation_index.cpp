@@ -62,6 +62,19 @@ const char* toString(EntryKind kind) {
   return "unknown";
 }
 
+std::string entryName(const LayoutEntry& entry) {
+  return entry.block + "/" + entry.source + "/" + toString(entry.kind) + "/" + std::to_string(entry.component);
+}
+
+std::vector<LayoutBlock> layoutBlocks(const ObservationLayout& layout) {
+  std::vector<LayoutBlock> blocks;
+  for (int i = 0; i < static_cast<int>(layout.size()); ++i) {
+    if (blocks.empty() || blocks.back().name != layout[i].block) blocks.push_back({layout[i].block, i, i});
+    blocks.back().end = i + 1;
+  }
+  return blocks;
+}
+
 ObservationIndex makeObservationIndex(const mjModel* m, const std::string& source) {
   ObservationIndex index;
   // Hinges in model order: the egocentric angles and velocities.

@@ -11,6 +11,7 @@
 #include <random>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "quadruped_sim/move_env.h"
@@ -223,6 +224,28 @@ TEST(MoveEnvLayout, SizeBlocksAndKinds) {
   EXPECT_EQ(activations.size(), 12u);
   EXPECT_EQ(std::set<std::string>(activations.begin(), activations.end()).size(), 12u);
   EXPECT_STREQ(toString(EntryKind::kAxialVector), "axial_vector");
+}
+
+TEST(MoveEnvLayout, NamesAndBlockRanges) {
+  MoveEnv env(MoveEnvConfig{});
+  const ObservationLayout& layout = env.layout();
+  EXPECT_EQ(entryName(layout[0]), "egocentric_state/yaw_front_left/angle/0");
+  EXPECT_EQ(entryName(layout[16]), "egocentric_state/yaw_front_left/velocity/0");
+  EXPECT_EQ(entryName(layout[kVelocityX + 1]), "torso_velocity/velocimeter/polar_vector/1");
+  EXPECT_EQ(entryName(layout[kUpright]), "torso_upright/torso/scalar/0");
+  EXPECT_EQ(entryName(layout[77]), "force_torque/toe_torque_back_left/axial_vector/2");
+  std::set<std::string> names;
+  for (const LayoutEntry& e : layout) names.insert(entryName(e));
+  EXPECT_EQ(names.size(), layout.size()) << "two entries share a name";
+
+  const std::vector<LayoutBlock> blocks = layoutBlocks(layout);
+  ASSERT_EQ(blocks.size(), 5u);
+  const std::vector<std::tuple<std::string, int, int>> expected = {
+      {"egocentric_state", 0, 44}, {"torso_velocity", 44, 47}, {"torso_upright", 47, 48}, {"imu", 48, 54},
+      {"force_torque", 54, 78}};
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    EXPECT_EQ(std::make_tuple(blocks[b].name, blocks[b].begin, blocks[b].end), expected[b]) << "block " << b;
+  }
 }
 
 TEST(MoveEnvLayout, ActuatorsFromTheTransmissions) {

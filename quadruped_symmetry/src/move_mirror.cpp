@@ -43,8 +43,7 @@ std::vector<MirrorEntry> toMirrorEntries(const quadruped_sim::ObservationLayout&
   std::vector<MirrorEntry> entries;
   entries.reserve(layout.size());
   for (const quadruped_sim::LayoutEntry& e : layout) {
-    entries.push_back({e.block + "/" + e.source + "/" + quadruped_sim::toString(e.kind) + "/" + std::to_string(e.component),
-                       e.source, toRule(e.kind), e.component});
+    entries.push_back({quadruped_sim::entryName(e), e.source, toRule(e.kind), e.component});
   }
   return entries;
 }

@@ -29,6 +29,20 @@ struct LayoutEntry {
 
 using ObservationLayout = std::vector<LayoutEntry>;
 
+// The entry's name, block/source/kind/component, e.g. egocentric_state/yaw_front_left/angle/0 (the
+// mirror map's observation_names and the sim's observation_layout topic).
+std::string entryName(const LayoutEntry& entry);
+
+// A block of the observation: entries [begin, end) all of one block.
+struct LayoutBlock {
+  std::string name;
+  int begin;
+  int end;
+};
+
+// The layout's blocks in order, one per run of consecutive entries of the same block.
+std::vector<LayoutBlock> layoutBlocks(const ObservationLayout& layout);
+
 // What an actuator drives: a joint (one coefficient 1) or a fixed tendon (its joint coefficients).
 struct ActuatorInfo {
   std::string name;                                       // e.g. yaw_front_left, lift_front_left
