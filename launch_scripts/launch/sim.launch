@@ -4,7 +4,8 @@
        seeded random sequence); mode:=paced runs at pace steps per second holding the latest action
        (by hand: rostopic pub /command std_msgs/Float64MultiArray "data: [0.5, ...12 values]"; refused
        while a node answers the steps by Action, e.g. a learner). Each step says what was applied to
-       reach it (EnvStep.applied_by, applied_action).
+       reach it (EnvStep.applied_by, applied_action). Frames (REP 105): the sim sends odom -> base_link,
+       robot_state_publisher the rest; odom is the world-fixed frame (quadruped_sim/doc/ros.md).
        The arguments below, each with its doc: roslaunch with the ros-args option, e.g. on this file. -->
   <arg name="task" default="walk" doc="walk | run"/>
   <arg name="seed" default="0" doc="base of the episode seed sequence"/>

@@ -1,9 +1,9 @@
 <launch>
   <!-- The robot and its sagittal mirror image side by side: the sim bring-up (sim.launch), the
-       symmetry_node (mirror map on mirror_map, mirrored joint states, world -> mirrored/torso: the
+       symmetry_node (mirror map on mirror_map, mirrored joint states, odom -> mirrored/base_link: the
        twin beside the robot wherever it goes) and a second robot_state_publisher that draws the
        mirrored twin under the tf prefix mirrored/.
-       rviz:=true opens rviz/mirror.rviz (both robots, fixed frame world). twin:=false keeps only
+       rviz:=true opens rviz/mirror.rviz (both robots, fixed frame odom). twin:=false keeps only
        the mirror map (headless training). -->
   <arg name="task" default="walk" doc="walk | run"/>
   <arg name="seed" default="0" doc="base of the sim's episode seed sequence"/>

@@ -40,7 +40,8 @@ TEST(NodeHelp, EachNodePrintsItsParametersAndExitsWithoutAMaster) {
   const std::vector<NodeHelpCase> cases = {
       {lib + "/quadruped_sim/sim_node",
        {"task", "seed", "model", "urdf", "mode", "action_space", "pace", "episode_steps", "publish_rate",
-        "publish_clock", "publish_robot", "idle_rate", "world_frame", "frame_prefix", "wait_for_subscribers"}},
+        "publish_clock", "publish_robot", "idle_rate", "world_frame", "base_frame", "frame_prefix",
+        "wait_for_subscribers"}},
       {lib + "/quadruped_sim/lockstep_driver",
        {"seed", "steps", "action_low", "action_high", "wait_for_subscribers", "max_rate", "shutdown_when_done"}},
       {lib + "/quadruped_symmetry/symmetry_node",

@@ -178,8 +178,8 @@ TEST(SimByHand, AWaitingLockstepSimStaysVisibleToALateViewer) {
   EXPECT_GT(stamps[0], last_step);
   EXPECT_GT(stamps[1], stamps[0]);
   EXPECT_GT(stamps[2], stamps[1]);
-  EXPECT_TRUE(spinUntil([&] { return buffer.canTransform("world", "ls/torso", ros::Time(0)); }, 30.0))
-      << "a late tf listener got no world -> ls/torso";
+  EXPECT_TRUE(spinUntil([&] { return buffer.canTransform("odom", "ls/base_link", ros::Time(0)); }, 30.0))
+      << "a late tf listener got no odom -> ls/base_link";
   EXPECT_EQ(sim.latest().header.stamp, last_step) << "the sim stepped without an action";
 }
 
@@ -199,19 +199,22 @@ TEST(SimByHand, APausedSimStopsTheClockAndAViewerThatComesLateStillGetsTheRobot)
       "/clock", 10, [&](const rosgraph_msgs::Clock::ConstPtr& m) { clocks.push_back(m->clock); });
   ASSERT_TRUE(spinUntil([&] { return clocks.size() >= 4; }, 30.0)) << "no /clock while paused";
   for (const ros::Time& c : clocks) EXPECT_EQ(c, last_step) << "the clock moved while paused";
-  // A viewer that starts now: tf of the whole robot (world -> torso, and the URDF's joints, which
-  // no robot_state_publisher sends here) and the joint states, at the paused step's stamp.
+  // A viewer that starts now: tf of the whole robot (odom -> base_link, and the URDF's moving
+  // joints, which no robot_state_publisher sends here; one would send the fixed base_link -> torso
+  // on /tf_static, latched) and the joint states, at the paused step's stamp.
   tf2_ros::Buffer buffer;
   tf2_ros::TransformListener listener(buffer);
   std::vector<ros::Time> joint_stamps;
   ros::Subscriber joints = nh.subscribe<sensor_msgs::JointState>(
       "/joint_states", 10, [&](const sensor_msgs::JointState::ConstPtr& m) { joint_stamps.push_back(m->header.stamp); });
-  for (const char* frame : {"torso", "hip_front_left", "thigh_back_right", "knee_front_right", "ankle_back_left"}) {
-    EXPECT_TRUE(spinUntil([&] { return buffer.canTransform("world", frame, ros::Time(0)); }, 30.0))
-        << "a late tf listener got no world -> " << frame << " while paused";
+  EXPECT_TRUE(spinUntil([&] { return buffer.canTransform("odom", "base_link", ros::Time(0)); }, 30.0))
+      << "a late tf listener got no odom -> base_link while paused";
+  for (const char* frame : {"hip_front_left", "thigh_back_right", "knee_front_right", "ankle_back_left"}) {
+    EXPECT_TRUE(spinUntil([&] { return buffer.canTransform("torso", frame, ros::Time(0)); }, 30.0))
+        << "a late tf listener got no torso -> " << frame << " while paused";
   }
-  if (buffer.canTransform("world", "ankle_back_left", ros::Time(0))) {
-    EXPECT_EQ(buffer.lookupTransform("world", "torso", ros::Time(0)).header.stamp, last_step);
+  if (buffer.canTransform("torso", "ankle_back_left", ros::Time(0)) && buffer.canTransform("odom", "base_link", ros::Time(0))) {
+    EXPECT_EQ(buffer.lookupTransform("odom", "base_link", ros::Time(0)).header.stamp, last_step);
     EXPECT_EQ(buffer.lookupTransform("torso", "ankle_back_left", ros::Time(0)).header.stamp, last_step);
   }
   ASSERT_TRUE(spinUntil([&] { return !joint_stamps.empty(); }, 30.0)) << "a late joint_states subscriber got nothing";
@@ -257,7 +260,9 @@ TEST(SimByHand, WithClockRunsWhilePausedAPausedSimMovesItsClockOn) {
   EXPECT_GT(sim.latest().header.stamp, paused_clock) << "time went back after the pause";
 }
 
-TEST(SimByHand, OdometryIsTheTorsosGroundTruth) {
+// REP 105: the odometry is odom -> base_link, the same as the tf the sim sends, and the
+// base_link's twist is the torso's (base_link is fixed to the torso at its origin).
+TEST(SimByHand, OdometryIsTheTorsosGroundTruthInTheRep105Frames) {
   ros::NodeHandle nh;
   SimClient sim("ls");
   ASSERT_TRUE(sim.waitConnected());
@@ -274,11 +279,12 @@ TEST(SimByHand, OdometryIsTheTorsosGroundTruth) {
   for (int k = 0; k < 5; ++k) ASSERT_TRUE(sim.stepWith(std::vector<double>(12, 0.3)));
   const ros::Time stamp = sim.latest().header.stamp;
   ASSERT_TRUE(spinUntil([&] { return odom.count(stamp) && twist.count(stamp) &&
-                                     buffer.canTransform("world", "ls/torso", stamp); }, 30.0));
+                                     buffer.canTransform("odom", "ls/base_link", stamp); }, 30.0));
   const nav_msgs::Odometry& o = *odom[stamp];
-  EXPECT_EQ(o.header.frame_id, "world");
-  EXPECT_EQ(o.child_frame_id, "ls/torso");
-  const geometry_msgs::TransformStamped tf = buffer.lookupTransform("world", "ls/torso", stamp);
+  EXPECT_EQ(o.header.frame_id, "odom");
+  EXPECT_EQ(o.child_frame_id, "ls/base_link");
+  EXPECT_EQ(twist[stamp]->header.frame_id, "ls/base_link");
+  const geometry_msgs::TransformStamped tf = buffer.lookupTransform("odom", "ls/base_link", stamp);
   EXPECT_EQ(o.pose.pose.position.x, tf.transform.translation.x);
   EXPECT_EQ(o.pose.pose.position.y, tf.transform.translation.y);
   EXPECT_EQ(o.pose.pose.position.z, tf.transform.translation.z);
@@ -294,7 +300,8 @@ TEST(SimByHand, OdometryIsTheTorsosGroundTruth) {
   // And from the shell.
   const ShellResult echo = shell("rostopic echo -n 1 /ls/odom");
   EXPECT_EQ(echo.status, 0) << echo.output;
-  EXPECT_NE(echo.output.find("child_frame_id: \"ls/torso\""), std::string::npos) << echo.output;
+  EXPECT_NE(echo.output.find("frame_id: \"odom\""), std::string::npos) << echo.output;
+  EXPECT_NE(echo.output.find("child_frame_id: \"ls/base_link\""), std::string::npos) << echo.output;
 }
 
 TEST(SimByHand, EveryMessageOfTheSuiteFromTheShell) {

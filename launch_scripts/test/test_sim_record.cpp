@@ -73,7 +73,7 @@ TEST(SimRecord, BagHoldsEveryStepInOrder) {
     if (m.getTopic() == joints_topic) joint_stamps.push_back(m.instantiate<sensor_msgs::JointState>()->header.stamp);
     if (m.getTopic() == "/tf") {
       for (const auto& t : m.instantiate<tf2_msgs::TFMessage>()->transforms) {
-        torso_transforms += t.header.frame_id == "world" && t.child_frame_id == "torso";
+        torso_transforms += t.header.frame_id == "odom" && t.child_frame_id == "base_link";
       }
     }
   }

@@ -1,4 +1,4 @@
-// rostest of symmetry_node on its own: this node publishes joint_states and world -> torso like
+// rostest of symmetry_node on its own: this node publishes joint_states and odom -> base_link like
 // the sim and compares what symmetry_node makes of them with quadruped_move_mirror's mirror.
 #include <geometry_msgs/TransformStamped.h>
 #include <gtest/gtest.h>
@@ -130,8 +130,8 @@ TEST(SymmetryNode, MirroredTorsoIsTheReflectionAboutAPlaneBesideTheTorso) {
   torso.linear() = (Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX())).toRotationMatrix();
   torso.translation() = Eigen::Vector3d(0.3, 0.8, 0.5);
   geometry_msgs::TransformStamped tf = tf2::eigenToTransform(torso);
-  tf.header.frame_id = "world";
-  tf.child_frame_id = "torso";
+  tf.header.frame_id = "odom";
+  tf.child_frame_id = "base_link";
   // Broadcast (each time a new stamp, as the sim does) until one of them comes back mirrored.
   std::vector<ros::Time> sent;
   ros::Time stamp;
@@ -142,7 +142,7 @@ TEST(SymmetryNode, MirroredTorsoIsTheReflectionAboutAPlaneBesideTheTorso) {
         sent.push_back(tf.header.stamp);
         ros::WallDuration(0.05).sleep();
         for (const ros::Time& t : sent) {
-          if (buffer.canTransform("world", "mirrored/torso", t)) {
+          if (buffer.canTransform("odom", "mirrored/base_link", t)) {
             stamp = t;
             return true;
           }
@@ -150,8 +150,8 @@ TEST(SymmetryNode, MirroredTorsoIsTheReflectionAboutAPlaneBesideTheTorso) {
         return false;
       },
       20.0);
-  ASSERT_TRUE(ok) << "no world -> mirrored/torso at the stamp of a world -> torso";
-  const Eigen::Isometry3d mirrored = tf2::transformToEigen(buffer.lookupTransform("world", "mirrored/torso", stamp));
+  ASSERT_TRUE(ok) << "no odom -> mirrored/base_link at the stamp of an odom -> base_link";
+  const Eigen::Isometry3d mirrored = tf2::transformToEigen(buffer.lookupTransform("odom", "mirrored/base_link", stamp));
   // The reflection about the plane y = 0.8 + offset_y / 2: the twin's torso offset_y beside the robot's.
   const Eigen::Isometry3d expected = quadruped_symmetry::mirrorPose(torso, quadruped_symmetry::twinShift(0.8, offset_y));
   EXPECT_LT((mirrored.translation() - expected.translation()).norm(), 1e-9);

@@ -82,7 +82,7 @@ TEST(SymmetrySim, TwinIsTheMirrorImageLinkByLink) {
         if (stamp.isZero()) return false;
         t = stamp;
         for (const std::string& leg : legs) {
-          if (!buffer.canTransform("world", "mirrored/toe_" + leg, t) || !buffer.canTransform("world", "toe_" + leg, t)) {
+          if (!buffer.canTransform("odom", "mirrored/toe_" + leg, t) || !buffer.canTransform("odom", "toe_" + leg, t)) {
             return false;
           }
         }
@@ -93,9 +93,9 @@ TEST(SymmetrySim, TwinIsTheMirrorImageLinkByLink) {
   const quadruped_symmetry::SideTokens tokens;
   const Eigen::Matrix3d reflect = Eigen::Vector3d(1, -1, 1).asDiagonal();
   // The mirror plane lies half the twin's offset beside the robot's torso: y -> 2 y_torso + offset - y.
-  const Eigen::Vector3d torso = tf2::transformToEigen(buffer.lookupTransform("world", "torso", t)).translation();
+  const Eigen::Vector3d torso = tf2::transformToEigen(buffer.lookupTransform("odom", "torso", t)).translation();
   const Eigen::Vector3d twin_torso =
-      tf2::transformToEigen(buffer.lookupTransform("world", "mirrored/torso", t)).translation();
+      tf2::transformToEigen(buffer.lookupTransform("odom", "mirrored/torso", t)).translation();
   const double offset = twin_torso.y() - torso.y();
   EXPECT_GE(offset, offset_y - 1e-9);
   int checked = 0;
@@ -104,8 +104,8 @@ TEST(SymmetrySim, TwinIsTheMirrorImageLinkByLink) {
       // mirrored/<link>_<leg> is the reflection of <link>_<counterpart leg>.
       const std::string twin = "mirrored/" + link + "_" + leg;
       const std::string source = quadruped_symmetry::swapSide(link + "_" + leg, tokens);
-      const Eigen::Isometry3d a = tf2::transformToEigen(buffer.lookupTransform("world", source, t));
-      const Eigen::Isometry3d b = tf2::transformToEigen(buffer.lookupTransform("world", twin, t));
+      const Eigen::Isometry3d a = tf2::transformToEigen(buffer.lookupTransform("odom", source, t));
+      const Eigen::Isometry3d b = tf2::transformToEigen(buffer.lookupTransform("odom", twin, t));
       const Eigen::Vector3d expected = reflect * a.translation() + Eigen::Vector3d(0, 2 * torso.y() + offset, 0);
       EXPECT_LT((b.translation() - expected).norm(), 1e-6) << twin << " vs " << source;
       EXPECT_LT((b.linear() - reflect * a.linear() * reflect).norm(), 1e-6) << twin << " vs " << source;
@@ -137,12 +137,12 @@ TEST(SymmetrySim, TheTwinStandsBesideTheRobotAndNeverMeetsIt) {
       "mirrored/joint_states", 10, [&](const sensor_msgs::JointState::ConstPtr& m) { stamp = m->header.stamp; });
   const auto drawn = [&](const ros::Time& t) {
     for (const auto& [link, shapes] : balls) {
-      if (!buffer.canTransform("world", link, t) || !buffer.canTransform("world", "mirrored/" + link, t)) return false;
+      if (!buffer.canTransform("odom", link, t) || !buffer.canTransform("odom", "mirrored/" + link, t)) return false;
     }
     return true;
   };
   const auto pose = [&](const std::string& frame, const ros::Time& t) -> Eigen::Isometry3d {
-    return tf2::transformToEigen(buffer.lookupTransform("world", frame, t));
+    return tf2::transformToEigen(buffer.lookupTransform("odom", frame, t));
   };
   const auto position = [&](const std::string& frame, const ros::Time& t) -> Eigen::Vector3d {
     return pose(frame, t).translation();

@@ -26,10 +26,10 @@ int requireSensor(const mjModel* m, int type, const char* what) {
 
 RobotTopics::RobotTopics(ros::NodeHandle& nh, const mjModel* model, const RobotTopicsConfig& config)
     : model_(model), config_(config) {
-  // The base body carries the free joint; its pose is the world->torso transform.
+  // The base body carries the free joint; its pose is the odom -> base_link transform.
   base_body_ = mj_name2id(model, mjOBJ_BODY, config.base_body.c_str());
   if (base_body_ < 0) throw std::runtime_error("RobotTopics: the model has no body '" + config.base_body + "'");
-  const std::string base_frame = config.frame_prefix + config.base_body;
+  const std::string base_frame = config.frame_prefix + config.base_frame;
 
   // Torso sensors: found by type so that sensor names may change without touching the node.
   velocimeter_adr_ = requireSensor(model, mjSENS_VELOCIMETER, "velocimeter");
@@ -68,12 +68,12 @@ RobotTopics::RobotTopics(ros::NodeHandle& nh, const mjModel* model, const RobotT
   base_tf_.header.frame_id = config.world_frame;
   base_tf_.child_frame_id = base_frame;
 
-  // The moving joints of the URDF, for a frozen tf; without them a late viewer gets the torso only.
+  // The moving joints of the URDF, for a frozen tf; without them a late viewer gets the base only.
   if (!config.urdf.empty()) {
     try {
       joint_frames_ = std::make_unique<JointFrames>(config.urdf, config.urdf_source);
     } catch (const std::invalid_argument& e) {
-      ROS_WARN("RobotTopics: %s; a viewer that connects while the sim is paused gets the torso only", e.what());
+      ROS_WARN("RobotTopics: %s; a viewer that connects while the sim is paused gets the base only", e.what());
     }
   }
   // A subscriber that connects while frozen gets the last state (robot_state_publisher, rviz).
@@ -89,8 +89,8 @@ RobotTopics::RobotTopics(ros::NodeHandle& nh, const mjModel* model, const RobotT
       ros::SubscriberStatusCallback());
   velocity_pub_ = nh.advertise<geometry_msgs::TwistStamped>("torso_velocity", 10);
   imu_pub_ = nh.advertise<sensor_msgs::Imu>("imu", 10);
-  // Ground truth, world -> torso (REP 105 odometry, the pose in world_frame, the twist in the
-  // torso frame); exact, so the covariances stay 0.
+  // Ground truth, odom -> base_link (REP 105 odometry: the pose in world_frame, the twist in the
+  // base frame, which is the torso's); exact, so the covariances stay 0.
   odom_.header.frame_id = config.world_frame;
   odom_.child_frame_id = base_frame;
   odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 10);
@@ -143,7 +143,7 @@ void RobotTopics::publish(const mjData* d, const ros::Time& stamp) {
     foot_pubs_[i].publish(w);
   }
 
-  // world -> torso from the free body's pose.
+  // odom -> base_link from the free body's pose.
   const mjtNum* p = d->xpos + 3 * base_body_;
   base_tf_.header.stamp = stamp;
   base_tf_.transform.translation.x = p[0];

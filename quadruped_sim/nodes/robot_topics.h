@@ -1,10 +1,11 @@
 // The robot's state as standard ROS topics, read straight from MuJoCo: joint_states (16 hinges),
-// torso_velocity, imu, foot_force/<leg>, odom (ground truth) and the world->torso transform. What rviz, rosbag and
+// torso_velocity, imu, foot_force/<leg>, odom (ground truth) and the odom -> base_link transform
+// (REP 105; base_link is the URDF's massless root, fixed to the torso). What rviz, rosbag and
 // robot_state_publisher use; the learner reads the bundled step instead. While frozen (a paused sim
 // whose clock stands still) a node that subscribes to tf or joint_states gets the last state at once
-// (tf: world -> torso and, from the URDF, every moving joint, which robot_state_publisher does not
-// send again for an unchanged stamp); the others get nothing repeated (tf refuses a repeated stamp
-// with a warning).
+// (tf: odom -> base_link and, from the URDF, every moving joint, which robot_state_publisher does not
+// send again for an unchanged stamp; it sends the fixed joints on /tf_static, latched); the others
+// get nothing repeated (tf refuses a repeated stamp with a warning).
 #pragma once
 
 #include <geometry_msgs/TwistStamped.h>
@@ -25,9 +26,10 @@
 namespace quadruped_sim {
 
 struct RobotTopicsConfig {
-  std::string world_frame = "world";
-  std::string frame_prefix;          // prepended to the robot's frames (torso, toe_<leg>)
-  std::string base_body = "torso";   // the MuJoCo body (and URDF root link) carrying the free joint
+  std::string world_frame = "odom";  // the fixed frame: REP 105's odom (ground truth, it never drifts)
+  std::string frame_prefix;          // prepended to the robot's frames (base_link, toe_<leg>)
+  std::string base_frame = "base_link";  // the URDF's root link, where base_body is: the child of odom
+  std::string base_body = "torso";   // the MuJoCo body carrying the free joint
   std::string urdf;                  // the robot's URDF (its moving joints for a frozen tf); empty: none
   std::string urdf_source;           // where urdf came from, for messages
 };
@@ -44,8 +46,9 @@ class RobotTopics {
   // Frozen: a new subscriber of tf or joint_states gets the last published state (stamp unchanged).
   void setFrozen(bool frozen) { frozen_ = frozen; }
   bool frozen() const { return frozen_; }
-  // The last published state as one tf message: world -> torso and every moving joint of the URDF
-  // (prefixed frames, the last stamp); world -> torso only without a URDF. Empty before any publish().
+  // The last published state as one tf message: odom -> base_link and every moving joint of the
+  // URDF (prefixed frames, the last stamp); odom -> base_link only without a URDF. Empty before any
+  // publish().
   tf2_msgs::TFMessage frozenTree() const;
 
   const std::vector<std::string>& jointNames() const { return joint_state_.name; }

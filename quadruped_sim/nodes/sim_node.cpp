@@ -48,7 +48,8 @@ struct SimNodeConfig {
   int episode_steps = 1000;
   double publish_rate = 0.0;         // Hz (wall) of the robot topics and tf; 0: every step
   bool publish_clock = true;         // /clock from sim time (one sim per master should)
-  std::string world_frame = "world";
+  std::string world_frame = "odom";  // REP 105's odom: the fixed frame (ground truth never drifts)
+  std::string base_frame = "base_link";  // the URDF's root link, odom's child (prefixed like the others)
   std::string frame_prefix;          // prepended to the robot's tf frames (side-by-side sims)
   int wait_for_subscribers = 0;      // hold the first step until this many step subscribers (recording)
   bool publish_robot = true;         // joint_states, tf, odom, imu, torso_velocity, foot_force (rviz, users)
@@ -80,6 +81,7 @@ struct SimNodeConfig {
       bad("publish_rate", std::to_string(publish_rate), "is negative (0 publishes every step)");
     }
     if (world_frame.empty()) bad("world_frame", "''", "is empty");
+    if (base_frame.empty()) bad("base_frame", "''", "is empty");
     if (wait_for_subscribers < 0) bad("wait_for_subscribers", std::to_string(wait_for_subscribers), "is negative");
     if (!(std::isfinite(idle_rate) && idle_rate >= 0.0)) {
       bad("idle_rate", std::to_string(idle_rate), "is negative (0: no republishing while idle)");
@@ -99,7 +101,7 @@ std::string simNodeHelp() {
              "quadruped_sim", "sim_node",
              "The MuJoCo Move environment on the ROS graph. Publishes step (quadruped_msgs/EnvStep, latched),\n"
              "observation_layout (latched, once: the name of each observation value), refused_actions, /clock\n"
-             "and, with ~publish_robot, joint_states, tf world -> torso, odom (nav_msgs/Odometry, ground truth),\n"
+             "and, with ~publish_robot, joint_states, tf odom -> base_link, odom (nav_msgs/Odometry, ground truth),\n"
              "imu, torso_velocity, foot_force/<leg>. Subscribes to action\n"
              "(quadruped_msgs/Action answering a step) and command (std_msgs/Float64MultiArray: 12 values,\n"
              "no step id; paced: held, lockstep: answers the latest step; refused while a node answers the steps\n"
@@ -125,7 +127,8 @@ std::string simNodeHelp() {
              "false: sim time stands still while paused (/clock at the paused step; a node that subscribes\n"
              "      to tf or joint_states then gets the frozen robot, the URDF's joints included); true: it\n"
              "      moves on at idle_rate as while waiting")
-      .param("world_frame", d.world_frame, "fixed frame of tf and odom")
+      .param("world_frame", d.world_frame, "fixed frame of tf and odom (REP 105's odom: ground truth, no drift)")
+      .param("base_frame", d.base_frame, "the robot's base frame, the URDF's root link (REP 105's base_link)")
       .param("frame_prefix", d.frame_prefix, "prefix of the robot's frames (side-by-side sims, e.g. a/)")
       .param("wait_for_subscribers", std::to_string(d.wait_for_subscribers),
              "hold the first step until this many listen to step (a recorder)")
@@ -173,6 +176,7 @@ class SimNode {
     // Topics (relative, so that sims can run side by side in namespaces).
     RobotTopicsConfig topics;
     topics.world_frame = config_.world_frame;
+    topics.base_frame = config_.base_frame;
     topics.frame_prefix = config_.frame_prefix;
     topics.urdf_source = "parameter " + nh_.resolveName("robot_description");
     nh_.getParam("robot_description", topics.urdf);
@@ -220,6 +224,7 @@ class SimNode {
     reader.read("publish_rate", &config_.publish_rate);
     reader.read("publish_clock", &config_.publish_clock);
     reader.read("world_frame", &config_.world_frame);
+    reader.read("base_frame", &config_.base_frame);
     reader.read("frame_prefix", &config_.frame_prefix);
     reader.read("wait_for_subscribers", &config_.wait_for_subscribers);
     reader.read("publish_robot", &config_.publish_robot);

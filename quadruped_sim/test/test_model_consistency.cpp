@@ -35,9 +35,11 @@ Isometry3d toEigen(const urdf::Pose& pose) {
 Vector3d toEigen(const urdf::Vector3& v) { return Vector3d(v.x, v.y, v.z); }
 
 // The MuJoCo body that carries a URDF link's mass and frame (hip_L's intermediate link has neither:
-// the thigh link after the pitch joint is MuJoCo's hip body).
+// the thigh link after the pitch joint is MuJoCo's hip body; the massless root base_link is the
+// torso's frame, where the free joint is).
 std::string mujocoBodyOf(const std::string& link) {
   if (link.rfind("thigh_", 0) == 0) return "hip_" + link.substr(6);
+  if (link == "base_link") return "torso";
   return link;
 }
 
@@ -141,8 +143,10 @@ TEST_F(ModelConsistency, SameJointsAndLimits) {
     EXPECT_NEAR(joint->dynamics ? joint->dynamics->damping : 0.0, model_->dof_damping[model_->jnt_dofadr[j]], 1e-12)
         << name;
   }
-  // every other URDF joint is a fixed toe mount
-  EXPECT_EQ(urdf_->joints_.size(), 20u);
+  // every other URDF joint is a fixed toe mount, or the root's fixed joint to the torso
+  EXPECT_EQ(urdf_->joints_.size(), 21u);
+  ASSERT_TRUE(urdf_->getJoint("base_link_to_torso"));
+  EXPECT_EQ(urdf_->getJoint("base_link_to_torso")->type, urdf::Joint::FIXED);
   for (const char* leg : kLegs) {
     const urdf::JointConstSharedPtr mount = urdf_->getJoint(std::string("toe_mount_") + leg);
     ASSERT_TRUE(mount) << leg;
@@ -185,7 +189,7 @@ TEST_F(ModelConsistency, LinksAgreeAtRandomConfigurations) {
     }
     mujocoKinematics(torso, angles);
     const auto poses = urdfForwardKinematics(torso, angles);
-    ASSERT_EQ(poses.size(), 21u);
+    ASSERT_EQ(poses.size(), 22u);
     for (const auto& entry : poses) {
       const std::string& link = entry.first;
       // hip_L (after yaw) sits where MuJoCo's hip body is, turned by yaw only
@@ -207,7 +211,7 @@ TEST_F(ModelConsistency, SameInertialsAndTotalMass) {
   for (const auto& entry : urdf_->links_) {
     const urdf::LinkConstSharedPtr& link = entry.second;
     if (!link->inertial) {
-      EXPECT_EQ(link->name.rfind("hip_", 0), 0u) << link->name << " has no inertial";
+      EXPECT_TRUE(link->name.rfind("hip_", 0) == 0 || link->name == "base_link") << link->name << " has no inertial";
       continue;
     }
     urdf_total += link->inertial->mass;
@@ -237,6 +241,22 @@ TEST_F(ModelConsistency, SameInertialsAndTotalMass) {
   EXPECT_EQ(model_->nv, 22);
   EXPECT_EQ(model_->nu, 12);
   EXPECT_EQ(model_->na, 12);
+}
+
+TEST_F(ModelConsistency, TheRootIsAMasslessBaseLinkOnTheTorso) {
+  // REP 105's base_link as the root, with no inertial: KDL (robot_state_publisher's kdl_parser)
+  // warns about every root link that has one. Fixed to the torso at its origin, so the sim's
+  // odom -> base_link is the torso's pose.
+  const urdf::LinkConstSharedPtr root = urdf_->getRoot();
+  ASSERT_TRUE(root);
+  EXPECT_EQ(root->name, "base_link");
+  EXPECT_FALSE(root->inertial) << "the root link has an inertial (KDL's warning)";
+  ASSERT_EQ(root->child_joints.size(), 1u);
+  const urdf::JointConstSharedPtr joint = root->child_joints.front();
+  EXPECT_EQ(joint->type, urdf::Joint::FIXED);
+  EXPECT_EQ(joint->child_link_name, "torso");
+  const Isometry3d origin = toEigen(joint->parent_to_joint_origin_transform);
+  EXPECT_LT((origin.matrix() - Eigen::Matrix4d::Identity()).norm(), 1e-15);
 }
 
 TEST_F(ModelConsistency, LeftAndRightLegsAreMirrorImages) {

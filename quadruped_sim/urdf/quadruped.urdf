@@ -4,11 +4,20 @@
      is split in two links at the same place: hip_L (after the yaw joint) and thigh_L (after the pitch joint).
      Inertials are MuJoCo's compiled body inertias (mass, centre of mass and full inertia tensor in the body
      frame); the torso ellipsoid is drawn with a scaled unit-sphere mesh and collides as a sphere of equal volume.
+     The root link base_link (REP 105's base frame, the sim's odom -> base_link) is massless and fixed to the
+     torso where MuJoCo's free joint is: KDL (robot_state_publisher) takes no inertia on the root link.
      test_model_consistency checks joints, limits, link positions and inertials against the MJCF. -->
 <robot name="quadruped">
   <material name="body"><color rgba="0.7 0.5 0.3 1"/></material>
   <material name="toe"><color rgba="0.7 0.4 0.2 1"/></material>
   <material name="eye"><color rgba="1 1 1 1"/></material>
+
+  <link name="base_link"/>
+  <joint name="base_link_to_torso" type="fixed">
+    <parent link="base_link"/>
+    <child link="torso"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+  </joint>
 
   <link name="torso">
     <inertial>

@@ -3,10 +3,11 @@
 //    robot_description URDF and the Move environment's layout;
 //  - mirrors joint_states onto mirrored/joint_states (same name order, values of the counterparts
 //    with the joint signs);
-//  - broadcasts world -> mirrored/torso, the reflection of world -> torso about the world's x-z
-//    plane through the robot's torso, moved ~offset_y along y (further while the robot reaches
-//    toward the twin, so that the two never meet), so that a second robot_state_publisher
-//    (tf_prefix mirrored) draws the mirrored twin beside the robot wherever it goes.
+//  - broadcasts odom -> mirrored/base_link, the reflection of odom -> base_link (the URDF's root,
+//    fixed to the torso) about the fixed frame's x-z plane through the robot's torso, moved
+//    ~offset_y along y (further while the robot reaches toward the twin, so that the two never
+//    meet), so that a second robot_state_publisher (tf_prefix mirrored) draws the mirrored twin
+//    beside the robot wherever it goes.
 // Parameters (private, logged): ~robot_description_param, ~model_path, ~world_frame, ~base_frame,
 // ~source_prefix, ~mirrored_prefix, ~offset_y, ~twin_clearance, ~tf_rate, ~publish_twin (false:
 // the map only, for headless training). --help lists them with their defaults.
@@ -45,13 +46,13 @@ constexpr const char* kNode = "symmetry_node";
 struct Config {
   std::string robot_description_param = "robot_description";  // resolved in the node's namespace
   std::string model_path;                // MJCF for the layout; empty: quadruped_sim's default
-  std::string world_frame = "world";
-  std::string base_frame = "torso";      // the URDF's root link
+  std::string world_frame = "odom";       // the fixed frame (the sim's ~world_frame)
+  std::string base_frame = "base_link";  // the URDF's root link: the robot's pose on tf, the twin's root
   std::string source_prefix;             // the sim's frame_prefix (frames of the original robot)
   std::string mirrored_prefix = "mirrored/";
   double offset_y = 1.5;                 // m: the mirrored twin's torso stands this far beside the robot's (+y: left)
   double twin_clearance = 0.1;           // m: the least gap between the robot and the twin (the twin moves out)
-  double tf_rate = 50.0;                 // Hz: how often world -> torso is looked up and mirrored
+  double tf_rate = 50.0;                 // Hz: how often odom -> base_link is looked up and mirrored
   bool publish_twin = true;              // the mirrored joint states and torso frame (rviz); false: the map only
 
   void validate() const {
@@ -82,18 +83,18 @@ std::string help() {
              "quadruped_symmetry", kNode,
              "The sagittal mirror on the ROS graph: derives it from the URDF in robot_description and the Move\n"
              "layout, publishes it latched on mirror_map (quadruped_msgs/MirrorMap) and, with ~publish_twin,\n"
-             "mirrors joint_states onto mirrored/joint_states and world -> torso onto world -> mirrored/torso.")
+             "mirrors joint_states onto mirrored/joint_states and odom -> base_link onto odom -> mirrored/base_link.")
       .param("robot_description_param", d.robot_description_param, "parameter holding the URDF (waited for)")
       .param("model_path", "quadruped_sim's models/quadruped.xml", "MJCF for the observation layout")
-      .param("world_frame", d.world_frame, "fixed frame")
-      .param("base_frame", d.base_frame, "the URDF's root link")
+      .param("world_frame", d.world_frame, "fixed frame (the sim's ~world_frame)")
+      .param("base_frame", d.base_frame, "the URDF's root link (the sim's ~base_frame)")
       .param("source_prefix", d.source_prefix, "frame prefix of the original robot (the sim's ~frame_prefix)")
       .param("mirrored_prefix", d.mirrored_prefix, "frame prefix of the mirrored twin")
       .param("offset_y", offset.str(),
              "m: the twin's torso stands this far beside the robot's along +y (the mirror plane goes\n"
              "      through the robot's torso); further while the robot reaches toward the twin")
       .param("twin_clearance", clearance.str(), "m: the least gap kept between the robot and the twin")
-      .param("tf_rate", rate.str(), "Hz: how often world -> torso is looked up and mirrored")
+      .param("tf_rate", rate.str(), "Hz: how often odom -> base_link is looked up and mirrored")
       .param("publish_twin", d.publish_twin ? "true" : "false",
              "publish the twin (mirrored joint states and tf); false: mirror_map only, no tf listener")
       .note("A bad value ends the node at start-up naming the parameter.")
@@ -190,9 +191,9 @@ class SymmetryNode {
     }
   }
 
-  // world -> mirrored/torso, once per new time at which the robot is known: the latest time at
-  // which the torso and every link known on tf are (robot_state_publisher sends the links a moment
-  // after the sim sends the torso), so that the twin's place is computed from one pose of the robot.
+  // odom -> mirrored/base_link, once per new time at which the robot is known: the latest time at
+  // which the base and every link known on tf are (robot_state_publisher sends the links a moment
+  // after the sim sends the base), so that the twin's place is computed from one pose of the robot.
   void onTfTimer(const ros::TimerEvent&) {
     const std::string torso_frame = config_.source_prefix + config_.base_frame;
     ros::Time stamp;
@@ -256,15 +257,15 @@ class SymmetryNode {
   std::vector<std::string> map_names_;
   SignedPermutation map_;
   ros::Time last_stamp_;
-  // The robot's links other than the torso: frame, its shapes' balls, how far from the torso's
-  // origin they can be (its chain of joints).
+  // The robot's links other than the base link: frame, its shapes' balls, how far from the base's
+  // origin (the torso's) they can be (its chain of joints).
   struct Link {
     std::string frame;
     std::vector<quadruped_symmetry::LinkBall> balls;
     double reach;
   };
   std::vector<Link> links_;
-  std::vector<quadruped_symmetry::LinkBall> base_balls_;  // the torso's
+  std::vector<quadruped_symmetry::LinkBall> base_balls_;  // the base link's (none for a massless root)
 };
 
 }  // namespace
