@@ -3,7 +3,7 @@ project(quadruped_mpo)
 
 # roscpp and quadruped_msgs only for the learner node (nodes/); the libraries stay ROS-free and
 # neither is exported.
-find_package(catkin REQUIRED COMPONENTS quadruped_common quadruped_symmetry quadruped_sim roscpp rosbag std_msgs quadruped_msgs)
+find_package(catkin REQUIRED COMPONENTS quadruped_common quadruped_symmetry quadruped_sim roscpp rosbag std_msgs quadruped_msgs topic_tools)
 find_package(Eigen3 REQUIRED)
 # yaml-cpp (Debian libyaml-cpp-dev): the presets and --config files (config_file.h).
 find_package(yaml-cpp REQUIRED)

@@ -21,6 +21,9 @@
   <build_depend>roscpp</build_depend>
   <exec_depend>roscpp</exec_depend>
   <depend>rosbag</depend>
+  <!-- the learner's bag records further topics of any type (~record_topics: ShapeShifter) -->
+  <build_depend>topic_tools</build_depend>
+  <exec_depend>topic_tools</exec_depend>
   <build_depend>std_msgs</build_depend>
   <exec_depend>std_msgs</exec_depend>
   <build_depend>quadruped_msgs</build_depend>

@@ -39,6 +39,7 @@
   <arg name="required" default="true" doc="the learner's exit ends the launch (roslaunch itself exits 0 then; roslaunch_checked.py exits 1 when the learner failed)"/>
   <arg name="wait_for_subscribers" default="0" doc="hold the first episode until this many listen to statistics"/>
   <arg name="record_bag" default="none" doc="the learner records every step and action it handles to this bag (none: no recording)"/>
+  <arg name="record_topics" default="none" doc="record_bag: comma-separated topics the learner records too, as they arrive (any type, e.g. /clock,/tf,/tf_static,joint_states for a replay in rviz); none: no others"/>
   <arg name="action_subscribers" default="1" doc="... and this many to each sim's action topic (2: the sim and a recorder)"/>
   <arg name="config" default="none" doc="YAML file of further learner parameters, loaded into ~ (none: no file)"/>
 
@@ -81,5 +82,6 @@
     <param name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
     <param name="action_subscribers" value="$(arg action_subscribers)"/>
     <param name="record_bag" value="$(eval '' if arg('record_bag') == 'none' else arg('record_bag'))"/>
+    <param name="record_topics" type="str" value="$(eval '' if arg('record_topics') == 'none' else arg('record_topics'))"/>
   </node>
 </launch>

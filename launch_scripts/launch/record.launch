@@ -1,6 +1,7 @@
 <launch>
-  <!-- Records a sim's bundled steps, actions, robot state and tf to a bag (a training run's own
-       recording is the learner's: train.launch record:=true). Start it before the
+  <!-- Records a sim's bundled steps, actions, robot state, /clock and tf to a bag (a training run's
+       own recording is the learner's: train.launch record:=true); rosbag play with its clock option
+       and rviz replay it. Start it before the
        steps to keep: sim.launch wait_for_subscribers:=2 driver:=true holds the first step until
        the driver and this recorder listen. rosbag record queues 100 messages per topic, so a
        lockstep run being recorded should not outrun it: driver_rate:=200 or so. -->
@@ -12,5 +13,5 @@
   <node name="record" ns="$(eval '/' if arg('ns') in ('', 'root') else '/' + arg('ns').strip('/'))" pkg="rosbag" type="record" output="screen"
         args="--tcpnodelay -O $(arg bag)
               $(arg prefix)step $(arg prefix)action $(arg prefix)joint_states $(arg prefix)refused_actions
-              /tf /tf_static"/>
+              /tf /tf_static /clock"/>
 </launch>

@@ -63,6 +63,12 @@
   <arg name="record" default="false" doc="the learner records every step it trains on and every action it sends to bag, with its options"/>
   <arg name="bag" default="$(arg output_dir)/training.bag" doc="record: the bag's path"/>
   <arg name="visual" default="$(arg rviz)" doc="the sims' robot topics (joint_states, tf, odom, ...), the robot_state_publishers and the mirrored twin; default: with rviz"/>
+  <!-- record_viz: the bag also holds /clock, tf (the robot and its twin) and the joint states, so
+       that rosbag play with its clock option and rviz (use_sim_time) replay the run. Default: with
+       visual, whose robot topics are published anyway; a headless run's bag stays the training data
+       alone (record_viz:=true turns the robot topics on for it). -->
+  <arg name="record_viz" default="$(arg visual)" doc="record: the bag also holds /clock, /tf, /tf_static and joint_states for a replay in rviz (turns visual on); default: with visual"/>
+  <arg name="visual_on" value="$(eval arg('visual') or (arg('record') and arg('record_viz')))"/>
 
   <!-- Refused at start-up in one line, naming the argument: this file starts sims 1 to 4 only. (An
        exception raised in a group's condition reaches roslaunch as a plain "Value error: <message>";
@@ -82,35 +88,35 @@
     <arg name="episode_steps" value="$(arg episode_steps)"/>
     <arg name="action_space" value="$(arg action_space)"/>
     <arg name="publish_rate" value="$(arg publish_rate)"/>
-    <arg name="visual" value="$(arg visual)"/>
+    <arg name="visual" value="$(arg visual_on)"/>
   </include>
   <include if="$(eval int(arg('num_sims')) >= 2)" file="$(find quadruped_launch)/launch/sim.launch">
     <arg name="ns" value="sim1"/> <arg name="frame_prefix" value="sim1/"/> <arg name="publish_clock" value="false"/>
     <arg name="task" value="$(arg task)"/> <arg name="seed" value="$(eval int(arg('seed')) + 1)"/>
     <arg name="mode" value="$(arg sim_mode)"/> <arg name="pace" value="$(arg pace)"/>
     <arg name="episode_steps" value="$(arg episode_steps)"/> <arg name="publish_rate" value="$(arg publish_rate)"/>
-    <arg name="action_space" value="$(arg action_space)"/> <arg name="visual" value="$(arg visual)"/>
+    <arg name="action_space" value="$(arg action_space)"/> <arg name="visual" value="$(arg visual_on)"/>
   </include>
   <include if="$(eval int(arg('num_sims')) >= 3)" file="$(find quadruped_launch)/launch/sim.launch">
     <arg name="ns" value="sim2"/> <arg name="frame_prefix" value="sim2/"/> <arg name="publish_clock" value="false"/>
     <arg name="task" value="$(arg task)"/> <arg name="seed" value="$(eval int(arg('seed')) + 2)"/>
     <arg name="mode" value="$(arg sim_mode)"/> <arg name="pace" value="$(arg pace)"/>
     <arg name="episode_steps" value="$(arg episode_steps)"/> <arg name="publish_rate" value="$(arg publish_rate)"/>
-    <arg name="action_space" value="$(arg action_space)"/> <arg name="visual" value="$(arg visual)"/>
+    <arg name="action_space" value="$(arg action_space)"/> <arg name="visual" value="$(arg visual_on)"/>
   </include>
   <include if="$(eval int(arg('num_sims')) >= 4)" file="$(find quadruped_launch)/launch/sim.launch">
     <arg name="ns" value="sim3"/> <arg name="frame_prefix" value="sim3/"/> <arg name="publish_clock" value="false"/>
     <arg name="task" value="$(arg task)"/> <arg name="seed" value="$(eval int(arg('seed')) + 3)"/>
     <arg name="mode" value="$(arg sim_mode)"/> <arg name="pace" value="$(arg pace)"/>
     <arg name="episode_steps" value="$(arg episode_steps)"/> <arg name="publish_rate" value="$(arg publish_rate)"/>
-    <arg name="action_space" value="$(arg action_space)"/> <arg name="visual" value="$(arg visual)"/>
+    <arg name="action_space" value="$(arg action_space)"/> <arg name="visual" value="$(arg visual_on)"/>
   </include>
 
   <!-- The mirror map for the learner; visual: the mirrored twin of sim 0 beside it. -->
   <include file="$(find quadruped_launch)/launch/symmetry.launch">
     <arg name="sim" value="false"/>
     <arg name="rviz" value="$(arg rviz)"/>
-    <arg name="twin" value="$(arg visual)"/>
+    <arg name="twin" value="$(arg visual_on)"/>
   </include>
 
   <!-- condition:=mirror_loss | equivariant as well (learner.launch) -->
@@ -151,5 +157,6 @@
     <arg name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
     <arg name="action_subscribers" value="$(arg action_subscribers)"/>
     <arg name="record_bag" value="$(eval arg('bag') if arg('record') else 'none')"/>
+    <arg name="record_topics" value="$(eval '/clock,/tf,/tf_static,joint_states,mirrored/joint_states' if arg('record') and arg('record_viz') else 'none')"/>
   </include>
 </launch>

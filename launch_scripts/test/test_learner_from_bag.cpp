@@ -2,15 +2,24 @@
 // under CPU load, then train_from_bag on that bag alone (no sim, no option but --output-dir): the
 // bag holds every step the learner handled and every action it sent, the replay train_from_bag
 // builds is the live learner's, transition by transition, and (same seed, same schedule) so is the
-// learning curve.
+// learning curve. With record_viz the bag also holds what a replay in rviz needs (/clock, tf, the
+// joint states), stamped with the run's sim time, and train_from_bag passes over it.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
 #include <memory>
+#include <set>
+
+#include <quadruped_msgs/EnvStep.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <rosgraph_msgs/Clock.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include "learner_test_helpers.h"
 #include "node_api.h"
@@ -75,6 +84,47 @@ TEST(LearnerFromBag, TheBagGivesTheSameReplayAsTheLiveRun) {
   const Csv offline_curve = readCsv(offline + "/learning_curve.csv");
   EXPECT_EQ(live_curve.rows.size(), offline_curve.rows.size());
   EXPECT_EQ(curveDifferences(live_curve, offline_curve, &difference), 0) << difference;
+}
+
+TEST(LearnerFromBag, TheBagHoldsWhatRvizReplaysOnTheRunsSimTime) {
+  ASSERT_TRUE(waitForDone(testDir() + "/live", 120.0)) << "the live learner did not finish";
+  rosbag::Bag bag(testDir() + "/training.bag", rosbag::bagmode::Read);
+  std::map<std::string, int> count;
+  std::set<std::pair<std::string, std::string>> dynamic, statics;  // (parent, child) on /tf, /tf_static
+  double last_step = 0.0, worst_clock_gap = 0.0;
+  ros::Time latest;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
+    ++count[m.getTopic()];
+    latest = std::max(latest, m.getTime());
+    if (m.getTopic() == "/step") last_step = std::max(last_step, m.instantiate<quadruped_msgs::EnvStep>()->header.stamp.toSec());
+    if (m.getTopic() == "/clock") {
+      // The bag's time is the clock's (rviz keeps 10 s of tf): rosbag play's clock option replays it.
+      worst_clock_gap = std::max(worst_clock_gap, std::fabs((m.getTime() - m.instantiate<rosgraph_msgs::Clock>()->clock).toSec()));
+    }
+    if (m.getTopic() == "/tf" || m.getTopic() == "/tf_static") {
+      const tf2_msgs::TFMessage::ConstPtr tf = m.instantiate<tf2_msgs::TFMessage>();
+      for (const auto& t : tf->transforms) (m.getTopic() == "/tf" ? dynamic : statics).insert({t.header.frame_id, t.child_frame_id});
+    }
+  }
+  bag.close();
+  for (const std::string topic : {"/clock", "/tf", "/tf_static", "/joint_states", "/mirrored/joint_states"}) {
+    EXPECT_GT(count[topic], 0) << "no " << topic << " in the bag";
+  }
+  // The robot (the sim's odom -> base_link, robot_state_publisher's legs and fixed base_link ->
+  // torso) and the twin beside it.
+  std::string frames;
+  for (const auto& [parent, child] : dynamic) frames += " " + parent + "->" + child;
+  frames += "; static:";
+  for (const auto& [parent, child] : statics) frames += " " + parent + "->" + child;
+  EXPECT_EQ(dynamic.count({"odom", "base_link"}), 1u) << frames;
+  EXPECT_EQ(dynamic.count({"torso", "hip_front_left"}), 1u) << frames;
+  EXPECT_EQ(dynamic.count({"odom", "mirrored/base_link"}), 1u) << frames;
+  EXPECT_EQ(statics.count({"base_link", "torso"}), 1u) << frames;
+  EXPECT_EQ(statics.count({"mirrored/base_link", "mirrored/torso"}), 1u) << frames;
+  // Sim time, not wall time: nothing later than the run's last step by more than a few steps.
+  EXPECT_GT(last_step, 0.0);
+  EXPECT_LT(latest.toSec(), last_step + 10.0) << "the bag's time is not the run's sim time";
+  EXPECT_LT(worst_clock_gap, 10.0);
 }
 
 // The files of a run directory and their contents: what reading a run must leave as it was.

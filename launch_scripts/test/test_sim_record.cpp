@@ -1,12 +1,14 @@
 // record.launch during a lockstep run: the bag, read back with the rosbag C++ API, holds every
 // step in order with none missing (and the same as was received live), every action, and the
-// robot topics of each step.
+// robot topics and /clock of each step (what a replay in rviz needs).
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 
@@ -62,17 +64,21 @@ TEST(SimRecord, BagHoldsEveryStepInOrder) {
   const std::string step_topic = ros::names::resolve("step");
   const std::string action_topic = ros::names::resolve("action");
   const std::string joints_topic = ros::names::resolve("joint_states");
-  rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{step_topic, action_topic, joints_topic, "/tf"}));
+  rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{step_topic, action_topic, joints_topic, "/tf", "/clock"}));
   std::vector<quadruped_msgs::EnvStep::ConstPtr> recorded;
   std::vector<quadruped_msgs::Action::ConstPtr> recorded_actions;
   std::vector<ros::Time> joint_stamps;
   size_t torso_transforms = 0;
+  std::vector<ros::Time> clocks;
   for (const rosbag::MessageInstance& m : view) {
     if (m.getTopic() == step_topic) recorded.push_back(m.instantiate<quadruped_msgs::EnvStep>());
     if (m.getTopic() == action_topic) recorded_actions.push_back(m.instantiate<quadruped_msgs::Action>());
     if (m.getTopic() == joints_topic) joint_stamps.push_back(m.instantiate<sensor_msgs::JointState>()->header.stamp);
+    if (m.getTopic() == "/clock") clocks.push_back(m.instantiate<rosgraph_msgs::Clock>()->clock);
     if (m.getTopic() == "/tf") {
-      for (const auto& t : m.instantiate<tf2_msgs::TFMessage>()->transforms) {
+      // The message held while its transforms are read (a temporary's member would dangle).
+      const tf2_msgs::TFMessage::ConstPtr tf = m.instantiate<tf2_msgs::TFMessage>();
+      for (const auto& t : tf->transforms) {
         torso_transforms += t.header.frame_id == "odom" && t.child_frame_id == "base_link";
       }
     }
@@ -96,6 +102,11 @@ TEST(SimRecord, BagHoldsEveryStepInOrder) {
   ASSERT_EQ(joint_stamps.size(), recorded.size());
   for (size_t i = 0; i < joint_stamps.size(); ++i) EXPECT_EQ(joint_stamps[i], recorded[i]->header.stamp);
   EXPECT_EQ(torso_transforms, recorded.size());
+  // /clock at every step's time (rosbag play publishes it, for viewers on use_sim_time).
+  for (const auto& step : recorded) {
+    EXPECT_NE(std::find(clocks.begin(), clocks.end(), step->header.stamp), clocks.end())
+        << "no /clock at step " << step->step_index;
+  }
   std::remove(bag_path.c_str());
 }
 

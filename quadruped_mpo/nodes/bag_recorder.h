@@ -3,14 +3,21 @@
 // under load (a separate `rosbag record` drops what its queue cannot hold). The bag also carries
 // the run's train_move arguments (/learner/arguments), its config.txt (/learner/config) and the
 // robot_description, so that `train_from_bag --bag FILE --output-dir DIR` repeats the run with no
-// other option and `rosbag play` can feed rviz.
+// other option; with recordTopics (~record_topics: /clock, tf, joint states) `rosbag play --clock`
+// replays the run in rviz. Records are stamped with ROS time (sim time under /use_sim_time, as
+// `rosbag record` stamps them), never going back, so the bag's time is the run's sim time.
 #pragma once
 
 #include <quadruped_msgs/Action.h>
 #include <quadruped_msgs/EnvStep.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
 #include <rosbag/bag.h>
+#include <topic_tools/shape_shifter.h>
 
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -30,6 +37,11 @@ class BagRecorder {
 
   void step(const std::string& topic, const quadruped_msgs::EnvStep& msg);
   void action(const std::string& topic, const quadruped_msgs::Action& msg);
+  // Also records every message of topics (resolved in nh's namespace, any type) as it arrives,
+  // on a thread of its own, so that the learner's gradient steps hold none of them up; a topic's
+  // connection header goes with it (a latched /tf_static plays back latched). Empty names are
+  // skipped. Call once.
+  void recordTopics(ros::NodeHandle& nh, const std::vector<std::string>& topics);
   // Closes the bag (idempotent); logs what it holds.
   void close();
 
@@ -37,11 +49,29 @@ class BagRecorder {
   std::uint64_t actions() const { return actions_; }
 
  private:
+  // The record's time: ROS time (fallback while it is still 0, i.e. no /clock yet), never before
+  // the last record's. Under mutex_.
+  ros::Time recordTime(const ros::Time& fallback);
+  // The run's arguments, config and robot description, once, at the first record's time (so that
+  // the bag starts where the run does in sim time). Under mutex_.
+  void writeHeader(const ros::Time& time);
+  void onTopic(const std::string& topic, const ros::MessageEvent<topic_tools::ShapeShifter const>& event);
+
+  std::mutex mutex_;  // the bag and the counters: steps and actions come from the node's thread,
+                      // the recorded topics from the spinner's
   rosbag::Bag bag_;
   std::string path_;
   bool open_ = false;
+  bool header_written_ = false;
+  std::string arguments_, config_, robot_description_;
+  ros::Time last_time_;
   std::uint64_t steps_ = 0;
   std::uint64_t actions_ = 0;
+  std::uint64_t others_ = 0;  // messages of the recorded topics
+  std::vector<std::string> topics_;
+  ros::CallbackQueue queue_;
+  std::vector<ros::Subscriber> subscribers_;
+  std::unique_ptr<ros::AsyncSpinner> spinner_;
 };
 
 // The train_move arguments a learner bag carries (empty when it has none: a `rosbag record` bag).

@@ -183,6 +183,7 @@ class LearnerNode {
       nh_.getParam("robot_description", robot_description);
       recorder_ = std::make_unique<BagRecorder>(config_.record_bag, run_->config().arguments, run_->configText(),
                                                 robot_description);
+      recorder_->recordTopics(nh_, config_.record_topics);
     }
     return true;
   }

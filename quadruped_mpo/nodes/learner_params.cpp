@@ -1,5 +1,6 @@
 #include "learner_params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -86,6 +87,11 @@ void LearnerNodeConfig::validate() const {
   if (!(std::isfinite(answer_timeout) && answer_timeout >= 0)) {
     bad("answer_timeout", std::to_string(answer_timeout), "is not a time >= 0");
   }
+  if (!record_topics.empty() && record_bag.empty()) {
+    std::string topics;
+    for (const std::string& topic : record_topics) topics += (topics.empty() ? "" : ",") + topic;
+    bad("record_topics", "'" + topics + "'", "needs ~record_bag (the bag they go to)");
+  }
 }
 
 constexpr const char* kUsage =
@@ -96,7 +102,8 @@ constexpr const char* kUsage =
     "  ~mirror_map_topic mirror_map, ~use_mirror true, ~checkpoint_dir learner, ~csv_path '',\n"
     "  ~resume ''|auto|FILE, ~overwrite false, ~checkpoint_every_steps 20000, ~max_environment_steps 0,\n"
     "  ~max_gradient_steps 0, ~learning true, ~statistics_period 1.0, ~threads 1, ~matmul_precision float32,\n"
-    "  ~wait_for_subscribers 0, ~action_subscribers 1, ~answer_timeout 10.0, ~shutdown_grace 5.0, ~record_bag ''\n"
+    "  ~wait_for_subscribers 0, ~action_subscribers 1, ~answer_timeout 10.0, ~shutdown_grace 5.0, ~record_bag '',\n"
+    "  ~record_topics ''\n"
     "  (learner_params.h says what each does)\n"
     "  and the agent's hyper-parameters (agent_fields.h; defaults of the preset default):\n";
 
@@ -131,6 +138,9 @@ LearnerNodeConfig readNodeConfig(ParamReader* reader) {
   reader->read("answer_timeout", &config.answer_timeout);
   reader->read("shutdown_grace", &config.shutdown_grace);
   reader->read("record_bag", &config.record_bag);
+  reader->read("record_topics", &config.record_topics);
+  config.record_topics.erase(std::remove(config.record_topics.begin(), config.record_topics.end(), std::string()),
+                             config.record_topics.end());
   config.validate();
   return config;
 }

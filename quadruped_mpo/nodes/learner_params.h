@@ -43,6 +43,8 @@ struct LearnerNodeConfig {
   double shutdown_grace = 5.0;             // s (wall) a signal waits for the running episode to end
   double answer_timeout = 10.0;            // s (wall) without a step after an answer before resending; 0: never
   std::string record_bag;                  // "": none; else every step handled and action sent, to this bag
+  std::vector<std::string> record_topics;  // with record_bag: these topics too, as they arrive (any type; e.g.
+                                           // /clock,/tf,/tf_static,joint_states for a replay in rviz); empty: none
 
   // Throws std::invalid_argument naming the first bad parameter and its value.
   void validate() const;
