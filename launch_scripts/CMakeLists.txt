@@ -23,8 +23,8 @@ if(CATKIN_ENABLE_TESTING)
   # hztest/publishtest on a paced sim
   add_rostest(test/sim_paced_hz.test)
   # gtest nodes: a full lockstep episode against the library, refused actions and services, two
-  # namespaced sims, a recorded bag read back
-  foreach(sim_test sim_lockstep_episode sim_bad_actions sim_two_namespaces sim_record sim_by_hand)
+  # namespaced sims, a recorded bag read back, the sim by hand, its live settings (dynparam)
+  foreach(sim_test sim_lockstep_episode sim_bad_actions sim_two_namespaces sim_record sim_by_hand sim_reconfigure)
     add_rostest_gtest(test_${sim_test} test/${sim_test}.test test/test_${sim_test}.cpp)
     target_include_directories(test_${sim_test} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(test_${sim_test} ${catkin_LIBRARIES} ${GTEST_LIBRARIES})

@@ -38,6 +38,8 @@
   <test_depend>std_srvs</test_depend>
   <test_depend>tf2_msgs</test_depend>
   <test_depend>xmlrpcpp</test_depend>
+  <!-- dynparam: the sim's live settings (sim_reconfigure.test) -->
+  <test_depend>dynamic_reconfigure</test_depend>
   <!-- rostests of the learner node (and its in-process twin) -->
   <test_depend>quadruped_mpo</test_depend>
   <!-- rostests of the symmetry node -->

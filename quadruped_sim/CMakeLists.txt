@@ -7,7 +7,8 @@ project(quadruped_sim)
 # The components are the ROS nodes' (section "ROS nodes" at the end); the library uses none.
 # quadruped_common: the episode seeds the learner uses too (seeds.h).
 find_package(catkin REQUIRED COMPONENTS
-  quadruped_common geometry_msgs nav_msgs quadruped_msgs roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2_msgs)
+  quadruped_common dynamic_reconfigure geometry_msgs nav_msgs quadruped_msgs roscpp rosgraph_msgs sensor_msgs std_msgs
+  std_srvs tf2_msgs)
 # MuJoCo 2.2 (Debian's libmujoco-dev) provides the imported target mujoco::mujoco; catkin_package
 # exports plain variables, so they are filled from the target.
 # (GLVND: the OpenGL that MuJoCo's config looks for, chosen here to keep CMake quiet about it.)
@@ -18,6 +19,9 @@ find_package(urdfdom REQUIRED)
 find_package(Eigen3 REQUIRED)
 get_target_property(mujoco_INCLUDE_DIRS mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
 set(mujoco_LIBRARIES mujoco::mujoco)
+
+# The sim node's live settings (pace, publish_rate, episode_steps): quadruped_sim/SimConfig.h.
+generate_dynamic_reconfigure_options(cfg/Sim.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -116,6 +120,7 @@ foreach(node sim_node lockstep_driver bench_lockstep_ros)
   target_link_libraries(${node} quadruped_move_env quadruped_sim_node_logic quadruped_param_reader ${catkin_LIBRARIES})
   add_dependencies(${node} ${catkin_EXPORTED_TARGETS})
 endforeach()
+add_dependencies(sim_node ${PROJECT_NAME}_gencfg)
 
 install(TARGETS bench_lockstep_ros lockstep_driver quadruped_sim_node_logic sim_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -6,7 +6,7 @@
     The control-suite quadruped (MJCF for MuJoCo, URDF for rviz and the mirror) and its Move task
     (walk 0.5 m/s, run 5 m/s) as a ROS-free C++ library on MuJoCo 2.2: reset, step, observation layout,
     reward and divergence handling, with tests and a speed benchmark. sim_node puts it on the ROS graph
-    (bundled steps, joint states, IMU, feet, tf, ground-truth odometry, /clock; lockstep or paced; actions by hand on command), lockstep_driver answers its steps.
+    (bundled steps, joint states, IMU, feet, tf, ground-truth odometry, /clock; lockstep or paced; actions by hand on command; pace, publish rate and episode length live by dynamic_reconfigure), lockstep_driver answers its steps.
   </description>
   <maintainer email="quadruped-mirror@example.com">Quadruped symmetry team</maintainer>
   <license>BSD</license>
@@ -20,6 +20,7 @@
   <!-- ROS nodes: sim_node, lockstep_driver, bench_lockstep_ros. Build and exec only: no installed
        header includes them, so they are not exported (CATKIN_DEPENDS) to users of the libraries. -->
   <build_depend>roscpp</build_depend>
+  <build_depend>dynamic_reconfigure</build_depend>
   <build_depend>quadruped_msgs</build_depend>
   <build_depend>geometry_msgs</build_depend>
   <build_depend>nav_msgs</build_depend>
@@ -29,6 +30,7 @@
   <build_depend>std_srvs</build_depend>
   <build_depend>tf2_msgs</build_depend>
   <exec_depend>roscpp</exec_depend>
+  <exec_depend>dynamic_reconfigure</exec_depend>
   <exec_depend>quadruped_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>

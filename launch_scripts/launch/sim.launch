@@ -6,6 +6,8 @@
        while a node answers the steps by Action, e.g. a learner). Each step says what was applied to
        reach it (EnvStep.applied_by, applied_action). Frames (REP 105): the sim sends odom -> base_link,
        robot_state_publisher the rest; odom is the world-fixed frame (quadruped_sim/doc/ros.md).
+       While it runs, rosrun dynamic_reconfigure dynparam set /sim pace 100 (pace, publish_rate at
+       once; episode_steps from the next episode on, refused while a node drives it by Action).
        The arguments below, each with its doc: roslaunch with the ros-args option, e.g. on this file. -->
   <arg name="task" default="walk" doc="walk | run"/>
   <arg name="seed" default="0" doc="base of the episode seed sequence"/>

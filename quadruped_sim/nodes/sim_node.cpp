@@ -2,9 +2,11 @@
 // that answers the latest step (training, tests, recording); paced: a fixed real-time rate with
 // the latest valid action held (watching in rviz; by hand, a std_msgs/Float64MultiArray on
 // command, refused while Actions drive the sim). Each step says what was applied to reach it
-// (EnvStep.applied_by, applied_action). rosrun quadruped_sim sim_node --help lists the parameters.
+// (EnvStep.applied_by, applied_action). rosrun quadruped_sim sim_node --help lists the parameters;
+// pace, publish_rate and episode_steps change while it runs (dynamic_reconfigure, cfg/Sim.cfg).
 // The physics is quadruped_move_env's; this node only moves messages, and the ROS-free ActionGate,
 // SimClock and episodeSeed hold its logic.
+#include <dynamic_reconfigure/server.h>
 #include <quadruped_msgs/Action.h>
 #include <quadruped_msgs/EnvStep.h>
 #include <quadruped_msgs/RefusedActions.h>
@@ -25,6 +27,7 @@
 #include <vector>
 
 #include "env_step_message.h"
+#include "quadruped_sim/SimConfig.h"
 #include "quadruped_sim/action_gate.h"
 #include "quadruped_common/node_help.h"
 #include "quadruped_common/param_reader.h"
@@ -133,7 +136,10 @@ std::string simNodeHelp() {
       .param("wait_for_subscribers", std::to_string(d.wait_for_subscribers),
              "hold the first step until this many listen to step (a recorder)")
       .note("A bad value (wrong type, unknown task/mode/action_space, a negative rate) ends the node at\n"
-            "start-up with an error naming the parameter; an unknown parameter is warned about.")
+            "start-up with an error naming the parameter; an unknown parameter is warned about.\n"
+            "While it runs (dynamic_reconfigure: rosrun dynamic_reconfigure dynparam set /sim pace 100):\n"
+            "~pace and ~publish_rate at once, ~episode_steps from the next episode on (refused, with a\n"
+            "warning saying why, while Actions drive the sim: a learner's run keeps its episode length).")
       .text();
 }
 
@@ -194,6 +200,14 @@ class SimNode {
     pause_srv_ = nh_.advertiseService("pause", &SimNode::onPause, this);
     unpause_srv_ = nh_.advertiseService("unpause", &SimNode::onUnpause, this);
     publishRefused();
+    // The live settings, starting at the parameters' values.
+    reconfigure_ = std::make_unique<dynamic_reconfigure::Server<SimConfig>>(reconfigure_mutex_, ros::NodeHandle("~"));
+    SimConfig live;
+    live.pace = config_.pace;
+    live.publish_rate = config_.publish_rate;
+    live.episode_steps = config_.episode_steps;
+    reconfigure_->updateConfig(live);
+    reconfigure_->setCallback([this](SimConfig& settings, uint32_t level) { onReconfigure(settings, level); });
     if (config_.idle_rate > 0.0) {
       idle_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / config_.idle_rate), &SimNode::onIdleTick, this);
     }
@@ -267,6 +281,38 @@ class SimNode {
     if (step_pub_.getNumSubscribers() < static_cast<uint32_t>(config_.wait_for_subscribers)) return;
     ROS_INFO("sim_node: %u subscribers to %s, starting", step_pub_.getNumSubscribers(), step_pub_.getTopic().c_str());
     begin();
+  }
+
+  // dynamic_reconfigure: pace and publish_rate at once; episode_steps from the next episode on,
+  // refused while Actions drive the sim (the change is undone in config, which the server sends
+  // back, and the reason logged).
+  void onReconfigure(SimConfig& live, uint32_t) {
+    if (live.pace != config_.pace) {
+      ROS_INFO("sim_node: ~pace %g -> %g steps per second%s", config_.pace, live.pace,
+               mode_ == SimMode::kPaced ? "" : " (used in paced mode only)");
+      config_.pace = live.pace;
+      if (pace_timer_.isValid()) pace_timer_.setPeriod(ros::WallDuration(1.0 / config_.pace));
+    }
+    if (live.publish_rate != config_.publish_rate) {
+      ROS_INFO("sim_node: ~publish_rate %g -> %g Hz", config_.publish_rate, live.publish_rate);
+      config_.publish_rate = live.publish_rate;
+    }
+    if (live.episode_steps != config_.episode_steps) {
+      if (action_sub_.getNumPublishers() > 0) {
+        ROS_WARN("sim_node: refused ~episode_steps = %d (it stays %d): %u node(s) drive this sim by Action on %s, "
+                 "and a learner's run keeps the episode length it started with; stop them, or restart the sim "
+                 "with episode_steps:=%d",
+                 live.episode_steps, config_.episode_steps, action_sub_.getNumPublishers(),
+                 action_sub_.getTopic().c_str(), live.episode_steps);
+        live.episode_steps = config_.episode_steps;
+      } else {
+        ROS_INFO("sim_node: ~episode_steps %d -> %d from the next episode on (episode %lu keeps %d)",
+                 config_.episode_steps, live.episode_steps, static_cast<unsigned long>(episode_id_),
+                 env_->episodeLimit());
+        config_.episode_steps = live.episode_steps;
+        env_->setEpisodeSteps(config_.episode_steps);
+      }
+    }
   }
 
   // Resets the environment for the next episode (seed given, or the next of the sequence).
@@ -544,6 +590,8 @@ class SimNode {
   ros::WallTimer wait_timer_;
   ros::WallTimer pace_timer_;
   ros::WallTimer idle_timer_;
+  boost::recursive_mutex reconfigure_mutex_;  // the server's (its updateConfig and callbacks)
+  std::unique_ptr<dynamic_reconfigure::Server<SimConfig>> reconfigure_;
 };
 
 }  // namespace quadruped_sim

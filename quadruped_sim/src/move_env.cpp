@@ -126,6 +126,7 @@ TimeStep MoveEnv::reset(uint64_t seed) {
   mj_forward(model_, data_);
 
   step_index_ = 0;
+  episode_limit_ = config_.episode_steps;
   running_ = true;
   TimeStep out;
   writeTimeStep(&out);
@@ -133,6 +134,11 @@ TimeStep MoveEnv::reset(uint64_t seed) {
   out.first = true;
   last_observation_ = out.observation;
   return out;
+}
+
+void MoveEnv::setEpisodeSteps(int steps) {
+  if (steps < 1) throw std::invalid_argument("MoveEnv: episode_steps = " + std::to_string(steps) + " is below 1");
+  config_.episode_steps = steps;
 }
 
 TimeStep MoveEnv::step(const double* action, int size) {
@@ -190,7 +196,7 @@ void MoveEnv::step(TimeStep* out, const double* action, int size) {
   last_observation_ = out->observation;
 
   // The only end of a healthy episode is the time limit, a truncation.
-  out->last = step_index_ >= config_.episode_steps;
+  out->last = step_index_ >= episode_limit_;
   out->truncated = out->last;
   out->end_reason = out->last ? EndReason::kTimeLimit : EndReason::kNone;
   if (out->last) running_ = false;

@@ -577,6 +577,29 @@ TEST(MoveEnvEpisode, ConfiguredLengthIsHonoured) {
   EXPECT_TRUE(t.truncated);
 }
 
+TEST(MoveEnvEpisode, ANewLengthAppliesFromTheNextEpisode) {
+  MoveEnvConfig config;
+  config.episode_steps = 4;
+  MoveEnv env(config);
+  env.reset(0);
+  const std::vector<double> zero(12, 0.0);
+  env.step(zero);
+  env.setEpisodeSteps(2);  // the running episode keeps its 4 steps
+  EXPECT_EQ(env.episodeLimit(), 4);
+  EXPECT_FALSE(env.step(zero).last);
+  EXPECT_FALSE(env.step(zero).last);
+  EXPECT_TRUE(env.step(zero).last);
+  env.reset(1);  // the next one has 2
+  EXPECT_EQ(env.episodeLimit(), 2);
+  EXPECT_FALSE(env.step(zero).last);
+  const TimeStep t = env.step(zero);
+  EXPECT_TRUE(t.last);
+  EXPECT_TRUE(t.truncated);
+  EXPECT_EQ(env.config().episode_steps, 2);
+  EXPECT_THROW(env.setEpisodeSteps(0), std::invalid_argument);
+  EXPECT_EQ(env.config().episode_steps, 2);
+}
+
 TEST(MoveEnvEpisode, DivergenceEndsTheEpisodeWithoutNaN) {
   MoveEnv env(MoveEnvConfig{});
   env.reset(1);

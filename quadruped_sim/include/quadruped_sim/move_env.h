@@ -107,6 +107,11 @@ class MoveEnv {
 
   // True after reset() until the episode ends: step() is allowed.
   bool episodeRunning() const { return running_; }
+  // The episode length from the next reset() on; the running episode keeps the length it started
+  // with. Throws std::invalid_argument naming the value when it is below 1.
+  void setEpisodeSteps(int steps);
+  // The running (or last) episode's length.
+  int episodeLimit() const { return episode_limit_; }
 
   const ObservationLayout& layout() const { return layout_; }
   const std::vector<ActuatorInfo>& actuators() const { return actuators_; }
@@ -124,6 +129,7 @@ class MoveEnv {
   ObservationLayout layout_;
   std::vector<ActuatorInfo> actuators_;
   int step_index_ = 0;
+  int episode_limit_ = 0;             // the running episode's length: config_.episode_steps at its reset
 
   ObservationIndex index_;
   double desired_speed_ = 0.5;
