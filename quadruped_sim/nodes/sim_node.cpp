@@ -2,9 +2,11 @@
 // that answers the latest step (training, tests, recording); paced: a fixed real-time rate with
 // the latest valid action held (watching in rviz; by hand, a std_msgs/Float64MultiArray on
 // command, refused while Actions drive the sim). Each step says what was applied to reach it
-// (EnvStep.applied_by, applied_action). rosrun quadruped_sim sim_node --help lists the parameters.
+// (EnvStep.applied_by, applied_action). rosrun quadruped_sim sim_node --help lists the parameters;
+// pace, publish_rate and episode_steps change while it runs (dynamic_reconfigure, cfg/Sim.cfg).
 // The physics is quadruped_move_env's; this node only moves messages, and the ROS-free ActionGate,
 // SimClock and episodeSeed hold its logic.
+#include <dynamic_reconfigure/server.h>
 #include <quadruped_msgs/Action.h>
 #include <quadruped_msgs/EnvStep.h>
 #include <quadruped_msgs/RefusedActions.h>
@@ -25,6 +27,7 @@
 #include <vector>
 
 #include "env_step_message.h"
+#include "quadruped_sim/SimConfig.h"
 #include "quadruped_sim/action_gate.h"
 #include "quadruped_common/node_help.h"
 #include "quadruped_common/param_reader.h"
@@ -48,7 +51,8 @@ struct SimNodeConfig {
   int episode_steps = 1000;
   double publish_rate = 0.0;         // Hz (wall) of the robot topics and tf; 0: every step
   bool publish_clock = true;         // /clock from sim time (one sim per master should)
-  std::string world_frame = "world";
+  std::string world_frame = "odom";  // REP 105's odom: the fixed frame (ground truth never drifts)
+  std::string base_frame = "base_link";  // the URDF's root link, odom's child (prefixed like the others)
   std::string frame_prefix;          // prepended to the robot's tf frames (side-by-side sims)
   int wait_for_subscribers = 0;      // hold the first step until this many step subscribers (recording)
   bool publish_robot = true;         // joint_states, tf, odom, imu, torso_velocity, foot_force (rviz, users)
@@ -80,6 +84,7 @@ struct SimNodeConfig {
       bad("publish_rate", std::to_string(publish_rate), "is negative (0 publishes every step)");
     }
     if (world_frame.empty()) bad("world_frame", "''", "is empty");
+    if (base_frame.empty()) bad("base_frame", "''", "is empty");
     if (wait_for_subscribers < 0) bad("wait_for_subscribers", std::to_string(wait_for_subscribers), "is negative");
     if (!(std::isfinite(idle_rate) && idle_rate >= 0.0)) {
       bad("idle_rate", std::to_string(idle_rate), "is negative (0: no republishing while idle)");
@@ -98,8 +103,9 @@ std::string simNodeHelp() {
   return quadruped_common::NodeHelp(
              "quadruped_sim", "sim_node",
              "The MuJoCo Move environment on the ROS graph. Publishes step (quadruped_msgs/EnvStep, latched),\n"
-             "refused_actions, /clock and, with ~publish_robot, joint_states, tf world -> torso, odom\n"
-             "(nav_msgs/Odometry, ground truth), imu, torso_velocity, foot_force/<leg>. Subscribes to action\n"
+             "observation_layout (latched, once: the name of each observation value), refused_actions, /clock\n"
+             "and, with ~publish_robot, joint_states, tf odom -> base_link, odom (nav_msgs/Odometry, ground truth),\n"
+             "imu, torso_velocity, foot_force/<leg>. Subscribes to action\n"
              "(quadruped_msgs/Action answering a step) and command (std_msgs/Float64MultiArray: 12 values,\n"
              "no step id; paced: held, lockstep: answers the latest step; refused while a node answers the steps\n"
              "by Action, e.g. a learner). Each step says what reached it (applied_by, applied_action).\n"
@@ -124,12 +130,16 @@ std::string simNodeHelp() {
              "false: sim time stands still while paused (/clock at the paused step; a node that subscribes\n"
              "      to tf or joint_states then gets the frozen robot, the URDF's joints included); true: it\n"
              "      moves on at idle_rate as while waiting")
-      .param("world_frame", d.world_frame, "fixed frame of tf and odom")
+      .param("world_frame", d.world_frame, "fixed frame of tf and odom (REP 105's odom: ground truth, no drift)")
+      .param("base_frame", d.base_frame, "the robot's base frame, the URDF's root link (REP 105's base_link)")
       .param("frame_prefix", d.frame_prefix, "prefix of the robot's frames (side-by-side sims, e.g. a/)")
       .param("wait_for_subscribers", std::to_string(d.wait_for_subscribers),
              "hold the first step until this many listen to step (a recorder)")
       .note("A bad value (wrong type, unknown task/mode/action_space, a negative rate) ends the node at\n"
-            "start-up with an error naming the parameter; an unknown parameter is warned about.")
+            "start-up with an error naming the parameter; an unknown parameter is warned about.\n"
+            "While it runs (dynamic_reconfigure: rosrun dynamic_reconfigure dynparam set /sim pace 100):\n"
+            "~pace and ~publish_rate at once, ~episode_steps from the next episode on (refused, with a\n"
+            "warning saying why, while Actions drive the sim: a learner's run keeps its episode length).")
       .text();
 }
 
@@ -172,12 +182,16 @@ class SimNode {
     // Topics (relative, so that sims can run side by side in namespaces).
     RobotTopicsConfig topics;
     topics.world_frame = config_.world_frame;
+    topics.base_frame = config_.base_frame;
     topics.frame_prefix = config_.frame_prefix;
     topics.urdf_source = "parameter " + nh_.resolveName("robot_description");
     nh_.getParam("robot_description", topics.urdf);
     if (config_.publish_robot) robot_ = std::make_unique<RobotTopics>(nh_, env_->model(), topics);
     step_pub_ = nh_.advertise<quadruped_msgs::EnvStep>("step", 100, /*latch=*/true);
     refused_pub_ = nh_.advertise<quadruped_msgs::RefusedActions>("refused_actions", 1, /*latch=*/true);
+    // What each observation value is, once (latched): a user reads a step by it.
+    layout_pub_ = nh_.advertise<quadruped_msgs::ObservationLayout>("observation_layout", 1, /*latch=*/true);
+    layout_pub_.publish(toObservationLayoutMsg(env_->layout()));
     if (config_.publish_clock) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     action_sub_ = nh_.subscribe("action", 10, &SimNode::onAction, this, ros::TransportHints().tcpNoDelay());
     command_sub_ = nh_.subscribe("command", 10, &SimNode::onCommand, this);
@@ -186,6 +200,14 @@ class SimNode {
     pause_srv_ = nh_.advertiseService("pause", &SimNode::onPause, this);
     unpause_srv_ = nh_.advertiseService("unpause", &SimNode::onUnpause, this);
     publishRefused();
+    // The live settings, starting at the parameters' values.
+    reconfigure_ = std::make_unique<dynamic_reconfigure::Server<SimConfig>>(reconfigure_mutex_, ros::NodeHandle("~"));
+    SimConfig live;
+    live.pace = config_.pace;
+    live.publish_rate = config_.publish_rate;
+    live.episode_steps = config_.episode_steps;
+    reconfigure_->updateConfig(live);
+    reconfigure_->setCallback([this](SimConfig& settings, uint32_t level) { onReconfigure(settings, level); });
     if (config_.idle_rate > 0.0) {
       idle_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / config_.idle_rate), &SimNode::onIdleTick, this);
     }
@@ -216,6 +238,7 @@ class SimNode {
     reader.read("publish_rate", &config_.publish_rate);
     reader.read("publish_clock", &config_.publish_clock);
     reader.read("world_frame", &config_.world_frame);
+    reader.read("base_frame", &config_.base_frame);
     reader.read("frame_prefix", &config_.frame_prefix);
     reader.read("wait_for_subscribers", &config_.wait_for_subscribers);
     reader.read("publish_robot", &config_.publish_robot);
@@ -258,6 +281,38 @@ class SimNode {
     if (step_pub_.getNumSubscribers() < static_cast<uint32_t>(config_.wait_for_subscribers)) return;
     ROS_INFO("sim_node: %u subscribers to %s, starting", step_pub_.getNumSubscribers(), step_pub_.getTopic().c_str());
     begin();
+  }
+
+  // dynamic_reconfigure: pace and publish_rate at once; episode_steps from the next episode on,
+  // refused while Actions drive the sim (the change is undone in config, which the server sends
+  // back, and the reason logged).
+  void onReconfigure(SimConfig& live, uint32_t) {
+    if (live.pace != config_.pace) {
+      ROS_INFO("sim_node: ~pace %g -> %g steps per second%s", config_.pace, live.pace,
+               mode_ == SimMode::kPaced ? "" : " (used in paced mode only)");
+      config_.pace = live.pace;
+      if (pace_timer_.isValid()) pace_timer_.setPeriod(ros::WallDuration(1.0 / config_.pace));
+    }
+    if (live.publish_rate != config_.publish_rate) {
+      ROS_INFO("sim_node: ~publish_rate %g -> %g Hz", config_.publish_rate, live.publish_rate);
+      config_.publish_rate = live.publish_rate;
+    }
+    if (live.episode_steps != config_.episode_steps) {
+      if (action_sub_.getNumPublishers() > 0) {
+        ROS_WARN("sim_node: refused ~episode_steps = %d (it stays %d): %u node(s) drive this sim by Action on %s, "
+                 "and a learner's run keeps the episode length it started with; stop them, or restart the sim "
+                 "with episode_steps:=%d",
+                 live.episode_steps, config_.episode_steps, action_sub_.getNumPublishers(),
+                 action_sub_.getTopic().c_str(), live.episode_steps);
+        live.episode_steps = config_.episode_steps;
+      } else {
+        ROS_INFO("sim_node: ~episode_steps %d -> %d from the next episode on (episode %lu keeps %d)",
+                 config_.episode_steps, live.episode_steps, static_cast<unsigned long>(episode_id_),
+                 env_->episodeLimit());
+        config_.episode_steps = live.episode_steps;
+        env_->setEpisodeSteps(config_.episode_steps);
+      }
+    }
   }
 
   // Resets the environment for the next episode (seed given, or the next of the sequence).
@@ -524,6 +579,7 @@ class SimNode {
 
   ros::Publisher step_pub_;
   ros::Publisher refused_pub_;
+  ros::Publisher layout_pub_;
   ros::Publisher clock_pub_;
   ros::Subscriber action_sub_;
   ros::Subscriber command_sub_;
@@ -534,6 +590,8 @@ class SimNode {
   ros::WallTimer wait_timer_;
   ros::WallTimer pace_timer_;
   ros::WallTimer idle_timer_;
+  boost::recursive_mutex reconfigure_mutex_;  // the server's (its updateConfig and callbacks)
+  std::unique_ptr<dynamic_reconfigure::Server<SimConfig>> reconfigure_;
 };
 
 }  // namespace quadruped_sim
