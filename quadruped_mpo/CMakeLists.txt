@@ -214,6 +214,7 @@ endif()
 # ---------------------------------------------------------------------------------------------
 add_library(quadruped_mpo_node_logic STATIC
   nodes/step_stream.cpp
+  nodes/sim_watch.cpp
   nodes/applied_action.cpp
   nodes/parameter_errors.cpp
   nodes/mirror_from_message.cpp

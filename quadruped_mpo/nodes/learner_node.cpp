@@ -17,6 +17,10 @@
 // every ~statistics_period). The run around the agent is train_move's (training_run.h): in
 // ~checkpoint_dir checkpoint.bin, learning_curve.csv (~csv_path overrides), config.txt,
 // arguments.txt (train_move's options for this config: gait_symmetry reads the run) and done.
+// A sim that stops answering (its host unreachable, its process gone) is given up after twice
+// ~answer_timeout: its episode ends as interrupted, and its reset is tried again until it answers;
+// the statistics and the done marker count such faults (sim_watch.h), the log says when each
+// begins and ends.
 #include <quadruped_msgs/Action.h>
 #include <quadruped_msgs/EnvStep.h>
 #include <quadruped_msgs/LearnerStatistics.h>
@@ -306,10 +310,18 @@ class LearnerNode {
   }
 
   void publishStatistics(const quadruped_mpo::StatisticsRow& row) {
-    quadruped_msgs::LearnerStatistics msg =
-        statisticsMessage(row, condition(), run_->lastEpisodeReturn(), run_->lastEvaluationReturn());
+    quadruped_msgs::LearnerStatistics msg = statisticsMessage(row, condition(), run_->lastEpisodeReturn(),
+                                                              run_->lastEvaluationReturn(), agent_->interruptedEpisodes(),
+                                                              simFaults());
     msg.header.stamp = ros::Time::now();
     statistics_pub_.publish(msg);
+  }
+
+  // The sims' timeouts, failed resets, outages, restarts and broken episodes, summed.
+  SimFaults simFaults() const {
+    SimFaults faults;
+    for (const auto& sim : sims_) faults.add(sim->watch(), sim->stream());
+    return faults;
   }
 
   void onStatisticsTick(const ros::WallTimerEvent&) {
@@ -348,7 +360,7 @@ class LearnerNode {
     if (finished_) return;
     finished_ = true;
     if (learner_thread_) learner_thread_->stop();
-    run_->finish(reason);
+    run_->finish(reason, simFaults().doneLines());
     if (recorder_) recorder_->close();
     ros::shutdown();
   }

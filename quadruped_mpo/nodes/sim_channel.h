@@ -1,6 +1,7 @@
 // One sim as the learner node sees it: its step topic, action topic and reset service, what of
 // its step stream was handled, and the lockstep handshake's last answer (a lost message would hang
-// a lockstep sim: the answer is sent again once, then the episode is given up).
+// a lockstep sim: the answer is sent again once, then the episode is given up), with the sim's
+// outages (sim_watch.h) said in the log when they begin and end.
 #pragma once
 
 #include <quadruped_msgs/Action.h>
@@ -13,6 +14,7 @@
 #include <functional>
 #include <string>
 
+#include "sim_watch.h"
 #include "step_stream.h"
 
 namespace quadruped_mpo_node {
@@ -29,10 +31,11 @@ class SimChannel {
   // Publishes the action for step (its episode and index) and waits for the sim's next step.
   void answer(const quadruped_msgs::EnvStep& step, const Eigen::VectorXf& action);
   // A step arrived: nothing is awaited any more.
-  void stepped() { awaiting_ = false; }
+  void stepped() { watch_.stepped(); }
 
   // Called periodically: after timeout seconds (wall) without a step after an answer, sends it
-  // again once (true); after as long again, returns false: start a new episode there.
+  // again once (true); after as long again, returns false: the episode is given up (logged), start
+  // a new one there.
   bool checkAnswer(double timeout);
 
   const std::string& name() const { return name_; }
@@ -41,6 +44,7 @@ class SimChannel {
   bool heard() const { return heard_; }
   bool active() const { return active_; }
   StepStream& stream() { return stream_; }
+  const SimWatch& watch() const { return watch_; }
   ros::Publisher& actions() { return action_pub_; }
   ros::ServiceClient& resetService() { return reset_; }
 
@@ -54,9 +58,7 @@ class SimChannel {
   bool active_ = false;  // its last reset worked: its steps go to the agent
   StepStream stream_;
   quadruped_msgs::Action answer_;
-  bool awaiting_ = false;
-  bool resent_ = false;
-  ros::WallTime answered_at_;
+  SimWatch watch_;
 };
 
 }  // namespace quadruped_mpo_node

@@ -5,7 +5,8 @@
 namespace quadruped_mpo_node {
 
 quadruped_msgs::LearnerStatistics statisticsMessage(const quadruped_mpo::StatisticsRow& row, const std::string& condition,
-                                                    double episode_return, double evaluation_return) {
+                                                    double episode_return, double evaluation_return,
+                                                    std::int64_t interrupted_episodes, const SimFaults& faults) {
   quadruped_msgs::LearnerStatistics msg;
   msg.condition = condition;
   msg.gradient_steps = static_cast<std::uint64_t>(row.gradient_step);
@@ -29,6 +30,11 @@ quadruped_msgs::LearnerStatistics statisticsMessage(const quadruped_mpo::Statist
   msg.replay_size = static_cast<std::uint64_t>(row.replay_size);
   msg.skipped_updates = static_cast<std::uint64_t>(row.skipped_updates);
   msg.foreign_steps = static_cast<std::uint64_t>(row.foreign_steps);
+  msg.interrupted_episodes = static_cast<std::uint64_t>(interrupted_episodes);
+  msg.sim_timeouts = faults.timeouts;
+  msg.sim_failed_resets = faults.failed_resets;
+  msg.sim_restarts = faults.restarts;
+  msg.sim_broken_episodes = faults.broken_episodes;
   return msg;
 }
 

@@ -51,9 +51,12 @@ StepVerdict StepStream::accept(std::uint64_t session, std::uint64_t episode_id, 
   return StepVerdict::kBroken;
 }
 
-void StepStream::skipBefore(std::uint64_t session, std::uint64_t episode_id) {
-  if (!has_session_ || session != session_) beginSession(session);
+bool StepStream::skipBefore(std::uint64_t session, std::uint64_t episode_id) {
+  const bool restarted = has_session_ && session != session_;
+  if (restarted) ++restarts_;
+  if (!has_session_ || restarted) beginSession(session);
   floor_ = std::max(floor_, episode_id);
+  return restarted;
 }
 
 void StepStream::beginSession(std::uint64_t session) {

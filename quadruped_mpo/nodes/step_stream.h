@@ -24,8 +24,9 @@ class StepStream {
   StepVerdict accept(std::uint64_t session, std::uint64_t episode_id, std::uint32_t step_index, bool first, bool last);
 
   // After a reset that opened episode_id of session: steps of earlier episodes (and of any other
-  // session) are stale from now on.
-  void skipBefore(std::uint64_t session, std::uint64_t episode_id);
+  // session) are stale from now on. True when session replaces another one the stream had: the
+  // sim restarted before its new process sent a step (counted in restarts()).
+  bool skipBefore(std::uint64_t session, std::uint64_t episode_id);
 
   // An episode is open (its first step handled, its last one not yet).
   bool inEpisode() const { return in_episode_; }

@@ -22,3 +22,8 @@ float64 gradient_steps_per_second
 uint64 replay_size
 uint64 skipped_updates           # updates refused for a non-finite loss or gradient, so far
 uint64 foreign_steps             # steps reached by another action than the learner's (no transition stored), so far
+uint64 interrupted_episodes      # episodes cut before their last step (a sim given up, restarted or stopped), so far
+uint64 sim_timeouts              # sims' episodes given up for want of a step after the answer went out twice, so far
+uint64 sim_failed_resets         # resets of a sim that failed (its host unreachable, its process gone), so far
+uint64 sim_restarts              # sims that restarted under the learner (a new EnvStep.session), so far
+uint64 sim_broken_episodes       # episodes cut at a gap in a sim's steps (a lost message), so far

@@ -1,5 +1,5 @@
-// The learner node's ROS-free decisions: which EnvSteps reach the agent, and which mirror maps it
-// accepts.
+// The learner node's ROS-free decisions: which EnvSteps reach the agent, when a sim's episode is
+// given up and how long its outage lasted, and which mirror maps it accepts.
 #include <gtest/gtest.h>
 
 #include "applied_action.h"
@@ -7,10 +7,13 @@
 #include "parameter_errors.h"
 #include "quadruped_mpo/agent_config.h"
 #include "quadruped_symmetry/move_mirror.h"
+#include "sim_watch.h"
 #include "step_stream.h"
 
 using quadruped_mpo_node::AppliedBy;
 using quadruped_mpo_node::foreignAnswer;
+using quadruped_mpo_node::SimFaults;
+using quadruped_mpo_node::SimWatch;
 using quadruped_mpo_node::StepStream;
 using quadruped_mpo_node::StepVerdict;
 
@@ -91,9 +94,110 @@ TEST(StepStream, AResetInANewSessionStartsTheStreamThere) {
   // A sim that restarted while another sim had the agent's turn: its reset's answer is the start.
   StepStream s;
   ASSERT_EQ(s.accept(kSession, 9, 0, true, false), StepVerdict::kFirst);
-  s.skipBefore(kSession + 1, 1);
+  EXPECT_TRUE(s.skipBefore(kSession + 1, 1));
   EXPECT_EQ(s.accept(kSession + 1, 1, 0, true, false), StepVerdict::kFirst);
-  EXPECT_EQ(s.restarts(), 0u);
+  EXPECT_EQ(s.restarts(), 1u);  // counted as a restart all the same
+  // A reset of the same process, and the first reset of all, are no restart.
+  EXPECT_FALSE(s.skipBefore(kSession + 1, 2));
+  StepStream fresh;
+  EXPECT_FALSE(fresh.skipBefore(kSession, 0));
+  EXPECT_EQ(fresh.restarts(), 0u);
+}
+
+TEST(SimWatch, AnUnansweredStepIsSentAgainOnceThenGivenUp) {
+  SimWatch w;
+  EXPECT_EQ(w.check(100.0, 2.0), SimWatch::Check::kFine);  // nothing awaited
+  w.answered(100.0);
+  EXPECT_EQ(w.check(101.9, 2.0), SimWatch::Check::kFine);
+  EXPECT_EQ(w.check(102.0, 2.0), SimWatch::Check::kResend);
+  EXPECT_EQ(w.check(103.9, 2.0), SimWatch::Check::kFine);  // the resend restarts the clock
+  EXPECT_FALSE(w.inOutage());
+  EXPECT_EQ(w.check(104.0, 2.0), SimWatch::Check::kGiveUp);
+  EXPECT_TRUE(w.inOutage());
+  EXPECT_EQ(w.outageStart(), 104.0);
+  EXPECT_EQ(w.check(110.0, 2.0), SimWatch::Check::kFine);  // given up: nothing awaited any more
+  EXPECT_EQ(w.resentAnswers(), 1u);
+  EXPECT_EQ(w.timeouts(), 1u);
+  // A step in time clears the deadline; a timeout of 0 never fires.
+  w.answered(200.0);
+  w.stepped();
+  EXPECT_EQ(w.check(300.0, 2.0), SimWatch::Check::kFine);
+  w.answered(300.0);
+  EXPECT_EQ(w.check(1e6, 0.0), SimWatch::Check::kFine);
+}
+
+TEST(SimWatch, AnOutageRunsFromTheGiveUpToTheResetThatWorks) {
+  SimWatch w;
+  EXPECT_LT(w.resetWorked(10.0), 0.0);  // a reset with no outage before it
+  w.answered(10.0);
+  ASSERT_EQ(w.check(12.0, 2.0), SimWatch::Check::kResend);
+  ASSERT_EQ(w.check(14.0, 2.0), SimWatch::Check::kGiveUp);
+  // The sim's host stays unreachable: each reset fails, within the one outage.
+  w.resetFailed(14.5);
+  w.resetFailed(17.5);
+  w.resetFailed(20.5);
+  EXPECT_EQ(w.outageStart(), 14.0);
+  EXPECT_EQ(w.outageFailedResets(), 3u);
+  EXPECT_DOUBLE_EQ(w.resetWorked(34.0), 20.0);
+  EXPECT_FALSE(w.inOutage());
+  EXPECT_EQ(w.outages(), 1u);
+  EXPECT_EQ(w.failedResets(), 3u);
+  EXPECT_DOUBLE_EQ(w.longestOutage(), 20.0);
+  EXPECT_TRUE(w.resetDue(34.0, 0.5));  // no outage: at once
+  // A sim gone before its first reset: the outage begins at the first failed reset.
+  w.resetFailed(50.0);
+  EXPECT_EQ(w.outageStart(), 50.0);
+  EXPECT_EQ(w.outageFailedResets(), 1u);
+  EXPECT_DOUBLE_EQ(w.resetWorked(55.0), 5.0);
+  EXPECT_EQ(w.outages(), 2u);
+  EXPECT_DOUBLE_EQ(w.longestOutage(), 20.0);
+}
+
+TEST(SimWatch, InAnOutageAResetIsTriedAgainOnlyAfterTheRetryInterval) {
+  SimWatch w;
+  EXPECT_TRUE(w.resetDue(0.0, 0.5));
+  w.answered(0.0);
+  w.check(1.0, 1.0);
+  ASSERT_EQ(w.check(2.0, 1.0), SimWatch::Check::kGiveUp);
+  EXPECT_TRUE(w.resetDue(2.0, 0.5));  // the give-up's own reset goes at once
+  w.resetFailed(2.1);
+  EXPECT_FALSE(w.resetDue(2.2, 0.5));
+  EXPECT_FALSE(w.resetDue(2.59, 0.5));
+  EXPECT_TRUE(w.resetDue(2.6, 0.5));
+  w.resetFailed(2.6);
+  EXPECT_FALSE(w.resetDue(3.0, 0.5));
+  w.resetWorked(3.2);
+  EXPECT_TRUE(w.resetDue(3.2, 0.5));
+}
+
+TEST(SimFaults, SumsTheSimsAndSaysThemInTheDoneMarker) {
+  SimWatch a, b;
+  a.answered(0.0);
+  a.check(1.0, 1.0);
+  a.check(2.0, 1.0);
+  a.resetFailed(3.0);
+  a.resetWorked(7.5);
+  b.resetFailed(1.0);
+  b.resetWorked(2.0);
+  StepStream restarted, broken;
+  restarted.accept(kSession, 0, 0, true, false);
+  restarted.accept(kSession + 1, 0, 0, true, false);
+  broken.accept(kSession, 0, 0, true, false);
+  broken.accept(kSession, 0, 2, false, false);
+  SimFaults faults;
+  faults.add(a, restarted);
+  faults.add(b, broken);
+  EXPECT_EQ(faults.timeouts, 1u);
+  EXPECT_EQ(faults.resent_answers, 1u);
+  EXPECT_EQ(faults.failed_resets, 2u);
+  EXPECT_EQ(faults.outages, 2u);
+  EXPECT_DOUBLE_EQ(faults.longest_outage_s, 5.5);
+  EXPECT_EQ(faults.restarts, 1u);
+  EXPECT_EQ(faults.broken_episodes, 1u);
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"sim_timeouts", "1"}, {"sim_resent_answers", "1"}, {"sim_failed_resets", "2"}, {"sim_outages", "2"},
+      {"sim_longest_outage_s", "5.5"}, {"sim_restarts", "1"}, {"sim_broken_episodes", "1"}};
+  EXPECT_EQ(faults.doneLines(), expected);
 }
 
 namespace {
