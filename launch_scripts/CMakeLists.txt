@@ -99,18 +99,27 @@ endif()
 # ---------------------------------------------------------------------------------------------
 # The training graph across two hosts: two network namespaces made by the test stand
 # for the README's machines A (master, learner, symmetry node: train.launch remote_sims:=simb)
-# and B (sim.launch ns:=simb), joined by a veth pair. A plain gtest, not a rostest: rostest's
-# master would be outside the namespaces. Skipped, saying why, where namespaces cannot be made.
+# and B (sim.launch ns:=simb), joined by a veth pair (two_hosts.h). test_learner_two_hosts: the
+# graph works across them; test_learner_network_faults: the link down for 20 s, 10% loss with
+# 50 ms delay, host B stopped and started again (about 2 min in all: three graphs, one outage of
+# 20 s). Plain gtests, not rostests: rostest's master would be outside the namespaces. Skipped,
+# saying why, where namespaces cannot be made.
 # ---------------------------------------------------------------------------------------------
-if(CATKIN_ENABLE_TESTING AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_learner_two_hosts.cpp)
-  catkin_add_gtest(test_learner_two_hosts test/test_learner_two_hosts.cpp TIMEOUT 240)
-  target_include_directories(test_learner_two_hosts SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_learner_two_hosts ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
-  add_dependencies(test_learner_two_hosts ${catkin_EXPORTED_TARGETS})
-  # The nodes the launch files start, built with the test.
-  foreach(dependency learner_node sim_node symmetry_node)
-    if(TARGET ${dependency})
-      add_dependencies(test_learner_two_hosts ${dependency})
-    endif()
+if(CATKIN_ENABLE_TESTING)
+  foreach(host_test learner_two_hosts:240 learner_network_faults:420)
+    string(REPLACE ":" ";" host_test_parts ${host_test})
+    list(GET host_test_parts 0 host_test_name)
+    list(GET host_test_parts 1 host_test_timeout)
+    catkin_add_gtest(test_${host_test_name} test/test_${host_test_name}.cpp TIMEOUT ${host_test_timeout})
+    target_include_directories(test_${host_test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(test_${host_test_name} ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+    add_dependencies(test_${host_test_name} ${catkin_EXPORTED_TARGETS})
+    target_compile_definitions(test_${host_test_name} PRIVATE LOSSY_LINK_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/test/lossy_link.py")
+    # The nodes the launch files start, built with the test.
+    foreach(dependency learner_node sim_node symmetry_node)
+      if(TARGET ${dependency})
+        add_dependencies(test_${host_test_name} ${dependency})
+      endif()
+    endforeach()
   endforeach()
 endif()

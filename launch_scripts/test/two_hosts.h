@@ -1,7 +1,7 @@
 // Two hosts on one machine for the graph tests that cross a network: two network namespaces that
 // the fixture makes, joined by a veth pair (PREFIX.1 for A, PREFIX.2 for B, nothing routed
-// elsewhere), each program started in one of them with ROS_IP its own address and ROS_MASTER_URI
-// A's. The test's own process can join host B (setns before roscpp makes a thread or a socket).
+// elsewhere; or two TUN devices joined by lossy_link.py, a relay that can lose and delay packets),
+// each program started in one of them with ROS_IP its own address and ROS_MASTER_URI A's. The test's own process can join host B (setns before roscpp makes a thread or a socket).
 // The fixture stops every process it started by its pid, then kills by pid what the namespaces
 // still hold, and deletes the namespaces (the veth pair goes with them). makeHosts() says why
 // namespaces cannot be made here (not root, no CAP_SYS_ADMIN, no iproute2) for a GTEST_SKIP.
@@ -166,6 +166,7 @@ class TwoHosts : public ::testing::Test {
     pattern.push_back('\0');
     ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
     dir_ = pattern.data();
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line out at once, also when the test is killed
     const std::string pid = std::to_string(::getpid());
     ns_a_ = tag_ + "_a_" + pid;
     ns_b_ = tag_ + "_b_" + pid;
@@ -173,8 +174,11 @@ class TwoHosts : public ::testing::Test {
     veth_b_ = tag_.substr(0, 2) + "b" + pid.substr(0, 10);
   }
 
-  // "" when both namespaces and the link between them are there; otherwise why not.
-  std::string makeHosts() {
+  // "" when both namespaces and the link between them are there; otherwise why not. The link is
+  // a veth pair, or with lossy_link (the path of lossy_link.py) two TUN devices joined by that
+  // relay, which loses and delays packets after a SIGUSR1 to it (processes_[relay_]): the
+  // kernel's netem where the kernel has none.
+  std::string makeHosts(const std::string& lossy_link = "") {
     if (::geteuid() != 0) return "network namespaces need root, and this test is not root";
     if (runShell("ip -V", dir_ + "/ip.log") != 0) return "no `ip` program (Debian package iproute2)";
     if (runShell("ip netns add " + ns_a_, dir_ + "/netns.log") != 0) {
@@ -186,6 +190,28 @@ class TwoHosts : public ::testing::Test {
     }
     made_b_ = true;
     const std::string a = "ip -n " + ns_a_ + " ", b = "ip -n " + ns_b_ + " ";
+    if (!lossy_link.empty()) {
+      const std::vector<std::string> steps = {
+          a + "tuntap add dev " + veth_a_ + " mode tun", b + "tuntap add dev " + veth_b_ + " mode tun",
+          a + "addr add " + address_a_ + " peer " + address_b_ + " dev " + veth_a_,
+          b + "addr add " + address_b_ + " peer " + address_a_ + " dev " + veth_b_,
+          a + "link set lo up", b + "link set lo up",
+          a + "link set " + veth_a_ + " up", b + "link set " + veth_b_ + " up"};
+      for (const std::string& step : steps) {
+        if (!shell(step)) return "`" + step + "` failed: " + readText(dir_ + "/shell.log");
+      }
+      processes_.push_back(spawn("lossy_link", {"/usr/bin/python3", lossy_link, "/run/netns/" + ns_a_, veth_a_,
+                                                "/run/netns/" + ns_b_, veth_b_}, dir_ + "/lossy_link.log"));
+      relay_ = processes_.size() - 1;
+      has_relay_ = true;
+      for (int i = 0; i < 100 && readText(dir_ + "/lossy_link.log").find("ready") == std::string::npos; ++i) {
+        sleepSeconds(0.05);
+      }
+      if (readText(dir_ + "/lossy_link.log").find("ready") == std::string::npos) {
+        return "lossy_link.py did not start: " + readText(dir_ + "/lossy_link.log");
+      }
+      return "";
+    }
     const std::vector<std::string> steps = {
         "ip link add " + veth_a_ + " type veth peer name " + veth_b_,
         "ip link set " + veth_a_ + " netns " + ns_a_,
@@ -259,11 +285,18 @@ class TwoHosts : public ::testing::Test {
   void TearDown() override {
     // The processes, by their pids, the last started first; then anything they left behind in
     // the namespaces (nodes of a roslaunch that was killed), by the pids the namespaces hold.
-    for (auto p = processes_.rbegin(); p != processes_.rend(); ++p) p->stop();
+    // A lossy link's relay goes last: this node leaves the master over it.
+    for (size_t i = processes_.size(); i-- > 0;) {
+      if (!(has_relay_ && i == relay_)) processes_[i].stop();
+    }
     watch_.reset();
     if (ros::isStarted()) {
       ros::shutdown();
       ros::waitForShutdown();
+    }
+    if (has_relay_) {
+      processes_[relay_].stop();
+      std::printf("%s", tail(processes_[relay_].log, 400).c_str());
     }
     if (root_ns_ >= 0) {
       ::setns(root_ns_, CLONE_NEWNET);  // this process back where it came from
@@ -307,6 +340,8 @@ class TwoHosts : public ::testing::Test {
   bool made_a_ = false, made_b_ = false;
   int root_ns_ = -1;
   std::vector<Process> processes_;
+  bool has_relay_ = false;
+  size_t relay_ = 0;  // lossy_link.py's place in processes_ (makeHosts with a lossy link)
   std::unique_ptr<HostBWatch> watch_;
 };
 

@@ -61,6 +61,10 @@ namespace quadruped_mpo_node {
 namespace {
 
 constexpr const char* kNode = "learner";
+// s (wall) a reset of a reachable sim is waited for before the shutdown tick collects its answer
+// (a reset over a healthy link takes milliseconds), and between two resets of an unreachable one.
+constexpr double kResetWait = 1.0;
+constexpr double kResetRetry = 0.5;
 
 // Set by SIGINT/SIGTERM; the node polls it, saves and shuts down (ROS's own handler would not save).
 std::atomic<bool> g_shutdown_requested{false};
@@ -195,11 +199,19 @@ class LearnerNode {
 
   // Starts sim k's next episode with a reset whose first step goes to the agent (actor k) at once.
   // Sim 0 resets with the seed the agent gives (the in-process runner resets with the same, and
-  // sim 0 runs the evaluation episodes); the others with their own sim's seed sequence. A failed
-  // reset (the sim is gone) is tried again by the shutdown tick.
+  // sim 0 runs the evaluation episodes); the others with their own sim's seed sequence. The reset
+  // runs in a thread of its own (SimChannel): the learner waits kResetWait s for it at most, and
+  // not at all while the sim is out of reach, so that an unreachable sim does not hold the others
+  // back; the shutdown tick collects a later answer. A failed reset (the sim gone, its host out of
+  // reach) is tried again by the tick, every kResetRetry s while the outage lasts.
   void startEpisode(int k) {
+    SimChannel& sim = *sims_[k];
+    if (sim.resetPending() || !sim.watch().resetDue(ros::WallTime::now().toSec(), kResetRetry)) return;
+    const double wait = sim.watch().inOutage() ? 0.0 : kResetWait;
     quadruped_msgs::EnvStep first;
-    if (sims_[k]->reset(k == 0, k == 0 ? agent_->nextEpisodeSeed() : 0, &first)) handleStep(k, first);
+    if (sim.requestReset(k == 0, k == 0 ? agent_->nextEpisodeSeed() : 0, wait, &first) == SimChannel::ResetResult::kDone) {
+      handleStep(k, first);
+    }
   }
 
   // Every step of a sim whose episodes the learner runs, from its topic or a reset's answer, once.
@@ -348,9 +360,16 @@ class LearnerNode {
     for (std::size_t k = 0; k < sims_.size(); ++k) checkSim(static_cast<int>(k));
   }
 
-  // A sim whose reset failed: try again. A lost answer (or step): sent again once, then a new episode.
+  // A reset's late answer: its first step. A sim whose reset failed: try again. A lost answer (or
+  // step): sent again once, then the episode is given up and a new one started.
   void checkSim(int k) {
-    if (!sims_[k]->active() || !sims_[k]->checkAnswer(config_.answer_timeout)) startEpisode(k);
+    SimChannel& sim = *sims_[k];
+    if (sim.resetPending()) {
+      quadruped_msgs::EnvStep first;
+      if (sim.pollReset(&first) == SimChannel::ResetResult::kDone) handleStep(k, first);
+      return;
+    }
+    if (!sim.active() || !sim.checkAnswer(config_.answer_timeout)) startEpisode(k);
   }
 
 

@@ -2,6 +2,12 @@
 
 #include <quadruped_msgs/Reset.h>
 
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <limits>
+#include <mutex>
+
 namespace quadruped_mpo_node {
 
 namespace {
@@ -12,7 +18,12 @@ SimChannel::SimChannel(const ros::NodeHandle& nh, const std::string& ns,
                        std::function<void(const quadruped_msgs::EnvStep&)> on_step)
     : nh_(ns.empty() ? nh : ros::NodeHandle(nh, ns)) {
   name_ = nh_.resolveName("step");
-  action_pub_ = nh_.advertise<quadruped_msgs::Action>("action", 10);
+  // A sim that subscribes while its step awaits our answer (a new sim process connecting after
+  // the reset that found it) missed that answer: it gets it on connecting, alone.
+  action_pub_ = nh_.advertise<quadruped_msgs::Action>(
+      "action", 10, [this](const ros::SingleSubscriberPublisher& subscriber) {
+        if (watch_.awaiting()) subscriber.publish(answer_);
+      });
   reset_ = nh_.serviceClient<quadruped_msgs::Reset>("reset");
   // A paced sim steps on while this connects: its steps are ignored until the first reset.
   step_sub_ = nh_.subscribe<quadruped_msgs::EnvStep>(
@@ -24,18 +35,77 @@ SimChannel::SimChannel(const ros::NodeHandle& nh, const std::string& ns,
       ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
 }
 
-bool SimChannel::reset(bool use_seed, std::uint64_t seed, quadruped_msgs::EnvStep* first) {
+struct SimChannel::PendingReset {
+  std::mutex mutex;
+  std::condition_variable answered;
+  bool done = false;
+  bool ok = false;
   quadruped_msgs::Reset srv;
-  srv.request.use_seed = use_seed;
-  srv.request.seed = seed;
-  if (!reset_.call(srv)) {
-    ROS_ERROR_THROTTLE(5.0, "%s: the reset service %s failed (is the sim running? is its host reachable?); trying again",
-                       ros::this_node::getName().c_str(), reset_.getService().c_str());
-    watch_.resetFailed(now());
-    active_ = false;
-    return false;
+};
+
+SimChannel::~SimChannel() {
+  if (reset_thread_.joinable()) reset_thread_.join();
+}
+
+SimChannel::ResetResult SimChannel::requestReset(bool use_seed, std::uint64_t seed, double wait,
+                                                 quadruped_msgs::EnvStep* first) {
+  if (pending_) return pollReset(first);
+  if (reset_thread_.joinable()) reset_thread_.join();  // the last call's thread, finished
+  active_ = false;
+  auto pending = std::make_shared<PendingReset>();
+  pending->srv.request.use_seed = use_seed;
+  pending->srv.request.seed = seed;
+  ros::ServiceClient client = reset_;
+  reset_thread_ = std::thread([pending, client]() mutable {
+    const bool ok = client.call(pending->srv);
+    std::lock_guard<std::mutex> lock(pending->mutex);
+    pending->ok = ok;
+    pending->done = true;
+    pending->answered.notify_all();
+  });
+  pending_ = pending;
+  {
+    std::unique_lock<std::mutex> lock(pending->mutex);
+    if (std::isinf(wait)) {
+      pending->answered.wait(lock, [&] { return pending->done; });
+    } else if (wait > 0) {
+      pending->answered.wait_for(lock, std::chrono::duration<double>(wait), [&] { return pending->done; });
+    }
   }
-  const quadruped_msgs::EnvStep& step = srv.response.step;
+  return pollReset(first);
+}
+
+SimChannel::ResetResult SimChannel::pollReset(quadruped_msgs::EnvStep* first) {
+  if (!pending_) return ResetResult::kFailed;
+  {
+    std::lock_guard<std::mutex> lock(pending_->mutex);
+    if (!pending_->done) return ResetResult::kPending;
+  }
+  const std::shared_ptr<PendingReset> done = std::move(pending_);
+  pending_.reset();
+  reset_thread_.join();
+  return finishReset(*done, first);
+}
+
+bool SimChannel::reset(bool use_seed, std::uint64_t seed, quadruped_msgs::EnvStep* first) {
+  return requestReset(use_seed, seed, std::numeric_limits<double>::infinity(), first) == ResetResult::kDone;
+}
+
+SimChannel::ResetResult SimChannel::finishReset(const PendingReset& reset, quadruped_msgs::EnvStep* first) {
+  if (!reset.ok) {
+    watch_.resetFailed(now());
+    // Said at an outage's first failure, then every 5 s of wall time (sim time runs faster).
+    if (watch_.outageFailedResets() == 1 || now() - said_failure_at_ >= 5.0) {
+      said_failure_at_ = now();
+      ROS_ERROR("%s: the reset service %s failed (is the sim running? is its host reachable?); trying again (%lu "
+                "failed in this outage, %.1f s out of reach)",
+                ros::this_node::getName().c_str(), reset_.getService().c_str(),
+                static_cast<unsigned long>(watch_.outageFailedResets()), now() - watch_.outageStart());
+    }
+    active_ = false;
+    return ResetResult::kFailed;
+  }
+  const quadruped_msgs::EnvStep& step = reset.srv.response.step;
   const double outage = watch_.resetWorked(now());
   if (outage >= 0) {
     ROS_WARN("%s: %s answers again after %.1f s out of reach (%lu failed resets): a new episode starts there "
@@ -52,7 +122,7 @@ bool SimChannel::reset(bool use_seed, std::uint64_t seed, quadruped_msgs::EnvSte
              ros::this_node::getName().c_str(), name_.c_str(), static_cast<unsigned long>(stream_.restarts()));
   }
   *first = step;
-  return true;
+  return ResetResult::kDone;
 }
 
 void SimChannel::answer(const quadruped_msgs::EnvStep& step, const Eigen::VectorXf& action) {

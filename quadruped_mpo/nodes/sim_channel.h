@@ -12,7 +12,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
+#include <thread>
 
 #include "sim_watch.h"
 #include "step_stream.h"
@@ -23,10 +25,25 @@ class SimChannel {
  public:
   // The sim in namespace ns below nh ("": nh's own); on_step gets every step of its topic.
   SimChannel(const ros::NodeHandle& nh, const std::string& ns, std::function<void(const quadruped_msgs::EnvStep&)> on_step);
+  // Waits for a running reset's thread (after ros::shutdown its call returns at once).
+  ~SimChannel();
+  SimChannel(const SimChannel&) = delete;
+  SimChannel& operator=(const SimChannel&) = delete;
 
-  // Resets the sim (with seed when use_seed) and puts its answer, the episode's first step, in
-  // *first; what the sim published before is stale from then on. False (logged, throttled) when
-  // the service fails: the sim is inactive until a reset works.
+  enum class ResetResult {
+    kDone,     // *first holds the new episode's first step; what the sim published before is stale
+    kPending,  // the sim has not answered yet: pollReset() later
+    kFailed,   // the service failed (logged, throttled): the sim is inactive until a reset works
+  };
+  // Asks the sim for a reset (with seed when use_seed) in a thread of its own, and waits up to
+  // wait seconds (wall; infinity: until it answers) for the answer, the episode's first step. A
+  // sim out of reach holds its caller no longer than that: the call itself lasts until TCP gives
+  // up. The sim is inactive (its steps ignored) while its reset runs. One reset at a time.
+  ResetResult requestReset(bool use_seed, std::uint64_t seed, double wait, quadruped_msgs::EnvStep* first);
+  // The answer of the running reset, if it came (kPending while it runs; kFailed when none runs).
+  ResetResult pollReset(quadruped_msgs::EnvStep* first);
+  bool resetPending() const { return pending_ != nullptr; }
+  // requestReset waiting for the answer: true when it worked.
   bool reset(bool use_seed, std::uint64_t seed, quadruped_msgs::EnvStep* first);
   // Publishes the action for step (its episode and index) and waits for the sim's next step.
   void answer(const quadruped_msgs::EnvStep& step, const Eigen::VectorXf& action);
@@ -59,6 +76,11 @@ class SimChannel {
   StepStream stream_;
   quadruped_msgs::Action answer_;
   SimWatch watch_;
+  double said_failure_at_ = 0;  // wall s of the last failed reset logged
+  struct PendingReset;  // the running reset's request, answer and whether it came
+  ResetResult finishReset(const PendingReset& reset, quadruped_msgs::EnvStep* first);
+  std::shared_ptr<PendingReset> pending_;
+  std::thread reset_thread_;
 };
 
 }  // namespace quadruped_mpo_node

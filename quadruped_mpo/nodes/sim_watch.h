@@ -39,6 +39,8 @@ class SimWatch {
   // none ran.
   double resetWorked(double now);
 
+  // An answer went out and no step came since (nor a give-up or a reset).
+  bool awaiting() const { return awaiting_; }
   bool inOutage() const { return in_outage_; }
   // When the running outage began (meaningful while inOutage()).
   double outageStart() const { return outage_start_; }

@@ -107,7 +107,9 @@ TEST(StepStream, AResetInANewSessionStartsTheStreamThere) {
 TEST(SimWatch, AnUnansweredStepIsSentAgainOnceThenGivenUp) {
   SimWatch w;
   EXPECT_EQ(w.check(100.0, 2.0), SimWatch::Check::kFine);  // nothing awaited
+  EXPECT_FALSE(w.awaiting());
   w.answered(100.0);
+  EXPECT_TRUE(w.awaiting());
   EXPECT_EQ(w.check(101.9, 2.0), SimWatch::Check::kFine);
   EXPECT_EQ(w.check(102.0, 2.0), SimWatch::Check::kResend);
   EXPECT_EQ(w.check(103.9, 2.0), SimWatch::Check::kFine);  // the resend restarts the clock
@@ -116,11 +118,13 @@ TEST(SimWatch, AnUnansweredStepIsSentAgainOnceThenGivenUp) {
   EXPECT_TRUE(w.inOutage());
   EXPECT_EQ(w.outageStart(), 104.0);
   EXPECT_EQ(w.check(110.0, 2.0), SimWatch::Check::kFine);  // given up: nothing awaited any more
+  EXPECT_FALSE(w.awaiting());
   EXPECT_EQ(w.resentAnswers(), 1u);
   EXPECT_EQ(w.timeouts(), 1u);
   // A step in time clears the deadline; a timeout of 0 never fires.
   w.answered(200.0);
   w.stepped();
+  EXPECT_FALSE(w.awaiting());
   EXPECT_EQ(w.check(300.0, 2.0), SimWatch::Check::kFine);
   w.answered(300.0);
   EXPECT_EQ(w.check(1e6, 0.0), SimWatch::Check::kFine);
