@@ -5,10 +5,14 @@ warm-up plus 680 bytes per training env step (a transition is 170 float32: obser
 observation of 78, action of 12, reward, discount), so that a leak shows as growth beyond the line.
 
     soak_plot.py SOAK_DIR            reads SOAK_DIR/resources.csv, writes resources.png and summary.md
+
+The summary also says what the run's curve (SOAK_DIR/run/learning_curve.csv), the learner's
+progress lines (SOAK_DIR/launch.log) and its done marker say of lost or repeated steps.
 """
 
 import csv
 import os
+import re
 import sys
 
 import matplotlib
@@ -18,6 +22,57 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 TRANSITION_BYTES = 170 * 4
 WARM_UP_S = 120  # samples before this are the start-up (loading, the first replay chunks)
+
+
+def curve_lines(soak_dir):
+    """What the run's curve says of lost or repeated steps: its episode numbers, its env steps, and
+    each training episode's stored and foreign steps (the learner's progress lines in launch.log)."""
+    curve = os.path.join(soak_dir, "run", "learning_curve.csv")
+    if not os.path.exists(curve):
+        return []
+    with open(curve, newline="") as f:
+        rows = list(csv.DictReader(f))
+    episodes = [int(r["episode"]) for r in rows]
+    steps = [int(r["environment_steps"]) for r in rows]
+    training = [r for r in rows if r["episode_return"] != "nan"]
+    lines = ["", "Curve: %d rows (%d training, %d evaluation), episodes %s, env steps %s." % (
+        len(rows), len(training), len(rows) - len(training),
+        "1-%d without a gap or a repeat" % len(rows) if episodes == list(range(1, len(rows) + 1)) else
+        "NOT consecutive: %s" % episodes,
+        "never going back" if all(b >= a for a, b in zip(steps, steps[1:])) else "GOING BACK")]
+    # "episode N train  env_steps S ... foreign_steps F": per training episode, stored + foreign steps.
+    progress = re.compile(r"episode (\d+) train\s+env_steps (\d+)")
+    foreign_count = re.compile(r"foreign_steps (\d+)")
+    colour = re.compile(r"\x1b\[[0-9;]*m")
+    seen, lengths = {}, []
+    log = os.path.join(soak_dir, "launch.log")
+    if os.path.exists(log):
+        with open(log, errors="replace") as f:
+            for line in f:
+                line = colour.sub("", line)
+                m = progress.search(line)
+                if m:
+                    f_match = foreign_count.search(line, m.end())
+                    seen[int(m.group(1))] = (int(m.group(2)), int(f_match.group(1)) if f_match else 0)
+        previous = (0, 0)
+        for episode in sorted(seen):
+            stored, foreign = seen[episode]
+            lengths.append(stored - previous[0] + foreign - previous[1])
+            previous = (stored, foreign)
+        if lengths:
+            last = seen[max(seen)]
+            lines.append("Training episodes in the progress lines: %d; steps per episode (stored + foreign) %s; "
+                         "in all %d stored, %d foreign." % (
+                             len(lengths), ", ".join("%d x%d" % (n, lengths.count(n)) for n in sorted(set(lengths))),
+                             last[0], last[1]))
+    done = os.path.join(soak_dir, "run", "done")
+    if os.path.exists(done):
+        with open(done) as f:
+            values = dict(line.strip().split("=", 1) for line in f if "=" in line)
+        lines.append("Done: reason '%s', environment_steps %s, replay_size %s, foreign_steps %s, "
+                     "interrupted_episodes %s." % tuple(values.get(k, "?") for k in (
+                         "reason", "environment_steps", "replay_size", "foreign_steps", "interrupted_episodes")))
+    return lines
 
 
 def main(argv):
@@ -37,6 +92,7 @@ def main(argv):
     lines = ["# Soak: resources of the training graph", "", "From `%s` (%d samples)." % (path, len(rows)), "",
              "| node | RSS MB first / after warm-up / last | fds first / last (max) | threads first / last (max) |",
              "|---|---|---|---|"]
+    learner_lines = []  # after the table
     for name, samples in sorted(nodes.items()):
         t = [int(s["time_s"]) / 60.0 for s in samples]
         rss = [int(s["rss_kb"]) / 1024.0 for s in samples]
@@ -54,10 +110,11 @@ def main(argv):
                        for s in samples[warm:]]
             axes[0].plot(t[warm:], planned, "k--", linewidth=1, label="learner: replay's planned growth")
             excess = rss[-1] - planned[-1]
-            lines += ["", "Learner: RSS %.0f MB after warm-up, %.0f MB at the end, the replay's planned growth %.0f MB "
+            learner_lines += ["", "Learner: RSS %.0f MB after warm-up, %.0f MB at the end, the replay's planned growth %.0f MB "
                       "(%d env steps x %d bytes): %+.0f MB beyond the plan." % (
                           rss[warm], rss[-1], planned[-1] - rss[warm], int(samples[-1]["environment_steps"]) - steps0,
                           TRANSITION_BYTES, excess), ""]
+    lines += learner_lines + curve_lines(argv[0])
     for ax, title in zip(axes, ("resident memory (MB)", "open file descriptors", "threads")):
         ax.set_title(title)
         ax.set_xlabel("minutes")
