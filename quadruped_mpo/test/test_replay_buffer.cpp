@@ -269,6 +269,28 @@ TEST(ReplayBuffer, SerializeRoundTripKeepsOrderAndCounter) {
   EXPECT_EQ(ba.observation, bb.observation);
 }
 
+TEST(ReplayBuffer, SerializeToAppendsTheBlobOfTheSizeItSays) {
+  ReplayBuffer source(kObs, kAct, smallConfig(7, 3));
+  for (int i = 0; i < 10; ++i) addIndexed(&source, i);
+  const std::string blob = source.serialize();
+  EXPECT_EQ(blob.size(), source.serializedSize());
+  // After what a checkpoint holds before it, byte for byte the blob, its CRC its own.
+  std::string out = "checkpoint head";
+  out.reserve(out.size() + source.serializedSize());
+  const char* const storage = out.data();
+  source.serializeTo(&out);
+  EXPECT_EQ(out.data(), storage) << "serializeTo grew a buffer sized for it";
+  ASSERT_EQ(out.size(), 15 + blob.size());
+  EXPECT_EQ(out.substr(0, 15), "checkpoint head");
+  EXPECT_EQ(out.substr(15), blob);
+  ReplayBuffer target(kObs, kAct, smallConfig(7, 3));
+  target.deserialize(out.substr(15));
+  ASSERT_EQ(target.size(), 7);
+  for (int i = 0; i < 7; ++i) expectTransitionIs(target.at(i), 3 + i);
+  ReplayBuffer empty(kObs, kAct, smallConfig(7, 3));
+  EXPECT_EQ(empty.serialize().size(), empty.serializedSize());
+}
+
 TEST(ReplayBuffer, SerializeRoundTripOfAnEmptyBuffer) {
   ReplayBuffer source(kObs, kAct, smallConfig(7, 3));
   ReplayBuffer target(kObs, kAct, smallConfig(7, 3));

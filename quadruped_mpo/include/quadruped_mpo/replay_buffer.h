@@ -77,6 +77,10 @@ class ReplayBuffer {
   // The contents (oldest first) and totalAdded() as a binary blob with a CRC-32 trailer, for
   // checkpoints. Host byte order, checked when read back.
   std::string serialize() const;
+  // serialize()'s blob appended to *out, and its size in bytes: a checkpoint writes the replay
+  // straight into its own buffer, sized once, instead of holding a second copy of it.
+  void serializeTo(std::string* out) const;
+  std::size_t serializedSize() const;
   // Replaces the contents by a serialize() blob. Throws std::invalid_argument naming the problem
   // (bad magic, byte order, sizes that differ from this buffer, more transitions than capacity(),
   // truncated or corrupted data); the buffer is unchanged then.

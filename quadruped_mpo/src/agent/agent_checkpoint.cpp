@@ -133,7 +133,14 @@ void Agent::save(const std::string& path) const {
   std::ostringstream rng;
   rng << replay_rng_;
   w.putString(rng.str());
-  w.putString(replay_.serialize());
+  // The replay straight into the checkpoint's buffer, sized once for all that follows: the only
+  // copy of the replay a checkpoint holds is the buffer it writes. (A serialize()d copy appended to
+  // a growing buffer held three, for the seconds of the write, and the allocator kept part of them.)
+  const std::size_t replay_bytes = replay_.serializedSize();
+  w.bytes().reserve(w.bytes().size() + 2 * sizeof(std::uint64_t) + replay_bytes + learner_bytes.size() +
+                    sizeof(std::uint32_t));
+  w.put<std::uint64_t>(replay_bytes);
+  replay_.serializeTo(&w.bytes());
   w.putString(learner_bytes);
   const std::uint32_t crc = quadruped_common::crc32(w.bytes().data(), w.bytes().size());
   w.put(crc);

@@ -157,21 +157,33 @@ void ReplayBuffer::clear() {
   total_added_ = 0;
 }
 
-std::string ReplayBuffer::serialize() const {
+std::size_t ReplayBuffer::serializedSize() const {
   const std::size_t record_floats = 2 * static_cast<std::size_t>(observation_size_) + action_size_ + 2;
-  quadruped_common::ByteWriter writer;
+  return kHeaderBytes + static_cast<std::size_t>(size_) * record_floats * sizeof(float) + kCrcBytes;
+}
+
+std::string ReplayBuffer::serialize() const {
+  std::string out;
+  out.reserve(serializedSize());
+  serializeTo(&out);
+  return out;
+}
+
+void ReplayBuffer::serializeTo(std::string* out) const {
+  const std::size_t start = out->size();
+  quadruped_common::ByteWriter header;
   // Header: what deserialize() checks before reading any record.
-  writer.putBytes(kMagic, sizeof(kMagic));
-  writer.put(kByteOrderMark);
-  writer.put(static_cast<int32_t>(observation_size_));
-  writer.put(static_cast<int32_t>(action_size_));
-  writer.put(static_cast<int64_t>(size_));
-  writer.put(static_cast<int64_t>(total_added_));
-  std::string& out = writer.bytes();
+  header.putBytes(kMagic, sizeof(kMagic));
+  header.put(kByteOrderMark);
+  header.put(static_cast<int32_t>(observation_size_));
+  header.put(static_cast<int32_t>(action_size_));
+  header.put(static_cast<int64_t>(size_));
+  header.put(static_cast<int64_t>(total_added_));
+  out->append(header.bytes());
   // Records oldest first, so the blob does not depend on where the ring stood; sized once and
   // filled by memcpy (appending field by field is several times slower at 1e6 records).
-  out.resize(kHeaderBytes + static_cast<std::size_t>(size_) * record_floats * sizeof(float));
-  char* p = &out[kHeaderBytes];
+  out->resize(start + serializedSize() - kCrcBytes);
+  char* p = &(*out)[start + kHeaderBytes];
   const std::size_t obs_bytes = observation_size_ * sizeof(float), act_bytes = action_size_ * sizeof(float);
   for (int64_t i = 0; i < size_; ++i) {
     const int64_t slot = slotOf(i);
@@ -188,8 +200,8 @@ std::string ReplayBuffer::serialize() const {
     std::memcpy(p, c.next_observation.col(col).data(), obs_bytes);
     p += obs_bytes;
   }
-  writer.put(quadruped_common::crc32(out.data(), out.size()));
-  return std::move(out);
+  const uint32_t crc = quadruped_common::crc32(out->data() + start, out->size() - start);
+  out->append(reinterpret_cast<const char*>(&crc), sizeof(crc));
 }
 
 void ReplayBuffer::deserialize(const std::string& blob) {
