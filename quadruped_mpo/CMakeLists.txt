@@ -156,6 +156,9 @@ install(TARGETS quadruped_mpo_agent quadruped_mpo_experiment
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS train_move gait_symmetry evaluate export_policy RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # Gradient steps/s and env steps/s of the training loop per batch and condition (a program, not a test).
+add_executable(bench_checkpoint_memory bench/bench_checkpoint_memory.cpp)
+target_link_libraries(bench_checkpoint_memory quadruped_mpo_agent)
+install(TARGETS bench_checkpoint_memory RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 add_executable(bench_agent_loop bench/bench_agent_loop.cpp)
 target_link_libraries(bench_agent_loop quadruped_mpo_experiment)
 install(TARGETS bench_agent_loop RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
