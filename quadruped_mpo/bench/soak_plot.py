@@ -54,17 +54,21 @@ def curve_lines(soak_dir):
                 if m:
                     f_match = foreign_count.search(line, m.end())
                     seen[int(m.group(1))] = (int(m.group(2)), int(f_match.group(1)) if f_match else 0)
-        previous = (0, 0)
+        # Evaluation episodes print no progress line: a training episode after them also carries
+        # their foreign steps (which are no env steps), so it is counted apart.
+        previous, previous_episode, after_evaluation = (0, 0), 0, []
         for episode in sorted(seen):
             stored, foreign = seen[episode]
-            lengths.append(stored - previous[0] + foreign - previous[1])
-            previous = (stored, foreign)
-        if lengths:
+            length = stored - previous[0] + foreign - previous[1]
+            (lengths if episode == previous_episode + 1 else after_evaluation).append(length)
+            previous, previous_episode = (stored, foreign), episode
+        if seen:
             last = seen[max(seen)]
-            lines.append("Training episodes in the progress lines: %d; steps per episode (stored + foreign) %s; "
+            lines.append("Training episodes in the progress lines: %d; steps per episode (stored + foreign) %s%s; "
                          "in all %d stored, %d foreign." % (
-                             len(lengths), ", ".join("%d x%d" % (n, lengths.count(n)) for n in sorted(set(lengths))),
-                             last[0], last[1]))
+                             len(seen), ", ".join("%d x%d" % (n, lengths.count(n)) for n in sorted(set(lengths))),
+                             "; after an evaluation block (its foreign steps too) %s" % ", ".join(map(str, after_evaluation))
+                             if after_evaluation else "", last[0], last[1]))
     done = os.path.join(soak_dir, "run", "done")
     if os.path.exists(done):
         with open(done) as f:
