@@ -112,6 +112,10 @@ inline std::string nodeUri(const std::string& node) {
   return static_cast<std::string>(payload);
 }
 
+// stdout line-buffered from before main: each line a test prints is out at once, also when the
+// test is killed (a timeout) before it ends.
+inline const bool kLineBufferedStdout = std::setvbuf(stdout, nullptr, _IOLBF, 0) == 0;
+
 inline double wallNow() { return ros::WallTime::now().toSec(); }
 
 // What the test's node on host B hears: simb's steps and refusals, the learner's actions to simb
@@ -166,7 +170,6 @@ class TwoHosts : public ::testing::Test {
     pattern.push_back('\0');
     ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
     dir_ = pattern.data();
-    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line out at once, also when the test is killed
     const std::string pid = std::to_string(::getpid());
     ns_a_ = tag_ + "_a_" + pid;
     ns_b_ = tag_ + "_b_" + pid;
