@@ -101,8 +101,8 @@ endif()
 # for the README's machines A (master, learner, symmetry node: train.launch remote_sims:=simb)
 # and B (sim.launch ns:=simb), joined by a veth pair (two_hosts.h). test_learner_two_hosts: the
 # graph works across them; test_learner_network_faults: the link down for 20 s, 10% loss with
-# 50 ms delay, host B stopped and started again (about 2 min in all: three graphs, one outage of
-# 20 s). Plain gtests, not rostests: rostest's master would be outside the namespaces. Skipped,
+# 50 ms delay, host B stopped and started again, Ctrl-C while host B is out of reach (about 2 min
+# in all: four graphs, one outage of 20 s). Plain gtests, not rostests: rostest's master would be outside the namespaces. Skipped,
 # saying why, where namespaces cannot be made.
 # ---------------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)

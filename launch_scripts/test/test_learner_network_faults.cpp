@@ -9,7 +9,9 @@
 //     devices instead of the veth pair (the kernel the suite runs on may have no netem; the relay
 //     works wherever TUN does, and its seeded drops are the same each run);
 //   - host B's processes killed (SIGKILL to every process `ip netns pids` lists but this test) and
-//     the sim started again there.
+//     the sim started again there;
+//   - Ctrl-C on host A while the link is down and simb's reset is running or failing (the learner
+//     still saves, writes its done marker and exits without roslaunch escalating).
 // Each checks that the learner kept running (the same node, its counts never going back), ended
 // the episode the fault cut as interrupted and said so (its done marker's and statistics' counters,
 // its log), stored no transition that joins two episodes or crosses the gap (every transition of
@@ -319,6 +321,31 @@ TEST_F(NetworkFaults, ALinkDownFor20SecondsEndsTheEpisodeAndTheLearnerResumesWhe
   EXPECT_GE(lastStatistics().interrupted_episodes, 1u);
   EXPECT_TRUE(learnerSaid("ends there as interrupted")) << tail(processes_[train_].log);
   EXPECT_TRUE(learnerSaid("answers again after")) << tail(processes_[train_].log);
+}
+
+TEST_F(NetworkFaults, CtrlCWhileTheRemoteSimIsOutOfReachStillSavesAndExits) {
+  const std::string why = makeHosts();
+  if (!why.empty()) GTEST_SKIP() << "network namespaces cannot be made here: " << why;
+  startGraph();
+  if (HasFatalFailure()) return;
+  midEpisode();
+  ASSERT_TRUE(shell("ip -n " + ns_b_ + " link set " + veth_b_ + " down")) << readText(dir_ + "/shell.log");
+  // simb given up, its reset running or failing: then Ctrl-C on host A.
+  sleepSeconds(2 * kAnswerTimeout + 2.0);
+  processes_[train_].stop();
+  ASSERT_TRUE(shell("ip -n " + ns_b_ + " link set " + veth_b_ + " up")) << readText(dir_ + "/shell.log");
+  const std::map<std::string, std::string> done = readKeyValues(out_ + "/done");
+  ASSERT_TRUE(done.count("reason")) << logs();
+  EXPECT_EQ(done.at("reason"), "shutdown requested");
+  EXPECT_EQ(done.at("checkpoint_saved"), "true");
+  EXPECT_EQ(done.at("replay_size"), done.at("environment_steps"));
+  EXPECT_GE(std::stoi(done.at("sim_timeouts")), 1);
+  // The learner ended on its own (a reset of the unreachable sim still running did not hold it):
+  // roslaunch had no need to escalate to SIGTERM.
+  EXPECT_FALSE(learnerSaid("escalating to SIGTERM")) << tail(processes_[train_].log);
+  const StoredTransitions stored = readStored(out_ + "/training.bag", out_ + "/checkpoint.bin");
+  EXPECT_EQ(stored.across, 0) << stored.first_problem;
+  EXPECT_EQ(stored.replay, stored.steps_after_first);
 }
 
 TEST_F(NetworkFaults, TenPercentLossAndFiftyMillisecondsDelayLoseNoTransition) {
