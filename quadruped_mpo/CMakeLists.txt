@@ -160,6 +160,9 @@ install(TARGETS quadruped_mpo_agent quadruped_mpo_experiment
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS train_move gait_symmetry evaluate export_policy RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # Gradient steps/s and env steps/s of the training loop per batch and condition (a program, not a test).
+add_executable(bench_checkpoint_memory bench/bench_checkpoint_memory.cpp)
+target_link_libraries(bench_checkpoint_memory quadruped_mpo_agent)
+install(TARGETS bench_checkpoint_memory RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 add_executable(bench_agent_loop bench/bench_agent_loop.cpp)
 target_link_libraries(bench_agent_loop quadruped_mpo_experiment)
 install(TARGETS bench_agent_loop RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -221,6 +224,7 @@ endif()
 # ---------------------------------------------------------------------------------------------
 add_library(quadruped_mpo_node_logic STATIC
   nodes/step_stream.cpp
+  nodes/sim_watch.cpp
   nodes/applied_action.cpp
   nodes/parameter_errors.cpp
   nodes/mirror_from_message.cpp
