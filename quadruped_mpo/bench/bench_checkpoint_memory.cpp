@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "quadruped_mpo/agent.h"
+#include "quadruped_mpo/agent/agent.h"
 
 namespace {
 
