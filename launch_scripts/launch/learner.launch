@@ -7,7 +7,7 @@
        train.launch and train_move: rosrun quadruped_mpo train_move with its help option. -->
   <arg name="seed" default="0" doc="learner and episode seeds"/>
   <arg name="condition" default="normal" doc="normal (MPO) | augmented (mirrored data, the paper's) | mirror_loss (a mirror penalty on the policy mean) | equivariant (a symmetrised policy and critic)"/>
-  <arg name="batch" default="256" doc="learner batch size"/>
+  <arg name="batch" default="preset" doc="learner batch size"/>
   <arg name="mode" default="lockstep" doc="lockstep (gradient steps between step and action) | free (a learner thread beside paced sims)"/>
   <arg name="sim_namespaces" default="root" doc="comma-separated namespaces of the sims; root: the root namespace's sim (e.g. root,sim1)"/>
   <arg name="max_environment_steps" default="0" doc="stop after the episode that reaches this many env steps; 0: until Ctrl-C"/>
@@ -19,19 +19,19 @@
   <!-- The learner's hyper-parameters: "preset" leaves a field at the preset's value (presets.h;
        the defaults are in MpoConfig / AgentConfig and the README). -->
   <arg name="preset" default="default" doc="default (what the walk ablation picked) | paper (the paper's MPO)"/>
-  <arg name="policy_layers" default="preset" doc="policy hidden sizes, e.g. 64,64 (default) or 256,256,256 (paper)"/>
-  <arg name="critic_layers" default="preset" doc="critic hidden sizes, e.g. 128,128 (default) or 512,512,256 (paper)"/>
-  <arg name="learning_rate" default="preset" doc="Adam rate of policy and critic (default 3e-4, paper 1e-4)"/>
-  <arg name="epsilon_mean" default="preset" doc="M-step mean KL bound of each action dimension (default 1e-2, paper 2.5e-3)"/>
-  <arg name="divide_epsilon_mean" default="preset" doc="true: compare each dimension's KL with epsilon_mean / 12 (both presets: false)"/>
-  <arg name="target_update_period" default="preset" doc="learner steps between target copies (default 100, paper 250)"/>
-  <arg name="init_stddev" default="preset" doc="initial policy stddev (0.7)"/>
-  <arg name="n_step" default="preset" doc="n-step return length (5)"/>
+  <arg name="policy_layers" default="preset" doc="policy hidden sizes A,B,..."/>
+  <arg name="critic_layers" default="preset" doc="critic hidden sizes A,B,..."/>
+  <arg name="learning_rate" default="preset" doc="Adam rate of policy and critic"/>
+  <arg name="epsilon_mean" default="preset" doc="M-step mean KL bound of each action dimension"/>
+  <arg name="divide_epsilon_mean" default="preset" doc="true: compare each dimension's KL with epsilon_mean / 12"/>
+  <arg name="target_update_period" default="preset" doc="learner steps between target copies"/>
+  <arg name="init_stddev" default="preset" doc="initial policy stddev"/>
+  <arg name="n_step" default="preset" doc="n-step return length"/>
   <arg name="exploration_correlation" default="preset" doc="AR(1) correlation of the exploration noise in [0, 1) (0: white)"/>
-  <arg name="learner_steps_per_env_step" default="preset" doc="gradient steps per env step (0: samples_per_insert / batch: 1/2 at batch 256)"/>
-  <arg name="min_replay_size" default="preset" doc="transitions before learning starts (1000)"/>
-  <arg name="evaluation_interval" default="preset" doc="training episodes between evaluation blocks (20; 0: none)"/>
-  <arg name="evaluation_episodes" default="preset" doc="episodes of a block, the first of one fixed set of start states (20)"/>
+  <arg name="learner_steps_per_env_step" default="preset" doc="gradient steps per env step (0: samples_per_insert / batch)"/>
+  <arg name="min_replay_size" default="preset" doc="transitions before learning starts"/>
+  <arg name="evaluation_interval" default="preset" doc="training episodes between evaluation blocks (0: none)"/>
+  <arg name="evaluation_episodes" default="preset" doc="episodes of a block, the first of one fixed set of start states"/>
   <arg name="learning" default="true" doc="false: act and store only, no gradient steps (benchmarks)"/>
   <arg name="threads" default="1" doc="threads of the learner's matrix products"/>
   <arg name="matmul_precision" default="float32" doc="float32 | bfloat16: the learner's large matrix products (bfloat16 needs a CPU with avx512_bf16)"/>
@@ -45,12 +45,12 @@
 
   <!-- ~condition also takes mirror_loss (a mirror penalty on the policy mean, weighted by
        mirror_loss_weight) and equivariant (symmetrised policy and critic): README, MPO section. -->
-  <arg name="mirror_loss_weight" default="preset" doc="weight of the mirror_loss condition's penalty (1)"/>
+  <arg name="mirror_loss_weight" default="preset" doc="weight of the mirror_loss condition's penalty"/>
   <node name="learner" pkg="quadruped_mpo" type="learner_node" output="screen" required="$(arg required)">
     <rosparam if="$(eval arg('config') not in ('', 'none'))" command="load" file="$(arg config)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="condition" value="$(arg condition)"/>
-    <param name="batch_size" value="$(arg batch)"/>
+    <param if="$(eval arg('batch') != 'preset')" name="batch_size" type="int" value="$(arg batch)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="sim_namespaces" type="str" value="$(eval ','.join(['' if s == 'root' else s for s in arg('sim_namespaces').split(',')]))"/>
     <param name="max_environment_steps" value="$(arg max_environment_steps)"/>

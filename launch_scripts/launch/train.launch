@@ -18,7 +18,7 @@
   <arg name="task" default="walk" doc="walk | run"/>
   <arg name="seed" default="0" doc="learner and episode seeds (sim k: seed + k)"/>
   <arg name="condition" default="normal" doc="normal (MPO) | augmented (mirrored data, the paper's) | mirror_loss (a mirror penalty on the policy mean) | equivariant (a symmetrised policy and critic)"/>
-  <arg name="batch" default="256" doc="learner batch size"/>
+  <arg name="batch" default="preset" doc="learner batch size"/>
   <arg name="mode" default="lockstep" doc="lockstep (the sim waits for each action: deterministic) | free (paced sims, a learner thread)"/>
   <arg name="pace" default="33.333" doc="free: sim steps per second (1000 per 30 s)"/>
   <arg name="rviz" default="false" doc="open rviz on the robot and its mirror image as they learn (implies visual)"/>

@@ -19,24 +19,23 @@ env_steps=${QUADRUPED_TRAIN_ENV_STEPS:-40000}
 # Two learner threads: 1.1-1.4x faster than one on a 2-core Zen 5, 8% slower on a 2-core Skylake
 # whose sim shared the second core (README, Benchmarks); the curve is the same for any count.
 threads=${QUADRUPED_TRAIN_THREADS:-2}
-echo "train: walk, augmented, batch 256, seed 0, ${env_steps} environment steps, ${threads} learner threads -> ${results}"
+echo "train: walk, augmented, the project's defaults, seed 0, ${env_steps} environment steps, ${threads} learner threads -> ${results}"
 
 # A fresh run each time (resume:=auto would continue an earlier one instead), through the ROS
 # graph: roslaunch starts a master if none runs, the sim in lockstep, the symmetry node and the
 # learner (the same Agent as the in-process runner train_move: same seed, same curve); the
 # learner ends the launch once the budget is reached, after its checkpoint. Every hyper-parameter
-# is the project's default (preset:=default; preset:=paper gives the paper's MPO): networks of
-# 64-64 / 128-128, Adam 3e-4, the mean KL bound 1e-2 per action dimension, target copies every 100
-# steps, canonical actions, and an evaluation block of 20 fixed start states every 20 episodes.
+# is the project's default (preset:=default, listed by `train_move --help`; preset:=paper gives the
+# paper's MPO).
 rm -rf "$results"
-roslaunch quadruped_launch train.launch task:=walk condition:=augmented batch:=256 seed:=0 \
+roslaunch quadruped_launch train.launch task:=walk condition:=augmented seed:=0 \
   max_environment_steps:="$env_steps" checkpoint_every_steps:=10000 threads:="$threads" output_dir:="$results"
 if ! grep -q "^reason=the budget was reached" "$results/done" 2>/dev/null; then
   echo "train: the learner did not finish its budget (see the log above and $results/done)" >&2
   exit 1
 fi
 # The in-process runner does the same run without ROS:
-#   rosrun quadruped_mpo train_move --task walk --condition augmented --batch-size 256 --seed 0 \
+#   rosrun quadruped_mpo train_move --task walk --condition augmented --seed 0 \
 #     --env-steps "$env_steps" --output-dir DIR
 
 # The learning curve as a picture, headless.

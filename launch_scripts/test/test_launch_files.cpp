@@ -133,7 +133,7 @@ TEST(LaunchFiles, TrainAndLearnerShareTheLearnersDefaults) {
   const ShellResult learner = runShell("roslaunch --dump-params quadruped_launch learner.launch");
   ASSERT_EQ(train.status, 0) << train.output;
   ASSERT_EQ(learner.status, 0) << learner.output;
-  for (const std::string name : {"condition", "batch_size", "seed", "preset", "mode", "checkpoint_every_steps",
+  for (const std::string name : {"condition", "seed", "preset", "mode", "checkpoint_every_steps",
                                  "threads", "matmul_precision", "statistics_period", "learning", "resume",
                                  "sim_namespaces"}) {
     EXPECT_EQ(param(train.output, "/learner/" + name), param(learner.output, "/learner/" + name)) << name;
@@ -141,8 +141,8 @@ TEST(LaunchFiles, TrainAndLearnerShareTheLearnersDefaults) {
   EXPECT_EQ(param(train.output, "/learner/condition"), "normal");
   // Hyper-parameters come from the preset (the learner's own defaults, train_move's): no launch
   // file sets them unless asked.
-  for (const std::string name : {"policy_layers", "critic_layers", "policy_learning_rate", "evaluation_interval",
-                                 "evaluation_episodes", "epsilon_mean", "num_samples"}) {
+  for (const std::string name : {"batch_size", "policy_layers", "critic_layers", "policy_learning_rate",
+                                 "evaluation_interval", "evaluation_episodes", "epsilon_mean", "num_samples"}) {
     EXPECT_EQ(param(train.output, "/learner/" + name), "(unset)") << name;
     EXPECT_EQ(param(learner.output, "/learner/" + name), "(unset)") << name;
   }
@@ -156,7 +156,6 @@ TEST(LaunchFiles, TrainAndLearnerShareTheLearnersDefaults) {
     return text.size() >= tail.size() && text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
   };
   EXPECT_TRUE(ends(line("--condition"), "(" + param(learner.output, "/learner/condition") + ")")) << line("--condition");
-  EXPECT_TRUE(ends(line("--batch-size"), "(" + param(learner.output, "/learner/batch_size") + ")")) << line("--batch-size");
   EXPECT_TRUE(ends(line("--seed"), "(" + param(learner.output, "/learner/seed") + ")")) << line("--seed");
 }
 

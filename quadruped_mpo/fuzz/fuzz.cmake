@@ -6,7 +6,9 @@
 # The libFuzzer binaries are development tools of a source checkout (fuzz.sh), never installed.
 #catkin_lint: ignore uninstalled_target
 # The fuzz helpers (src/quadruped_common/fuzz: input reader, corpus replay) are no package's
-# public headers: the fuzz targets and corpus tests of this repository include them by path.
+# public headers: the fuzz targets and corpus tests of this repository include them by path (a
+# source checkout of the whole repository, where every fuzz target and corpus test is built).
+#catkin_lint: ignore external_directory
 set(QUADRUPED_FUZZ_HELPERS ${CMAKE_CURRENT_SOURCE_DIR}/../src/quadruped_common/fuzz)
 option(QUADRUPED_FUZZ "Build the libFuzzer targets (needs clang; launch_scripts/scripts/fuzz.sh)" OFF)
 foreach(_fuzz_target fuzz_checkpoint fuzz_agent_steps fuzz_policy_file)
