@@ -272,6 +272,13 @@ def sbatch_line(option):
     return "#SBATCH " + option
 
 
+def settings_text(args):
+    """The preset's agent settings as the YAML file every run reads (train_move --config)."""
+    import yaml  # Debian's python3-yaml
+    return ("# run_study.py --preset %s: the agent settings of every run of this study\n" % args.preset +
+            yaml.safe_dump(args.settings, default_flow_style=None, sort_keys=False))
+
+
 def batch_script(args, grid, commands):
     """The job array: task i runs the grid's run i (the same train_move command as the local
     backend, with --resume), its output appended to the run's train.log."""
@@ -292,8 +299,8 @@ def batch_script(args, grid, commands):
              "# Every path here must be the same on every node (a shared file system)."]
     lines += [sbatch_line(option) for option in options]
     lines += ["set -euo pipefail",
-              "export OMP_NUM_THREADS=1",
-              'case "${SLURM_ARRAY_TASK_ID:?run_study: this is a Slurm array job script: submit it with sbatch}" in']
+              "export OMP_NUM_THREADS=1"]
+    lines += ['case "${SLURM_ARRAY_TASK_ID:?run_study: this is a Slurm array job script: submit it with sbatch}" in']
     for index, (g, cmd) in enumerate(zip(grid, commands)):
         run_dir = os.path.join(output_dir, run_name(*g))
         lines.append("  %d) run_dir=%s; cmd=(%s) ;;" % (index, shlex.quote(run_dir), " ".join(shlex.quote(c) for c in cmd)))
@@ -303,8 +310,19 @@ def batch_script(args, grid, commands):
               '  echo "run_study: ${cmd[0]} is not an executable on $(hostname): train_move must be on a file system'
               ' every node sees, under the same path" >&2',
               "  exit 2",
-              "fi",
-              'mkdir -p "$run_dir"',
+              "fi"]
+    if args.settings:
+        # The settings the runs read, written by the first task that finds them missing (a dry
+        # run's script stands on its own); the rename makes a half-written file impossible.
+        settings = shlex.quote(os.path.join(output_dir, SETTINGS_FILE))
+        lines += ["if [ ! -f %s ]; then" % settings,
+                  "  mkdir -p %s" % shlex.quote(output_dir),
+                  "  cat > %s.$SLURM_ARRAY_TASK_ID.$$ <<'RUN_STUDY_SETTINGS'" % settings]
+        lines += settings_text(args).rstrip("\n").split("\n")
+        lines += ["RUN_STUDY_SETTINGS",
+                  "  mv -f %s.$SLURM_ARRAY_TASK_ID.$$ %s" % (settings, settings),
+                  "fi"]
+    lines += ['mkdir -p "$run_dir"',
               'printf \'$ %s   # slurm job %s_%s on %s, restart %s\\n\' "${cmd[*]}" "${SLURM_ARRAY_JOB_ID:-?}" '
               '"$SLURM_ARRAY_TASK_ID" "$(hostname)" "${SLURM_RESTART_COUNT:-0}" >> "$run_dir/train.log"',
               'exec "${cmd[@]}" >> "$run_dir/train.log" 2>&1',
@@ -426,17 +444,16 @@ def main(argv):
                  % (args.tasks, args.batches, args.conditions, args.seeds))
     output_dir = os.path.abspath(args.output_dir) if args.backend == "slurm" else args.output_dir
     commands = [command(args, train_move, *g, os.path.join(output_dir, run_name(*g))) for g in grid]
-    os.makedirs(args.output_dir, exist_ok=True)
-    # The preset's agent settings, which every run reads (train_move --config; a dry run's script too).
-    if args.settings:
-        import yaml
-        with open(os.path.join(args.output_dir, SETTINGS_FILE + ".tmp"), "w") as f:
-            f.write("# run_study.py --preset %s: the agent settings of every run of this study\n" % args.preset)
-            yaml.safe_dump(args.settings, f, default_flow_style=None, sort_keys=False)
-        os.replace(os.path.join(args.output_dir, SETTINGS_FILE + ".tmp"), os.path.join(args.output_dir, SETTINGS_FILE))
     if args.backend == "slurm" and args.dry_run:
         submit_slurm(args, grid, commands)
         return 0
+
+    os.makedirs(args.output_dir, exist_ok=True)
+    # The preset's agent settings, which every run reads (train_move --config).
+    if args.settings:
+        with open(os.path.join(args.output_dir, SETTINGS_FILE + ".tmp"), "w") as f:
+            f.write(settings_text(args))
+        os.replace(os.path.join(args.output_dir, SETTINGS_FILE + ".tmp"), os.path.join(args.output_dir, SETTINGS_FILE))
 
     # The grid, its budgets and settings, for the record (and the plot's title).
     manifest = {key: getattr(args, key) for key in PRESET_GRID_KEYS + PRESET_RUN_KEYS + OVERRIDE_KEYS}
