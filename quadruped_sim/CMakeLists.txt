@@ -8,7 +8,7 @@ project(quadruped_sim)
 # quadruped_common: the episode seeds the learner uses too (seeds.h).
 find_package(catkin REQUIRED COMPONENTS
   quadruped_common dynamic_reconfigure geometry_msgs nav_msgs quadruped_msgs roscpp rosgraph_msgs sensor_msgs std_msgs
-  std_srvs tf2_msgs)
+  std_srvs tf2_eigen tf2_msgs)
 # MuJoCo 2.2 (Debian's libmujoco-dev) provides the imported target mujoco::mujoco; catkin_package
 # exports plain variables, so they are filled from the target.
 # (GLVND: the OpenGL that MuJoCo's config looks for, chosen here to keep CMake quiet about it.)

@@ -28,6 +28,7 @@
   <build_depend>sensor_msgs</build_depend>
   <build_depend>std_msgs</build_depend>
   <build_depend>std_srvs</build_depend>
+  <build_depend>tf2_eigen</build_depend>
   <build_depend>tf2_msgs</build_depend>
   <exec_depend>roscpp</exec_depend>
   <exec_depend>dynamic_reconfigure</exec_depend>
@@ -38,6 +39,7 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
+  <exec_depend>tf2_eigen</exec_depend>
   <exec_depend>tf2_msgs</exec_depend>
 
   <!-- Tests: URDF forward kinematics against MuJoCo -->

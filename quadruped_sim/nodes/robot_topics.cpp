@@ -1,5 +1,7 @@
 #include "robot_topics.h"
 
+#include <tf2_eigen/tf2_eigen.h>
+
 #include <map>
 #include <stdexcept>
 
@@ -172,19 +174,10 @@ tf2_msgs::TFMessage RobotTopics::frozenTree() const {
   std::map<std::string, double> angles;
   for (size_t i = 0; i < joint_state_.name.size(); ++i) angles[joint_state_.name[i]] = joint_state_.position[i];
   for (const JointFrames::Frame& frame : joint_frames_->at(angles)) {
-    geometry_msgs::TransformStamped t;
+    geometry_msgs::TransformStamped t = tf2::eigenToTransform(frame.transform);
     t.header.stamp = base_tf_.header.stamp;
     t.header.frame_id = config_.frame_prefix + frame.parent;
     t.child_frame_id = config_.frame_prefix + frame.child;
-    const Eigen::Vector3d p = frame.transform.translation();
-    const Eigen::Quaterniond q(frame.transform.linear());
-    t.transform.translation.x = p.x();
-    t.transform.translation.y = p.y();
-    t.transform.translation.z = p.z();
-    t.transform.rotation.w = q.w();
-    t.transform.rotation.x = q.x();
-    t.transform.rotation.y = q.y();
-    t.transform.rotation.z = q.z();
     tree.transforms.push_back(t);
   }
   return tree;
