@@ -2,10 +2,8 @@
 
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
-#include "quadruped_mpo/core/random_normal.h"
 #include "quadruped_common/seeds.h"
 
 namespace quadruped_mpo {

@@ -60,8 +60,10 @@ struct ConditionSwitch {
   Condition which;
   bool on() const { return *condition == which; }
 };
-inline std::string fieldCheckFailure(FieldCheck, const ConditionSwitch<Condition>&) { return {}; }
-inline std::string fieldCheckFailure(FieldCheck, const ConditionSwitch<const Condition>&) { return {}; }
+template <typename Value>
+std::string fieldCheckFailure(FieldCheck, const ConditionSwitch<Value>&) {
+  return {};
+}
 
 // Calls visit(info, field) for every MpoConfig field in describe(MpoConfig)'s order (the
 // checkpoint fingerprint's: do not reorder). Config is MpoConfig or const MpoConfig.
