@@ -14,11 +14,11 @@
        Headless (the default) starts only what the learner needs: the sims' bundled steps and
        /clock and the mirror map; rviz:=true (or visual:=true) adds the robot topics, the
        robot_state_publishers and the mirrored twin.
-       The defaults are the learner's and train_move's (MpoConfig, AgentConfig, presets.h). -->
+       The arguments are the graph's and the run's; the learner's hyper-parameters and its other
+       private parameters come from config:=FILE.yaml (learner.launch). -->
   <arg name="task" default="walk" doc="walk | run"/>
   <arg name="seed" default="0" doc="learner and episode seeds (sim k: seed + k)"/>
   <arg name="condition" default="normal" doc="normal (MPO) | augmented (mirrored data, the paper's) | mirror_loss (a mirror penalty on the policy mean) | equivariant (a symmetrised policy and critic)"/>
-  <arg name="batch" default="preset" doc="learner batch size"/>
   <arg name="mode" default="lockstep" doc="lockstep (the sim waits for each action: deterministic) | free (paced sims, a learner thread)"/>
   <arg name="pace" default="33.333" doc="free: sim steps per second (1000 per 30 s)"/>
   <arg name="rviz" default="false" doc="open rviz on the robot and its mirror image as they learn (implies visual)"/>
@@ -26,37 +26,13 @@
   <arg name="remote_sims" default="none" doc="comma-separated namespaces of sims launched elsewhere under this master; none: no remote sims"/>
   <arg name="episode_steps" default="1000" doc="environment steps per episode"/>
   <arg name="max_environment_steps" default="20000" doc="stop after the episode that reaches this many env steps; 0: until Ctrl-C"/>
-  <arg name="max_gradient_steps" default="0" doc="stop after this many gradient steps; 0: no limit"/>
   <arg name="output_dir" default="$(eval (optenv('ROS_HOME', '') or env('HOME') + '/.ros') + '/quadruped_train')" doc="checkpoint, learning curve, configuration and done file; default: quadruped_train under ROS_HOME (~/.ros when unset)"/>
   <arg name="resume" default="none" doc="none: afresh | auto: output_dir's checkpoint if any | a checkpoint file"/>
   <arg name="overwrite" default="false" doc="resume none: replace the run output_dir holds (false: such a directory is refused)"/>
-  <arg name="checkpoint_every_steps" default="20000" doc="env steps between periodic checkpoints (0: only at the end)"/>
-  <!-- The learner's hyper-parameters, as learner.launch documents them: "preset" keeps the
-       preset's value; config:=FILE.yaml sets any learner parameter (the arguments win over it). -->
-  <arg name="preset" default="default" doc="default (what the walk ablation picked) | paper (the paper's MPO)"/>
-  <arg name="config" default="none" doc="YAML file of learner parameters, loaded into the learner's private namespace (none: no file)"/>
+  <arg name="config" default="none" doc="YAML file of learner parameters (a preset such as quadruped_launch config/paper.yaml, or your own), loaded into the learner's private namespace (none: no file)"/>
   <arg name="action_space" default="canonical" doc="canonical: the policy's [-1, 1] spans each actuator's range | raw: clipped"/>
-  <arg name="policy_layers" default="preset" doc="see learner.launch"/>
-  <arg name="critic_layers" default="preset" doc="see learner.launch"/>
-  <arg name="learning_rate" default="preset" doc="see learner.launch"/>
-  <arg name="epsilon_mean" default="preset" doc="see learner.launch"/>
-  <arg name="divide_epsilon_mean" default="preset" doc="see learner.launch"/>
-  <arg name="target_update_period" default="preset" doc="see learner.launch"/>
-  <arg name="init_stddev" default="preset" doc="see learner.launch"/>
-  <arg name="n_step" default="preset" doc="see learner.launch"/>
-  <arg name="exploration_correlation" default="preset" doc="see learner.launch"/>
-  <arg name="learner_steps_per_env_step" default="preset" doc="see learner.launch"/>
-  <arg name="min_replay_size" default="preset" doc="see learner.launch"/>
-  <arg name="evaluation_interval" default="preset" doc="see learner.launch"/>
-  <arg name="evaluation_episodes" default="preset" doc="see learner.launch"/>
-  <arg name="learning" default="true" doc="false: act and store only, no gradient steps (benchmarks)"/>
-  <arg name="threads" default="1" doc="threads of the learner's matrix products"/>
-  <arg name="matmul_precision" default="float32" doc="float32 | bfloat16: the learner's large matrix products (bfloat16 needs a CPU with avx512_bf16)"/>
   <arg name="publish_rate" default="30" doc="visual: Hz (wall) of the sims' robot topics and tf"/>
-  <arg name="statistics_period" default="1.0" doc="s (wall) between periodic statistics messages; 0: one per episode only"/>
   <arg name="required" default="true" doc="the learner's exit ends the launch (roslaunch itself exits 0 then; roslaunch_checked.py exits 1 when the learner failed)"/>
-  <arg name="wait_for_subscribers" default="0" doc="learner: hold the start until this many listen to statistics"/>
-  <arg name="action_subscribers" default="1" doc="learner: ... and until this many listen to each sim's action topic (the sim itself, +1 for each recorder or echo of it)"/>
   <!-- record:=true: the learner itself writes every step it trains on and every action it sends to
        the bag (lossless under load), with its options and robot_description, for train_from_bag
        (offline training: rosrun quadruped_mpo train_from_bag with the bag and an output directory). -->
@@ -119,43 +95,17 @@
     <arg name="twin" value="$(arg visual_on)"/>
   </include>
 
-  <!-- condition:=mirror_loss | equivariant as well (learner.launch) -->
-  <arg name="mirror_loss_weight" default="preset" doc="see learner.launch"/>
   <include file="$(find quadruped_launch)/launch/learner.launch">
     <arg name="seed" value="$(arg seed)"/>
     <arg name="condition" value="$(arg condition)"/>
-    <arg name="batch" value="$(arg batch)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="sim_namespaces" value="$(arg sim_namespaces)"/>
     <arg name="max_environment_steps" value="$(arg max_environment_steps)"/>
-    <arg name="max_gradient_steps" value="$(arg max_gradient_steps)"/>
     <arg name="output_dir" value="$(arg output_dir)"/>
     <arg name="resume" value="$(arg resume)"/>
     <arg name="overwrite" value="$(arg overwrite)"/>
-    <arg name="checkpoint_every_steps" value="$(arg checkpoint_every_steps)"/>
-    <arg name="preset" value="$(arg preset)"/>
     <arg name="config" value="$(arg config)"/>
-    <arg name="policy_layers" value="$(arg policy_layers)"/>
-    <arg name="critic_layers" value="$(arg critic_layers)"/>
-    <arg name="learning_rate" value="$(arg learning_rate)"/>
-    <arg name="epsilon_mean" value="$(arg epsilon_mean)"/>
-    <arg name="divide_epsilon_mean" value="$(arg divide_epsilon_mean)"/>
-    <arg name="target_update_period" value="$(arg target_update_period)"/>
-    <arg name="init_stddev" value="$(arg init_stddev)"/>
-    <arg name="n_step" value="$(arg n_step)"/>
-    <arg name="exploration_correlation" value="$(arg exploration_correlation)"/>
-    <arg name="learner_steps_per_env_step" value="$(arg learner_steps_per_env_step)"/>
-    <arg name="min_replay_size" value="$(arg min_replay_size)"/>
-    <arg name="evaluation_interval" value="$(arg evaluation_interval)"/>
-    <arg name="evaluation_episodes" value="$(arg evaluation_episodes)"/>
-    <arg name="mirror_loss_weight" value="$(arg mirror_loss_weight)"/>
-    <arg name="learning" value="$(arg learning)"/>
-    <arg name="threads" value="$(arg threads)"/>
-    <arg name="matmul_precision" value="$(arg matmul_precision)"/>
-    <arg name="statistics_period" value="$(arg statistics_period)"/>
     <arg name="required" value="$(arg required)"/>
-    <arg name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
-    <arg name="action_subscribers" value="$(arg action_subscribers)"/>
     <arg name="record_bag" value="$(eval arg('bag') if arg('record') else 'none')"/>
     <arg name="record_topics" value="$(eval '/clock,/tf,/tf_static,joint_states,mirrored/joint_states' if arg('record') and arg('record_viz') else 'none')"/>
   </include>

@@ -25,11 +25,13 @@ echo "train: walk, augmented, the project's defaults, seed 0, ${env_steps} envir
 # graph: roslaunch starts a master if none runs, the sim in lockstep, the symmetry node and the
 # learner (the same Agent as the in-process runner train_move: same seed, same curve); the
 # learner ends the launch once the budget is reached, after its checkpoint. Every hyper-parameter
-# is the project's default (preset:=default, listed by `train_move --help`; preset:=paper gives the
-# paper's MPO).
+# is the project's default (`train_move --help` lists them; config:=.../config/paper.yaml gives the
+# paper's MPO); the learner's threads and checkpoint cadence come from this run's config file.
 rm -rf "$results"
+mkdir -p "$results"
+printf 'threads: %s\ncheckpoint_every_steps: 10000\n' "$threads" >"$results/learner.yaml"
 roslaunch quadruped_launch train.launch task:=walk condition:=augmented seed:=0 \
-  max_environment_steps:="$env_steps" checkpoint_every_steps:=10000 threads:="$threads" output_dir:="$results"
+  max_environment_steps:="$env_steps" config:="$results/learner.yaml" output_dir:="$results"
 if ! grep -q "^reason=the budget was reached" "$results/done" 2>/dev/null; then
   echo "train: the learner did not finish its budget (see the log above and $results/done)" >&2
   exit 1

@@ -22,6 +22,7 @@
 
 #include "quadruped_mpo/agent/agent.h"
 #include "quadruped_mpo/agent/checkpoint_config.h"
+#include "quadruped_mpo/agent/config_file.h"
 #include "quadruped_mpo/experiment/experiment.h"
 #include "quadruped_symmetry/move_mirror.h"
 #include "sim_client.h"
@@ -167,40 +168,21 @@ inline std::map<std::string, std::string> agentSettings(const std::string& confi
   return settings;
 }
 
-inline std::vector<int> parseLayers(const std::string& text) {
-  std::vector<int> layers;
-  for (const std::string& part : splitFields(text)) layers.push_back(std::stoi(part));
-  return layers;
-}
-
-// The in-process run that the graph's run must equal: the settings the .test gives both, from
-// the test node's private parameters (the same names as train.launch's arguments).
+// The in-process run that the graph's run must equal: the .test gives both the same settings,
+// the learner's config file (~config, train.launch's config:=) and the graph's arguments
+// (~condition, ~seed, ~episode_steps).
 inline quadruped_mpo::ExperimentConfig inProcessConfig(const ros::NodeHandle& pnh, const std::string& output_dir,
                                                        std::int64_t environment_steps) {
   quadruped_mpo::ExperimentConfig config;
-  std::string condition = "normal", policy = "256,256,256", critic = "512,512,256";
-  int seed = 0, batch = 256, min_replay = 1000, evaluation_interval = 10, evaluation_episodes = 1, episode_steps = 1000;
-  double learning_rate = 1e-4;
+  std::string config_file, condition = "normal";
+  int seed = 0, episode_steps = 1000;
+  pnh.getParam("config", config_file);
   pnh.getParam("condition", condition);
-  pnh.getParam("policy_layers", policy);
-  pnh.getParam("critic_layers", critic);
   pnh.getParam("seed", seed);
-  pnh.getParam("batch", batch);
-  pnh.getParam("min_replay_size", min_replay);
-  pnh.getParam("evaluation_interval", evaluation_interval);
   pnh.getParam("episode_steps", episode_steps);
-  pnh.getParam("evaluation_episodes", evaluation_episodes);
-  pnh.getParam("learning_rate", learning_rate);
+  if (!config_file.empty()) quadruped_mpo::applyConfigFile(config_file, &config.agent);
   config.agent.mpo.condition = quadruped_mpo::parseCondition(condition);
-  config.agent.mpo.policy_layers = parseLayers(policy);
-  config.agent.mpo.critic_layers = parseLayers(critic);
   config.agent.mpo.seed = static_cast<std::uint64_t>(seed);
-  config.agent.mpo.batch_size = batch;
-  config.agent.mpo.min_replay_size = min_replay;
-  config.agent.evaluation_interval = evaluation_interval;
-  config.agent.evaluation_episodes = evaluation_episodes;
-  config.agent.mpo.policy_learning_rate = static_cast<float>(learning_rate);
-  config.agent.mpo.critic_learning_rate = static_cast<float>(learning_rate);
   config.episode_steps = episode_steps;
   config.environment_step_budget = environment_steps;
   config.output_dir = output_dir;

@@ -8,6 +8,10 @@
 
 #include <algorithm>
 #include <fstream>
+#include <iterator>
+#include <map>
+#include <regex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -86,6 +90,32 @@ TEST(LaunchFiles, EveryArgumentIsDocumentedAndNoneLooksRequired) {
   EXPECT_GE(checked, 4);
 }
 
+// The arguments a user gives train.launch and learner.launch (those with a default): the graph's
+// and the run's. Everything else the learner takes comes from config:=, so no hyper-parameter is
+// declared in a launch file beside its field table.
+TEST(LaunchFiles, TrainAndLearnerTakeOnlyTheGraphsArguments) {
+  const std::map<std::string, std::set<std::string>> expected{
+      {"train.launch",
+       {"task", "seed", "condition", "mode", "pace", "rviz", "visual", "num_sims", "remote_sims", "episode_steps",
+        "action_space", "publish_rate", "max_environment_steps", "output_dir", "resume", "overwrite", "required",
+        "record", "bag", "record_viz", "config"}},
+      {"learner.launch",
+       {"seed", "condition", "mode", "sim_namespaces", "max_environment_steps", "output_dir", "resume", "overwrite",
+        "required", "record_bag", "record_topics", "config"}},
+  };
+  for (const auto& [file, names] : expected) {
+    std::ifstream in(std::string(QUADRUPED_LAUNCH_DIR) + "/" + file);
+    ASSERT_TRUE(in) << file;
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::set<std::string> found;
+    const std::regex argument("<arg name=\"([a-z_]+)\" default=");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), argument); it != std::sregex_iterator(); ++it) {
+      found.insert((*it)[1]);
+    }
+    EXPECT_EQ(found, names) << file;
+  }
+}
+
 TEST(LaunchFiles, TrainRefusesAnUnsupportedNumberOfSimsByName) {
   for (const std::string n : {"0", "5", "two"}) {
     const ShellResult r = runShell(kNoMaster + "timeout 60 roslaunch quadruped_launch train.launch num_sims:=" + n);
@@ -133,16 +163,17 @@ TEST(LaunchFiles, TrainAndLearnerShareTheLearnersDefaults) {
   const ShellResult learner = runShell("roslaunch --dump-params quadruped_launch learner.launch");
   ASSERT_EQ(train.status, 0) << train.output;
   ASSERT_EQ(learner.status, 0) << learner.output;
-  for (const std::string name : {"condition", "seed", "preset", "mode", "checkpoint_every_steps",
-                                 "threads", "matmul_precision", "statistics_period", "learning", "resume",
-                                 "sim_namespaces"}) {
+  for (const std::string name : {"condition", "seed", "mode", "resume", "sim_namespaces", "max_environment_steps"}) {
+    if (name == "max_environment_steps") continue;  // train.launch's default is a short run
     EXPECT_EQ(param(train.output, "/learner/" + name), param(learner.output, "/learner/" + name)) << name;
   }
   EXPECT_EQ(param(train.output, "/learner/condition"), "normal");
-  // Hyper-parameters come from the preset (the learner's own defaults, train_move's): no launch
-  // file sets them unless asked.
+  // The learner's other parameters keep the node's own defaults (train_move's): no launch file
+  // sets them; config:= does.
   for (const std::string name : {"batch_size", "policy_layers", "critic_layers", "policy_learning_rate",
-                                 "evaluation_interval", "evaluation_episodes", "epsilon_mean", "num_samples"}) {
+                                 "evaluation_interval", "evaluation_episodes", "epsilon_mean", "num_samples",
+                                 "preset", "checkpoint_every_steps", "threads", "matmul_precision",
+                                 "statistics_period", "learning"}) {
     EXPECT_EQ(param(train.output, "/learner/" + name), "(unset)") << name;
     EXPECT_EQ(param(learner.output, "/learner/" + name), "(unset)") << name;
   }
@@ -247,19 +278,23 @@ TEST(LaunchFiles, RoslaunchCheckedExitsNonZeroWhenTheLearnerFails) {
   const std::string dir = ::testing::TempDir() + "quadruped_roslaunch_checked";
   runShell("rm -rf " + dir);
   const std::string checked = "rosrun quadruped_launch roslaunch_checked.py";
-  // A bad learner parameter: the learner ends at start-up, and with it (required) the launch.
-  const ShellResult failed = runShell(trainCommand(checked, dir + "/failed", "batch:=-5"));
+  runShell("mkdir -p " + dir);
+  // A bad learner parameter in the config file: the learner ends at start-up, and with it
+  // (required) the launch.
+  std::ofstream(dir + "/bad.yaml") << "batch_size: -5\n";
+  const std::string bad = "config:=" + dir + "/bad.yaml";
+  const ShellResult failed = runShell(trainCommand(checked, dir + "/failed", bad));
   EXPECT_EQ(failed.status, 1) << failed.output;
   EXPECT_NE(failed.output.find("parameter ~batch_size = -5 is invalid"), std::string::npos) << failed.output;
-  EXPECT_NE(failed.output.find("batch:="), std::string::npos) << failed.output;
   EXPECT_EQ(failed.output.find("MpoConfig"), std::string::npos) << failed.output;
   EXPECT_NE(failed.output.find("roslaunch_checked: node learner"), std::string::npos) << failed.output;
   // Plain roslaunch says 0 for the same run: why the wrapper exists.
-  const ShellResult plain = runShell(trainCommand("roslaunch", dir + "/plain", "batch:=-5"));
+  const ShellResult plain = runShell(trainCommand("roslaunch", dir + "/plain", bad));
   EXPECT_EQ(plain.status, 0) << plain.output;
   // A run that reaches its budget: 0, though roslaunch then stops every other node.
-  const ShellResult ok =
-      runShell(trainCommand(checked, dir + "/ok", "max_environment_steps:=200 episode_steps:=100 evaluation_interval:=0"));
+  std::ofstream(dir + "/no_evaluation.yaml") << "evaluation_interval: 0\n";
+  const std::string short_run = "max_environment_steps:=200 episode_steps:=100 config:=" + dir + "/no_evaluation.yaml";
+  const ShellResult ok = runShell(trainCommand(checked, dir + "/ok", short_run));
   EXPECT_EQ(ok.status, 0) << ok.output;
   EXPECT_EQ(runShell("grep -q '^reason=the budget was reached' " + dir + "/ok/done").status, 0) << ok.output;
   // Each node says in one INFO line what it was given; each parameter's value is DEBUG only.
@@ -270,8 +305,7 @@ TEST(LaunchFiles, RoslaunchCheckedExitsNonZeroWhenTheLearnerFails) {
   }
   EXPECT_NE(ok.output.find("~max_environment_steps = 200"), std::string::npos) << ok.output;
   // Into the same directory again: refused, naming the run and how to resume or replace it.
-  const ShellResult again =
-      runShell(trainCommand(checked, dir + "/ok", "max_environment_steps:=200 episode_steps:=100 evaluation_interval:=0"));
+  const ShellResult again = runShell(trainCommand(checked, dir + "/ok", short_run));
   EXPECT_EQ(again.status, 1) << again.output;
   EXPECT_NE(again.output.find("already holds a run"), std::string::npos) << again.output;
   EXPECT_NE(again.output.find("resume:=auto"), std::string::npos) << again.output;

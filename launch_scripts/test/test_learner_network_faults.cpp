@@ -143,14 +143,14 @@ class NetworkFaults : public TwoHosts {
     ASSERT_EQ(started, "") << logs();
     statistics_ = std::make_unique<StatisticsLog>();
     out_ = dir_ + "/run";
-    std::ofstream(dir_ + "/learner.yaml") << "answer_timeout: " << kAnswerTimeout << "\n";
+    std::ofstream(dir_ + "/learner.yaml") << "answer_timeout: " << kAnswerTimeout << "\n"
+                                          << "checkpoint_every_steps: 0\nbatch_size: 16\npolicy_layers: [16]\n"
+                                             "critic_layers: [16]\nmin_replay_size: 50\nevaluation_interval: 0\n"
+                                             "statistics_period: 1\nwait_for_subscribers: 1\naction_subscribers: 2\n";
     train_ = onHost("train_a", ns_a_, address_a_,
                     {"roslaunch", "--wait", "quadruped_launch", "train.launch", "remote_sims:=simb",
                      "max_environment_steps:=0", "episode_steps:=" + std::to_string(kEpisodeSteps),
-                     "checkpoint_every_steps:=0", "batch:=16", "policy_layers:=16", "critic_layers:=16",
-                     "min_replay_size:=50", "evaluation_interval:=0", "statistics_period:=1", "publish_rate:=10",
-                     "wait_for_subscribers:=1", "action_subscribers:=2", "record:=true",
-                     "config:=" + dir_ + "/learner.yaml", "output_dir:=" + out_});
+                     "publish_rate:=10", "record:=true", "config:=" + dir_ + "/learner.yaml", "output_dir:=" + out_});
     ASSERT_TRUE(spinUntil([&] { return watch_->hearsSim0(); }, 60.0)) << "sim 0 not heard on host B\n" << logs();
     ASSERT_TRUE(spinUntil([&] { return simbEpisodesEnded() >= 1; }, 90.0)) << "simb ran no episode\n" << logs();
     learner_uri_ = nodeUri("/learner");

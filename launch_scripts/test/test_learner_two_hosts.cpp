@@ -17,6 +17,7 @@
 #include <ros/ros.h>
 
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <set>
 #include <string>
@@ -52,12 +53,13 @@ TEST_F(LearnerTwoHosts, ARemoteSimsStepsReachTheLearnerAndItsActionsComeBack) {
 
   // Host A: train.launch with simb as a remote sim (sim 0 heard here once it is up: see below); it ends when the budget is reached.
   const std::string out = dir_ + "/run";
+  std::ofstream(dir_ + "/learner.yaml") << "batch_size: 16\npolicy_layers: [16]\ncritic_layers: [16]\nmin_replay_size: 50\n"
+                                           "evaluation_interval: 0\nstatistics_period: 0\nwait_for_subscribers: 1\n"
+                                           "action_subscribers: 2\n";
   const size_t train = onHost("train_a", ns_a_, address_a_,
                          {"roslaunch", "--wait", "quadruped_launch", "train.launch", "remote_sims:=simb",
                           "max_environment_steps:=" + std::to_string(kBudget), "episode_steps:=" + std::to_string(kEpisodeSteps),
-                          "condition:=augmented", "batch:=16", "policy_layers:=16", "critic_layers:=16",
-                          "min_replay_size:=50", "evaluation_interval:=0", "statistics_period:=0", "publish_rate:=10",
-                          "wait_for_subscribers:=1", "action_subscribers:=2",
+                          "condition:=augmented", "publish_rate:=10", "config:=" + dir_ + "/learner.yaml",
                           "output_dir:=" + out});
   // The learner holds its start until the statistics have a listener: sim 0 is heard here first,
   // so that none of its steps goes by unheard. It also holds it until two listen to each sim's

@@ -32,8 +32,9 @@ graph_pids() {
 measure() {
   local name=$1
   shift
+  echo "statistics_period: 0" >"$work/learner.yaml"
   roslaunch -p "$port" quadruped_launch train.launch output_dir:="$work/$name" max_environment_steps:=0 \
-    statistics_period:=0 "$@" >"$work/$name.log" 2>&1 &
+    config:="$work/learner.yaml" "$@" >"$work/$name.log" 2>&1 &
   launch_pid=$!
   sleep "$warmup"
   local pids

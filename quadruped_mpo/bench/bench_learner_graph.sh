@@ -28,13 +28,16 @@ trap 'rm -rf "$work"' EXIT
 # A value of the learner's done marker.
 field() { sed -n "s/^$2=//p" "$1/done"; }
 
-# One run of train.launch with extra arguments; its log in $work/NAME.log.
+# One run of train.launch: NAME, the learner's settings beyond the benchmark's sizes (YAML lines,
+# '' for none; written to $work/NAME.yaml for config:=), then train.launch arguments; its log in
+# $work/NAME.log.
 run() {
-  local name=$1
-  shift
+  local name=$1 settings=$2
+  shift 2
+  printf 'evaluation_interval: 0\npolicy_layers: [%s]\ncritic_layers: [%s]\nbatch_size: %s\nstatistics_period: 0\n%s\n' \
+    "$policy" "$critic" "$batch" "$settings" >"$work/$name.yaml"
   if ! roslaunch -p "$port" quadruped_launch train.launch output_dir:="$work/$name" episode_steps:=1000 \
-      evaluation_interval:=0 policy_layers:="$policy" critic_layers:="$critic" batch:="$batch" \
-      statistics_period:=0 "$@" >"$work/$name.log" 2>&1 || [ ! -f "$work/$name/done" ]; then
+      config:="$work/$name.yaml" "$@" >"$work/$name.log" 2>&1 || [ ! -f "$work/$name/done" ]; then
     echo "bench_learner_graph: run '$name' failed; its log:" >&2
     tail -30 "$work/$name.log" >&2
     exit 1
@@ -43,14 +46,14 @@ run() {
 
 echo "bench_learner_graph: $steps env steps per run, networks $policy / $critic, batch $batch, $(nproc) cores"
 
-run off max_environment_steps:="$steps" learning:=false
+run off 'learning: false' max_environment_steps:="$steps"
 printf '1. lockstep, learning off:  %8.1f env steps/s through the graph\n' "$(field "$work/off" environment_steps_per_second)"
 
 # The same with two sims feeding the learner at once (each one of the agent's actors).
-run off2 max_environment_steps:="$steps" learning:=false num_sims:=2
+run off2 'learning: false' max_environment_steps:="$steps" num_sims:=2
 printf '1b. the same, two sims:     %8.1f env steps/s through the graph\n' "$(field "$work/off2" environment_steps_per_second)"
 
-run lockstep max_environment_steps:="$steps"
+run lockstep '' max_environment_steps:="$steps"
 printf '2. lockstep, learning on:   %8.1f env steps/s, %7.2f gradient steps/s (%s gradient steps)\n' \
   "$(field "$work/lockstep" environment_steps_per_second)" "$(field "$work/lockstep" gradient_steps_per_second)" \
   "$(field "$work/lockstep" gradient_steps)"
@@ -58,7 +61,7 @@ printf '2. lockstep, learning on:   %8.1f env steps/s, %7.2f gradient steps/s (%
 # Free-running: min replay reached after 1000 steps (30 s at the pace) would leave little time;
 # start learning at 200 transitions instead.
 free_steps=$(awk -v s="$free_seconds" 'BEGIN { printf "%d", s * 1000 / 30 }')
-run free mode:=free max_environment_steps:="$free_steps" min_replay_size:=200
+run free 'min_replay_size: 200' mode:=free max_environment_steps:="$free_steps"
 printf '3. free, sim paced 33.3/s:  %8.1f env steps/s, %7.2f gradient steps/s on the learner thread\n' \
   "$(field "$work/free" environment_steps_per_second)" "$(field "$work/free" gradient_steps_per_second)"
 

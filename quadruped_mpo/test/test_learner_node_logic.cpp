@@ -243,7 +243,7 @@ TEST(AppliedAction, OnlyTheLearnersOwnAnswerToTheStepBeforeIsItsOwn) {
   EXPECT_NE(foreignAnswer(9, 7, answer, 7, answer).find("unknown"), std::string::npos);
 }
 
-TEST(ParameterErrors, TheAgentsChecksAreSaidAsTheParametersAndTheirLaunchArguments) {
+TEST(ParameterErrors, TheAgentsChecksAreSaidAsTheParameters) {
   quadruped_mpo::AgentConfig config;
   config.mpo.batch_size = -5;
   std::string message;
@@ -253,15 +253,12 @@ TEST(ParameterErrors, TheAgentsChecksAreSaidAsTheParametersAndTheirLaunchArgumen
     message = quadruped_mpo_node::asParameterMessage(e.what());
   }
   EXPECT_EQ(message.rfind("parameter ~batch_size = -5 is invalid", 0), 0u) << message;
-  EXPECT_NE(message.find("batch:="), std::string::npos) << message;
   EXPECT_EQ(message.find("MpoConfig"), std::string::npos) << message;
-  // A field set under its own name: the parameter alone; an agent field likewise.
+  // An agent field is said as its parameter too.
   EXPECT_EQ(quadruped_mpo_node::asParameterMessage("MpoConfig.n_step = 0 is invalid: must be >= 1"),
             "parameter ~n_step = 0 is invalid: must be >= 1");
   EXPECT_EQ(quadruped_mpo_node::asParameterMessage("AgentConfig.evaluation_interval = -1 is invalid: x"),
             "parameter ~evaluation_interval = -1 is invalid: x");
-  EXPECT_NE(quadruped_mpo_node::asParameterMessage("MpoConfig.policy_learning_rate = 0 is invalid: x").find("learning_rate:="),
-            std::string::npos);
   EXPECT_EQ(quadruped_mpo_node::asParameterMessage("something else"), "something else");
 }
 
