@@ -20,8 +20,8 @@ add_library(${PROJECT_NAME}
 target_include_directories(${PROJECT_NAME} PUBLIC include)
 target_compile_features(${PROJECT_NAME} PUBLIC cxx_std_17)
 
-# ROS glue: the one parameter reader of the three nodes (strict types, each value logged, unknown
-# parameters warned).
+# ROS glue: the nodes' one parameter reader (strict types, each value logged, unknown parameters
+# warned), which reads their parameter tables (param_table.h); their one main() is node_main.h.
 add_library(quadruped_param_reader src/param_reader.cpp)
 # roscpp's headers are the nodes' own (each adds catkin_INCLUDE_DIRS), not exported from here.
 target_include_directories(quadruped_param_reader PUBLIC include)
@@ -37,6 +37,7 @@ install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_quadruped_common test/test_atomic_file.cpp test/test_csv_writer.cpp test/test_param_summary.cpp)
+  catkin_add_gtest(test_quadruped_common test/test_atomic_file.cpp test/test_csv_writer.cpp test/test_param_summary.cpp
+    test/test_param_table.cpp)
   target_link_libraries(test_quadruped_common ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
 endif()

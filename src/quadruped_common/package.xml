@@ -4,7 +4,8 @@
   <version>0.1.0</version>
   <description>
     What the quadruped packages share and no single one owns: crash-safe file writing with
-    checksums (checkpoints, learning curves) and CSV output. ROS-free.
+    checksums (checkpoints, learning curves) and CSV output (ROS-free), and the nodes' parameter
+    tables, help, parameter reader and main() (the reader and main are ROS glue).
   </description>
   <maintainer email="quadruped-mirror@example.com">Quadruped symmetry team</maintainer>
   <license>BSD</license>

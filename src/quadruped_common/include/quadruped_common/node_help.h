@@ -1,5 +1,6 @@
 // --help for the nodes: a node that is asked for help prints its private parameters with their
-// defaults and exits 0 before ros::init (so no master is needed, and none is contacted).
+// defaults and exits 0 before ros::init (so no master is needed, and none is contacted). The lines
+// come from the node's parameter tables (param_table.h), the defaults from a default config.
 // ROS-free, header-only.
 #pragma once
 
@@ -7,6 +8,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "quadruped_common/param_table.h"
 
 namespace quadruped_common {
 
@@ -19,13 +22,19 @@ inline bool helpRequested(int argc, char** argv) {
 }
 
 // The text: usage, what the node does, then one line per parameter: ~name (default): meaning.
+// A table visits it: const SimNodeConfig defaults; forEachSimParam(defaults, help) adds every entry.
 class NodeHelp {
  public:
   NodeHelp(std::string package, std::string node, std::string summary)
       : package_(std::move(package)), node_(std::move(node)), summary_(std::move(summary)) {}
 
+  // One table entry, its default the visited config's value.
+  template <typename Value>
+  void operator()(const ParamInfo& info, const Value& default_value) {
+    params_.push_back({info.name, paramText(default_value), info.help});
+  }
   NodeHelp& param(const std::string& name, const std::string& default_value, const std::string& meaning) {
-    params_.push_back({name, default_value, meaning});
+    params_.push_back({name, default_value.empty() ? "''" : default_value, meaning});
     return *this;
   }
   NodeHelp& note(const std::string& text) {
@@ -38,8 +47,7 @@ class NodeHelp {
     out << "usage: rosrun " << package_ << " " << node_ << " [_param:=value ...] [name:=remapped]\n\n"
         << summary_ << "\n\nprivate parameters (default):\n";
     for (const Param& p : params_) {
-      out << "  ~" << p.name << " (" << (p.default_value.empty() ? "''" : p.default_value) << "): " << p.meaning
-          << "\n";
+      out << "  ~" << p.name << " (" << p.default_value << "): " << p.meaning << "\n";
     }
     for (const std::string& n : notes_) out << "\n" << n << "\n";
     return out.str();

@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "quadruped_common/param_table.h"
+
 namespace quadruped_common {
 
 // Reads a private parameter that holds the default on entry and the value taken on return, and
@@ -31,6 +33,13 @@ class ParamReader {
   void read(const std::string& name, std::string* value);
   void read(const std::string& name, std::vector<int>* value);
   void read(const std::string& name, std::vector<std::string>* value);
+
+  // A parameter table's visitor (param_table.h): forEachSimParam(config, reader) reads every
+  // entry into its field, the field's value the default.
+  template <typename Value>
+  void operator()(const ParamInfo& info, Value& value) {
+    read(info.name, &value);
+  }
 
   // Names read so far.
   const std::set<std::string>& known() const { return known_; }
