@@ -131,6 +131,10 @@ install(TARGETS bench_lockstep_ros lockstep_driver quadruped_sim_node_logic sim_
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_sim_node_logic test/test_sim_node_logic.cpp)
   target_link_libraries(test_sim_node_logic quadruped_sim_node_logic ${GTEST_MAIN_LIBRARIES})
+  # The nodes' parameter tables and their --help (the ROS-free headers beside the nodes).
+  catkin_add_gtest(test_node_params test/test_node_params.cpp)
+  target_include_directories(test_node_params PRIVATE nodes)
+  target_link_libraries(test_node_params quadruped_sim_node_logic quadruped_move_env ${GTEST_MAIN_LIBRARIES})
   catkin_add_gtest(test_joint_frames test/test_joint_frames.cpp)
   target_include_directories(test_joint_frames SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
   target_link_libraries(test_joint_frames quadruped_sim_node_logic quadruped_move_env ${GTEST_MAIN_LIBRARIES})

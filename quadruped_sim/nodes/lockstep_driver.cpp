@@ -4,58 +4,22 @@
 #include <quadruped_msgs/EnvStep.h>
 #include <ros/ros.h>
 
-#include <cmath>
 #include <memory>
-#include <stdexcept>
 #include <string>
 
+#include "lockstep_driver_params.h"
+#include "quadruped_common/node_main.h"
 #include "quadruped_common/param_reader.h"
-#include "node_main.h"
 #include "quadruped_sim/move_env.h"
 #include "quadruped_sim/seed_sequence.h"
 
 namespace quadruped_sim {
 
-// Every private parameter of the driver, with its default.
-struct LockstepDriverConfig {
-  int seed = 0;                    // of the action sequence
-  int steps = 0;                   // steps to answer, then stop (0: no limit)
-  double action_low = -1.0;        // actions uniform in [action_low, action_high); the sim clips
-  double action_high = 1.0;
-  int wait_for_subscribers = 1;    // answer only once this many subscribers listen to action (a recorder too)
-  double max_rate = 0.0;           // answers per second at most (0: as fast as the sim); a recorder's
-                                   // queue holds 100 messages, so recording wants a few hundred at most
-  bool shutdown_when_done = true;  // leave the graph after steps answers
-
-  // Throws std::invalid_argument naming the first bad parameter and its value.
-  void validate() const {
-    if (seed < 0) throw std::invalid_argument("~seed = " + std::to_string(seed) + " is negative");
-    if (steps < 0) throw std::invalid_argument("~steps = " + std::to_string(steps) + " is negative");
-    if (!(std::isfinite(action_low) && std::isfinite(action_high) && action_low < action_high)) {
-      throw std::invalid_argument("~action_low = " + std::to_string(action_low) +
-                                  ", ~action_high = " + std::to_string(action_high) + " is not a range");
-    }
-    if (!(std::isfinite(max_rate) && max_rate >= 0.0)) {
-      throw std::invalid_argument("~max_rate = " + std::to_string(max_rate) + " is negative");
-    }
-    if (wait_for_subscribers < 1) {
-      throw std::invalid_argument("~wait_for_subscribers = " + std::to_string(wait_for_subscribers) +
-                                  " must be at least 1 (the sim)");
-    }
-  }
-};
-
 class LockstepDriver {
  public:
   LockstepDriver(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
     quadruped_common::ParamReader reader(pnh, "lockstep_driver");
-    reader.read("seed", &config_.seed);
-    reader.read("steps", &config_.steps);
-    reader.read("action_low", &config_.action_low);
-    reader.read("action_high", &config_.action_high);
-    reader.read("wait_for_subscribers", &config_.wait_for_subscribers);
-    reader.read("shutdown_when_done", &config_.shutdown_when_done);
-    reader.read("max_rate", &config_.max_rate);
+    forEachLockstepDriverParam(config_, reader);
     reader.warnUnknown();
     reader.logSummary();
     config_.validate();
@@ -138,29 +102,7 @@ class LockstepDriver {
 
 }  // namespace quadruped_sim
 
-namespace quadruped_sim {
-
-std::string lockstepDriverHelp() {
-  const LockstepDriverConfig d;
-  return quadruped_common::NodeHelp(
-             "quadruped_sim", "lockstep_driver",
-             "Answers every step of a lockstep sim (topic step) with the next action of a seeded uniform\n"
-             "sequence on topic action, as fast as the sim answers (benchmarks, recordings, demos).")
-      .param("seed", std::to_string(d.seed), "seed of the action sequence (>= 0)")
-      .param("steps", std::to_string(d.steps), "steps to answer, then stop (0: no limit)")
-      .param("action_low", std::to_string(d.action_low), "actions are uniform in [action_low, action_high)")
-      .param("action_high", std::to_string(d.action_high), "(the sim clips them to the control ranges)")
-      .param("wait_for_subscribers", std::to_string(d.wait_for_subscribers),
-             "answer only once this many listen to action (the sim, and a recorder: 2)")
-      .param("max_rate", std::to_string(d.max_rate), "answers per second at most (0: no limit)")
-      .param("shutdown_when_done", d.shutdown_when_done ? "true" : "false", "leave the graph after ~steps answers")
-      .note("A bad value (wrong type, negative, an empty range) ends the node at start-up naming the parameter.")
-      .text();
-}
-
-}  // namespace quadruped_sim
-
 int main(int argc, char** argv) {
-  return quadruped_sim::runNode<quadruped_sim::LockstepDriver>(argc, argv, "lockstep_driver",
-                                                                quadruped_sim::lockstepDriverHelp());
+  return quadruped_common::runNode<quadruped_sim::LockstepDriver>(argc, argv, "lockstep_driver",
+                                                                   quadruped_sim::lockstepDriverHelp);
 }

@@ -17,7 +17,6 @@
 #include <std_msgs/Float64MultiArray.h>
 #include <std_srvs/Empty.h>
 
-#include <cmath>
 #include <fstream>
 #include <random>
 #include <memory>
@@ -29,119 +28,15 @@
 #include "env_step_message.h"
 #include "quadruped_sim/SimConfig.h"
 #include "quadruped_sim/action_gate.h"
-#include "quadruped_common/node_help.h"
+#include "quadruped_common/node_main.h"
 #include "quadruped_common/param_reader.h"
-#include "node_main.h"
 #include "quadruped_sim/move_env.h"
 #include "quadruped_sim/seed_sequence.h"
 #include "quadruped_sim/sim_clock.h"
 #include "robot_topics.h"
+#include "sim_node_params.h"
 
 namespace quadruped_sim {
-
-// Every private parameter of the node, with its default.
-struct SimNodeConfig {
-  std::string task = "walk";         // walk | run
-  int seed = 0;                      // base of the episode seed sequence
-  std::string model;                 // MJCF; empty: defaultModelPath()
-  std::string urdf;                  // URDF for robot_description; empty: defaultUrdfPath()
-  std::string mode = "lockstep";     // lockstep | paced
-  std::string action_space = toString(MoveEnvConfig().action_space);  // canonical | raw (action_mapping.h)
-  double pace = 1000.0 / 30.0;       // paced: environment steps per second (the paper's data-limited regime)
-  int episode_steps = 1000;
-  double publish_rate = 0.0;         // Hz (wall) of the robot topics and tf; 0: every step
-  bool publish_clock = true;         // /clock from sim time (one sim per master should)
-  std::string world_frame = "odom";  // REP 105's odom: the fixed frame (ground truth never drifts)
-  std::string base_frame = "base_link";  // the URDF's root link, odom's child (prefixed like the others)
-  std::string frame_prefix;          // prepended to the robot's tf frames (side-by-side sims)
-  int wait_for_subscribers = 0;      // hold the first step until this many step subscribers (recording)
-  bool publish_robot = true;         // joint_states, tf, odom, imu, torso_velocity, foot_force (rviz, users)
-  double idle_rate = 0.0;            // Hz (wall): while no step goes out (lockstep waiting, paused), /clock
-                                     // and the robot topics again, the clock moved on (0: never)
-  bool clock_runs_while_paused = false;  // paused: /clock and the robot topics move on at idle_rate as while
-                                         // waiting; false: /clock stands at the paused step (Gazebo's pause)
-
-  // Throws std::invalid_argument naming the first bad parameter and its value.
-  void validate() const {
-    const auto bad = [](const std::string& name, const std::string& value, const std::string& why) {
-      throw std::invalid_argument("parameter ~" + name + " = " + value + " " + why);
-    };
-    // The string parameters by name: a bad one says which parameter holds it.
-    const auto parse = [](const char* name, const auto& parser) {
-      try {
-        parser();
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument("parameter ~" + std::string(name) + ": " + e.what());
-      }
-    };
-    parse("task", [&] { parseTask(task); });
-    parse("mode", [&] { parseSimMode(mode); });
-    parse("action_space", [&] { parseActionSpace(action_space.c_str()); });
-    if (seed < 0) bad("seed", std::to_string(seed), "is negative");
-    if (!(std::isfinite(pace) && pace > 0.0)) bad("pace", std::to_string(pace), "is not a positive rate");
-    if (episode_steps <= 0) bad("episode_steps", std::to_string(episode_steps), "is not positive");
-    if (!(std::isfinite(publish_rate) && publish_rate >= 0.0)) {
-      bad("publish_rate", std::to_string(publish_rate), "is negative (0 publishes every step)");
-    }
-    if (world_frame.empty()) bad("world_frame", "''", "is empty");
-    if (base_frame.empty()) bad("base_frame", "''", "is empty");
-    if (wait_for_subscribers < 0) bad("wait_for_subscribers", std::to_string(wait_for_subscribers), "is negative");
-    if (!(std::isfinite(idle_rate) && idle_rate >= 0.0)) {
-      bad("idle_rate", std::to_string(idle_rate), "is negative (0: no republishing while idle)");
-    }
-    if (model.empty()) bad("model", "''", "is empty");
-  }
-};
-
-std::string simNodeHelp() {
-  const SimNodeConfig d;
-  const auto num = [](double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-  };
-  return quadruped_common::NodeHelp(
-             "quadruped_sim", "sim_node",
-             "The MuJoCo Move environment on the ROS graph. Publishes step (quadruped_msgs/EnvStep, latched),\n"
-             "observation_layout (latched, once: the name of each observation value), refused_actions, /clock\n"
-             "and, with ~publish_robot, joint_states, tf odom -> base_link, odom (nav_msgs/Odometry, ground truth),\n"
-             "imu, torso_velocity, foot_force/<leg>. Subscribes to action\n"
-             "(quadruped_msgs/Action answering a step) and command (std_msgs/Float64MultiArray: 12 values,\n"
-             "no step id; paced: held, lockstep: answers the latest step; refused while a node answers the steps\n"
-             "by Action, e.g. a learner). Each step says what reached it (applied_by, applied_action).\n"
-             "Services reset, step, pause, unpause.")
-      .param("task", d.task, "walk | run")
-      .param("seed", std::to_string(d.seed), "base of the episode seed sequence (>= 0)")
-      .param("model", "quadruped_sim's models/quadruped.xml", "MJCF of the robot")
-      .param("urdf", "quadruped_sim's urdf/quadruped.urdf", "URDF for robot_description (unless already set)")
-      .param("mode", d.mode, "lockstep (one step per action) | paced (~pace steps per second)")
-      .param("action_space", d.action_space, "canonical ([-1, 1] spans each actuator's range) | raw (clipped)")
-      .param("pace", num(d.pace), "paced: environment steps per second (the paper's 1000 per 30 s)")
-      .param("episode_steps", std::to_string(d.episode_steps), "steps per episode (> 0)")
-      .param("publish_rate", num(d.publish_rate), "Hz (wall) of the robot topics and tf; 0: every step")
-      .param("publish_clock", d.publish_clock ? "true" : "false", "publish /clock (one sim per master)")
-      .param("publish_robot", d.publish_robot ? "true" : "false",
-             "publish the robot topics (off for headless training: the learner reads step only)")
-      .param("idle_rate", num(d.idle_rate),
-             "Hz (wall): while a lockstep sim waits for its action, republish /clock and the robot topics,\n"
-             "      the clock moved on by 1/idle_rate each time, so a late rviz draws the robot (0: never); while\n"
-             "      paused, /clock again at the paused step's time")
-      .param("clock_runs_while_paused", d.clock_runs_while_paused ? "true" : "false",
-             "false: sim time stands still while paused (/clock at the paused step; a node that subscribes\n"
-             "      to tf or joint_states then gets the frozen robot, the URDF's joints included); true: it\n"
-             "      moves on at idle_rate as while waiting")
-      .param("world_frame", d.world_frame, "fixed frame of tf and odom (REP 105's odom: ground truth, no drift)")
-      .param("base_frame", d.base_frame, "the robot's base frame, the URDF's root link (REP 105's base_link)")
-      .param("frame_prefix", d.frame_prefix, "prefix of the robot's frames (side-by-side sims, e.g. a/)")
-      .param("wait_for_subscribers", std::to_string(d.wait_for_subscribers),
-             "hold the first step until this many listen to step (a recorder)")
-      .note("A bad value (wrong type, unknown task/mode/action_space, a negative rate) ends the node at\n"
-            "start-up with an error naming the parameter; an unknown parameter is warned about.\n"
-            "While it runs (dynamic_reconfigure: rosrun dynamic_reconfigure dynparam set /sim pace 100):\n"
-            "~pace and ~publish_rate at once, ~episode_steps from the next episode on (refused, with a\n"
-            "warning saying why, while Actions drive the sim: a learner's run keeps its episode length).")
-      .text();
-}
 
 namespace {
 
@@ -225,25 +120,7 @@ class SimNode {
  private:
   void readParameters(ros::NodeHandle& pnh) {
     quadruped_common::ParamReader reader(pnh, "sim_node");
-    reader.read("task", &config_.task);
-    reader.read("seed", &config_.seed);
-    config_.model = defaultModelPath();
-    reader.read("model", &config_.model);
-    config_.urdf = defaultUrdfPath();
-    reader.read("urdf", &config_.urdf);
-    reader.read("mode", &config_.mode);
-    reader.read("action_space", &config_.action_space);
-    reader.read("pace", &config_.pace);
-    reader.read("episode_steps", &config_.episode_steps);
-    reader.read("publish_rate", &config_.publish_rate);
-    reader.read("publish_clock", &config_.publish_clock);
-    reader.read("world_frame", &config_.world_frame);
-    reader.read("base_frame", &config_.base_frame);
-    reader.read("frame_prefix", &config_.frame_prefix);
-    reader.read("wait_for_subscribers", &config_.wait_for_subscribers);
-    reader.read("publish_robot", &config_.publish_robot);
-    reader.read("idle_rate", &config_.idle_rate);
-    reader.read("clock_runs_while_paused", &config_.clock_runs_while_paused);
+    forEachSimParam(config_, reader);
     reader.warnUnknown();
     reader.logSummary();
     config_.validate();
@@ -597,5 +474,5 @@ class SimNode {
 }  // namespace quadruped_sim
 
 int main(int argc, char** argv) {
-  return quadruped_sim::runNode<quadruped_sim::SimNode>(argc, argv, "sim_node", quadruped_sim::simNodeHelp());
+  return quadruped_common::runNode<quadruped_sim::SimNode>(argc, argv, "sim_node", quadruped_sim::simNodeHelp);
 }
