@@ -73,6 +73,11 @@ if(CATKIN_ENABLE_TESTING)
   # The project's robot: the derived maps against the reference's rule, and against MuJoCo.
   catkin_add_gtest(test_move_mirror test/test_move_mirror.cpp test/test_mirrored_physics.cpp)
   target_link_libraries(test_move_mirror quadruped_move_mirror ${GTEST_MAIN_LIBRARIES})
+
+  # The node's parameter table and its --help (the ROS-free header beside the node).
+  catkin_add_gtest(test_symmetry_node_params test/test_symmetry_node_params.cpp)
+  target_include_directories(test_symmetry_node_params PRIVATE nodes ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_symmetry_node_params ${GTEST_MAIN_LIBRARIES})
 endif()
 
 # libFuzzer targets (-DQUADRUPED_FUZZ=ON, launch_scripts/scripts/fuzz.sh) and the gtest replaying their corpus.

@@ -8,14 +8,12 @@
 //    ~offset_y along y (further while the robot reaches toward the twin, so that the two never
 //    meet), so that a second robot_state_publisher (tf_prefix mirrored) draws the mirrored twin
 //    beside the robot wherever it goes.
-// Parameters (private, logged): ~robot_description_param, ~model_path, ~world_frame, ~base_frame,
-// ~source_prefix, ~mirrored_prefix, ~offset_y, ~twin_clearance, ~tf_rate, ~publish_twin (false:
-// the map only, for headless training). --help lists them with their defaults.
+// Parameters (private, logged): symmetry_node_params.h; --help lists them with their defaults.
 #include <geometry_msgs/TransformStamped.h>
 #include <quadruped_msgs/MirrorMap.h>
 #include <ros/ros.h>
 
-#include "quadruped_common/node_help.h"
+#include "quadruped_common/node_main.h"
 #include "quadruped_common/param_reader.h"
 #include <sensor_msgs/JointState.h>
 #include <tf2_eigen/tf2_eigen.h>
@@ -23,11 +21,8 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 
-#include <cmath>
-#include <cstdio>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -35,71 +30,15 @@
 #include "quadruped_symmetry/move_mirror.h"
 #include "quadruped_symmetry/pose_mirror.h"
 #include "quadruped_symmetry/urdf_joints.h"
+#include "symmetry_node_params.h"
 
 namespace {
 
 using quadruped_symmetry::SagittalMirror;
 using quadruped_symmetry::SignedPermutation;
+using quadruped_symmetry::SymmetryNodeConfig;
 
 constexpr const char* kNode = "symmetry_node";
-
-struct Config {
-  std::string robot_description_param = "robot_description";  // resolved in the node's namespace
-  std::string model_path;                // MJCF for the layout; empty: quadruped_sim's default
-  std::string world_frame = "odom";       // the fixed frame (the sim's ~world_frame)
-  std::string base_frame = "base_link";  // the URDF's root link: the robot's pose on tf, the twin's root
-  std::string source_prefix;             // the sim's frame_prefix (frames of the original robot)
-  std::string mirrored_prefix = "mirrored/";
-  double offset_y = 1.5;                 // m: the mirrored twin's torso stands this far beside the robot's (+y: left)
-  double twin_clearance = 0.1;           // m: the least gap between the robot and the twin (the twin moves out)
-  double tf_rate = 50.0;                 // Hz: how often odom -> base_link is looked up and mirrored
-  bool publish_twin = true;              // the mirrored joint states and torso frame (rviz); false: the map only
-
-  void validate() const {
-    const auto bad = [](const std::string& name, const std::string& value, const char* why) {
-      throw std::invalid_argument(std::string(kNode) + ": ~" + name + " = " + value + " " + why);
-    };
-    if (robot_description_param.empty()) bad("robot_description_param", "''", "is empty");
-    if (world_frame.empty()) bad("world_frame", "''", "is empty");
-    if (base_frame.empty()) bad("base_frame", "''", "is empty");
-    if (mirrored_prefix.empty()) bad("mirrored_prefix", "''", "is empty (the twin's frames would be the robot's)");
-    if (!std::isfinite(offset_y)) bad("offset_y", std::to_string(offset_y), "is not finite");
-    if (!(std::isfinite(twin_clearance) && twin_clearance >= 0.0)) {
-      bad("twin_clearance", std::to_string(twin_clearance), "must be >= 0");
-    }
-    if (!(tf_rate > 0.0) || !std::isfinite(tf_rate)) bad("tf_rate", std::to_string(tf_rate), "must be > 0");
-  }
-};
-
-std::string help() {
-  const Config d;
-  std::ostringstream offset;
-  offset << d.offset_y;
-  std::ostringstream rate;
-  rate << d.tf_rate;
-  std::ostringstream clearance;
-  clearance << d.twin_clearance;
-  return quadruped_common::NodeHelp(
-             "quadruped_symmetry", kNode,
-             "The sagittal mirror on the ROS graph: derives it from the URDF in robot_description and the Move\n"
-             "layout, publishes it latched on mirror_map (quadruped_msgs/MirrorMap) and, with ~publish_twin,\n"
-             "mirrors joint_states onto mirrored/joint_states and odom -> base_link onto odom -> mirrored/base_link.")
-      .param("robot_description_param", d.robot_description_param, "parameter holding the URDF (waited for)")
-      .param("model_path", "quadruped_sim's models/quadruped.xml", "MJCF for the observation layout")
-      .param("world_frame", d.world_frame, "fixed frame (the sim's ~world_frame)")
-      .param("base_frame", d.base_frame, "the URDF's root link (the sim's ~base_frame)")
-      .param("source_prefix", d.source_prefix, "frame prefix of the original robot (the sim's ~frame_prefix)")
-      .param("mirrored_prefix", d.mirrored_prefix, "frame prefix of the mirrored twin")
-      .param("offset_y", offset.str(),
-             "m: the twin's torso stands this far beside the robot's along +y (the mirror plane goes\n"
-             "      through the robot's torso); further while the robot reaches toward the twin")
-      .param("twin_clearance", clearance.str(), "m: the least gap kept between the robot and the twin")
-      .param("tf_rate", rate.str(), "Hz: how often odom -> base_link is looked up and mirrored")
-      .param("publish_twin", d.publish_twin ? "true" : "false",
-             "publish the twin (mirrored joint states and tf); false: mirror_map only, no tf listener")
-      .note("A bad value ends the node at start-up naming the parameter.")
-      .text();
-}
 
 quadruped_msgs::MirrorMap toMessage(const SagittalMirror& m, const std::string& frame) {
   quadruped_msgs::MirrorMap msg;
@@ -119,9 +58,40 @@ quadruped_msgs::MirrorMap toMessage(const SagittalMirror& m, const std::string& 
 
 class SymmetryNode {
  public:
-  SymmetryNode(ros::NodeHandle& nh, const Config& config, SagittalMirror mirror, const std::string& urdf,
-               const std::string& urdf_source)
-      : config_(config), mirror_(std::move(mirror)) {
+  // The parameters, then the URDF (waited for; ROS stopping meanwhile leaves the node idle, and
+  // spin returns at once), the mirror derived from it (a robot that is not mirror-symmetric throws
+  // the reason), then the map and the twin.
+  SymmetryNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : config_(readConfig(pnh)) {
+    const std::string urdf_param = nh.resolveName(config_.robot_description_param);
+    std::string urdf;
+    while (ros::ok() && !nh.getParam(urdf_param, urdf)) {
+      ROS_WARN_THROTTLE(5.0, "%s: waiting for the URDF in parameter %s (set it, e.g. by launching sim.launch)", kNode,
+                        urdf_param.c_str());
+      ros::Duration(0.2).sleep();
+    }
+    if (!ros::ok()) return;
+    quadruped_sim::MoveEnvConfig env_config;
+    env_config.model_path = config_.model_path;
+    const quadruped_sim::MoveEnv env(env_config);
+    mirror_ = quadruped_symmetry::deriveMoveMirrorFromUrdfString(env, urdf, "parameter " + urdf_param);
+    ROS_INFO("%s: mirror of %zu observation entries, %zu actions, %zu joints (%zu pairs) derived from %s", kNode,
+             mirror_.observation_names.size(), mirror_.action_names.size(), mirror_.joint_names.size(),
+             mirror_.jointPairs().size(), urdf_param.c_str());
+    start(nh, urdf, "parameter " + urdf_param);
+  }
+
+ private:
+  static SymmetryNodeConfig readConfig(ros::NodeHandle& pnh) {
+    SymmetryNodeConfig config;
+    quadruped_common::ParamReader reader(pnh, kNode);
+    forEachSymmetryParam(config, reader);
+    reader.warnUnknown();
+    reader.logSummary();
+    config.validate();
+    return config;
+  }
+
+  void start(ros::NodeHandle& nh, const std::string& urdf, const std::string& urdf_source) {
     // The map, latched: late subscribers (the learner, rostest) get it too.
     map_pub_ = nh.advertise<quadruped_msgs::MirrorMap>("mirror_map", 1, true);
     map_pub_.publish(toMessage(mirror_, config_.source_prefix + config_.base_frame));
@@ -158,7 +128,6 @@ class SymmetryNode {
     tf_timer_ = nh.createTimer(ros::Duration(1.0 / config_.tf_rate), &SymmetryNode::onTfTimer, this);
   }
 
- private:
   // The mirrored joint state: same names, each value the counterpart's times the joint's sign.
   void onJointStates(const sensor_msgs::JointState::ConstPtr& in) {
     if (in->name != map_names_) {
@@ -245,7 +214,7 @@ class SymmetryNode {
     broadcaster_.sendTransform(out);
   }
 
-  Config config_;
+  SymmetryNodeConfig config_;
   SagittalMirror mirror_;
   ros::Publisher map_pub_;
   ros::Publisher joint_pub_;
@@ -271,59 +240,5 @@ class SymmetryNode {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (quadruped_common::helpRequested(argc, argv)) {
-    std::fputs(help().c_str(), stdout);
-    return 0;
-  }
-  ros::init(argc, argv, kNode);
-  ros::NodeHandle nh;
-  ros::NodeHandle pnh("~");
-  Config config;
-  quadruped_common::ParamReader reader(pnh, kNode);
-  try {
-    reader.read("robot_description_param", &config.robot_description_param);
-    reader.read("model_path", &config.model_path);
-    reader.read("world_frame", &config.world_frame);
-    reader.read("base_frame", &config.base_frame);
-    reader.read("source_prefix", &config.source_prefix);
-    reader.read("mirrored_prefix", &config.mirrored_prefix);
-    reader.read("offset_y", &config.offset_y);
-    reader.read("twin_clearance", &config.twin_clearance);
-    reader.read("tf_rate", &config.tf_rate);
-    reader.read("publish_twin", &config.publish_twin);
-    reader.warnUnknown();
-    reader.logSummary();
-    config.validate();
-  } catch (const std::invalid_argument& e) {
-    ROS_FATAL("%s", e.what());
-    return 1;
-  }
-
-  // The URDF: wait for it, saying what is awaited.
-  const std::string urdf_param = nh.resolveName(config.robot_description_param);
-  std::string urdf;
-  while (ros::ok() && !nh.getParam(urdf_param, urdf)) {
-    ROS_WARN_THROTTLE(5.0, "%s: waiting for the URDF in parameter %s (set it, e.g. by launching sim.launch)", kNode,
-                      urdf_param.c_str());
-    ros::Duration(0.2).sleep();
-  }
-  if (!ros::ok()) return 0;
-
-  // The mirror, derived once; a robot that is not mirror-symmetric stops the node with the reason.
-  std::unique_ptr<SymmetryNode> node;
-  try {
-    quadruped_sim::MoveEnvConfig env_config;
-    env_config.model_path = config.model_path;
-    const quadruped_sim::MoveEnv env(env_config);
-    SagittalMirror mirror = quadruped_symmetry::deriveMoveMirrorFromUrdfString(env, urdf, "parameter " + urdf_param);
-    ROS_INFO("%s: mirror of %zu observation entries, %zu actions, %zu joints (%zu pairs) derived from %s", kNode,
-             mirror.observation_names.size(), mirror.action_names.size(), mirror.joint_names.size(),
-             mirror.jointPairs().size(), urdf_param.c_str());
-    node = std::make_unique<SymmetryNode>(nh, config, std::move(mirror), urdf, "parameter " + urdf_param);
-  } catch (const std::exception& e) {
-    ROS_FATAL("%s: %s", kNode, e.what());
-    return 1;
-  }
-  ros::spin();
-  return 0;
+  return quadruped_common::runNode<SymmetryNode>(argc, argv, kNode, quadruped_symmetry::symmetryNodeHelp);
 }
