@@ -30,7 +30,6 @@
 
 #include <atomic>
 #include <csignal>
-#include <iostream>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -46,6 +45,7 @@
 #include "graph_waits.h"
 #include "learner_params.h"
 #include "mirror_from_message.h"
+#include "quadruped_common/node_main.h"
 #include "quadruped_mpo/agent/agent.h"
 #include "quadruped_mpo/agent/agent_fields.h"
 #include "quadruped_mpo/agent/checkpoint_config.h"
@@ -144,8 +144,8 @@ class LearnerNode {
  private:
   void readParameters(ros::NodeHandle& pnh) {
     ParamReader reader(pnh, kNode);
-    agent_config_ = readAgentConfig(&reader);
     config_ = readNodeConfig(&reader);
+    agent_config_ = readAgentConfig(&reader, config_);
     if (agent_config_.mpo.condition != quadruped_mpo::Condition::kNormal && !config_.use_mirror) {
       throw std::invalid_argument(std::string("parameter ~use_mirror = false, but ~condition = ") + condition() +
                                   " needs the mirror map");
@@ -408,30 +408,16 @@ class LearnerNode {
 }  // namespace quadruped_mpo_node
 
 int main(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-      std::cout << quadruped_mpo_node::learnerUsage();
-      return 0;
-    }
-  }
-  // Our own SIGINT handler: Ctrl-C asks the node to save before it shuts down.
-  ros::init(argc, argv, "learner", ros::init_options::NoSigintHandler);
-  std::signal(SIGINT, quadruped_mpo_node::onSignal);
-  std::signal(SIGTERM, quadruped_mpo_node::onSignal);
-  ros::NodeHandle nh;
-  ros::NodeHandle pnh("~");
-  std::unique_ptr<quadruped_mpo_node::LearnerNode> node;
-  try {
-    node = std::make_unique<quadruped_mpo_node::LearnerNode>(nh, pnh);
-  } catch (const std::exception& e) {
-    if (quadruped_mpo_node::g_shutdown_requested) {
-      ROS_INFO("learner: stopped before the run began (%s)", e.what());
-      return 0;
-    }
-    ROS_FATAL("learner: %s", e.what());
-    return 1;
-  }
-  ros::spin();
-  node->stop();
-  return 0;
+  // Our own SIGINT handler: Ctrl-C asks the node to save before it shuts down; a stop asked for
+  // while the constructor waits (for the sims, the mirror map) ends it quietly; after spin, the
+  // node saves what ROS stopped without it.
+  quadruped_common::NodeMainHooks<quadruped_mpo_node::LearnerNode> hooks;
+  hooks.init_options = ros::init_options::NoSigintHandler;
+  hooks.after_init = [] {
+    std::signal(SIGINT, quadruped_mpo_node::onSignal);
+    std::signal(SIGTERM, quadruped_mpo_node::onSignal);
+  };
+  hooks.stop_requested = [] { return quadruped_mpo_node::g_shutdown_requested.load(); };
+  hooks.after_spin = [](quadruped_mpo_node::LearnerNode& node) { node.stop(); };
+  return quadruped_common::runNode(argc, argv, "learner", quadruped_mpo_node::learnerUsage, hooks);
 }

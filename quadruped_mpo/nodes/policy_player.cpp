@@ -3,8 +3,7 @@
 // from the fixed evaluation set's start states, each episode's return on screen. Writes nothing:
 // the run's files are only read, the agent neither stores nor learns.
 //   roslaunch quadruped_launch play.launch checkpoint:=DIR/checkpoint.bin [rviz:=true episodes:=N]
-// Parameters: ~checkpoint (required), ~task ("": the run's), ~episodes (0: until stopped),
-// ~sim_namespace ("": this namespace).
+// Parameters: PlayerConfig's table below; --help lists them with their defaults.
 #include <quadruped_msgs/EnvStep.h>
 #include <ros/ros.h>
 
@@ -12,13 +11,13 @@
 
 #include <atomic>
 #include <cstdint>
-#include <iostream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "quadruped_common/node_main.h"
 #include "quadruped_common/param_reader.h"
 #include "quadruped_mpo/experiment/policy_evaluation.h"
 #include "graph_waits.h"
@@ -27,39 +26,62 @@
 namespace {
 
 constexpr const char* kNode = "policy_player";
-constexpr const char* kUsage =
-    "usage: rosrun quadruped_mpo policy_player _checkpoint:=FILE [_task:=walk|run] [_episodes:=N] [_sim_namespace:=NS]\n"
-    "  the mean policy of the run's checkpoint on the sim (sim_node), one episode after another from\n"
-    "  the fixed evaluation set; each episode's return is logged; nothing is written.\n"
-    "  ~checkpoint     a run's checkpoint.bin (its arguments.txt beside it gives the config), or a policy file (export_policy)\n"
-    "  ~task           walk | run; '' takes the run's (a learner node's run does not record its sim's)\n"
-    "  ~episodes       episodes to play, then exit (0: until stopped)\n"
-    "  ~sim_namespace  the sim's namespace ('': this one)\n";
+
+// Every private parameter of the player, with its default (forEachPlayerParam says what each means).
+struct PlayerConfig {
+  std::string checkpoint;
+  std::string task;
+  int episodes = 0;
+  std::string sim_namespace;
+};
+
+// The table: each parameter's name, meaning and own check, in --help's order.
+template <typename Config, typename Visitor>
+void forEachPlayerParam(Config& c, Visitor&& visit) {
+  using quadruped_common::ParamCheck;
+  using quadruped_common::ParamInfo;
+  visit(ParamInfo{"checkpoint",
+                  "required: a run's checkpoint.bin (its arguments.txt beside it gives the config), or a policy\n"
+                  "      file (export_policy)",
+                  ParamCheck::kNotEmpty},
+        c.checkpoint);
+  visit(ParamInfo{"task", "walk | run; '' takes the run's (a learner node's run does not record its sim's)"}, c.task);
+  visit(ParamInfo{"episodes", "episodes to play, then exit (0: until stopped)", ParamCheck::kNonNegative}, c.episodes);
+  visit(ParamInfo{"sim_namespace", "the sim's namespace ('': this one)"}, c.sim_namespace);
+}
+
+// --help: what the player does, then the table with the defaults.
+std::string playerHelp() {
+  quadruped_common::NodeHelp help(
+      "quadruped_mpo", kNode,
+      "The mean policy of a run's checkpoint on the sim (sim_node), one episode after another from\n"
+      "the fixed evaluation set; each episode's return is logged; nothing is written.");
+  const PlayerConfig defaults;
+  forEachPlayerParam(defaults, help);
+  return help.text();
+}
 
 class PolicyPlayer {
  public:
   PolicyPlayer(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
     // Parameters, each logged, a wrong type refused by name.
     quadruped_common::ParamReader reader(pnh, kNode);
-    std::string checkpoint, task, sim_namespace;
-    reader.read("checkpoint", &checkpoint);
-    reader.read("task", &task);
-    reader.read("episodes", &episodes_);
-    reader.read("sim_namespace", &sim_namespace);
+    PlayerConfig config;
+    forEachPlayerParam(config, reader);
     reader.warnUnknown();
     reader.logSummary();
-    if (checkpoint.empty()) throw std::invalid_argument("parameter ~checkpoint is not set: a run's checkpoint.bin");
-    if (episodes_ < 0) throw std::invalid_argument("parameter ~episodes = " + std::to_string(episodes_) + " is negative");
+    forEachPlayerParam(config, quadruped_common::ParamChecker());
+    episodes_ = config.episodes;
     std::optional<quadruped_sim::Task> run_task;
-    if (!task.empty()) run_task = quadruped_sim::parseTask(task);
+    if (!config.task.empty()) run_task = quadruped_sim::parseTask(config.task);
 
     // The run's agent, read only.
-    run_ = quadruped_mpo::loadRun(checkpoint, run_task);
+    run_ = quadruped_mpo::loadRun(config.checkpoint, run_task);
     ROS_INFO("%s: %s (%s, %s, %lld env steps of training): the mean policy, from the evaluation set's starts", kNode,
-             checkpoint.c_str(), quadruped_sim::toString(run_.config.task), quadruped_mpo::toString(run_.config.agent.mpo.condition),
+             config.checkpoint.c_str(), quadruped_sim::toString(run_.config.task), quadruped_mpo::toString(run_.config.agent.mpo.condition),
              static_cast<long long>(run_.environment_steps));
     sims_.push_back(std::make_unique<quadruped_mpo_node::SimChannel>(
-        nh, sim_namespace, [this](const quadruped_msgs::EnvStep& msg) { onStep(msg); }));
+        nh, config.sim_namespace, [this](const quadruped_msgs::EnvStep& msg) { onStep(msg); }));
     // The sim's reset service, a step on its topic and its subscription to our actions (a lockstep
     // sim waits forever for a first answer lost before it connected), then a check of the
     // handshake twice a second (a lost answer is sent again, then the episode given up).
@@ -120,22 +142,4 @@ class PolicyPlayer {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-  }
-  ros::init(argc, argv, kNode);
-  ros::NodeHandle nh, pnh("~");
-  std::unique_ptr<PolicyPlayer> player;
-  try {
-    player = std::make_unique<PolicyPlayer>(nh, pnh);
-  } catch (const std::exception& e) {
-    ROS_FATAL("%s: %s", kNode, e.what());
-    return 1;
-  }
-  ros::spin();
-  return 0;
-}
+int main(int argc, char** argv) { return quadruped_common::runNode<PolicyPlayer>(argc, argv, kNode, playerHelp); }

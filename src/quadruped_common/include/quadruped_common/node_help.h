@@ -33,10 +33,6 @@ class NodeHelp {
   void operator()(const ParamInfo& info, const Value& default_value) {
     params_.push_back({info.name, paramText(default_value), info.help});
   }
-  NodeHelp& param(const std::string& name, const std::string& default_value, const std::string& meaning) {
-    params_.push_back({name, default_value.empty() ? "''" : default_value, meaning});
-    return *this;
-  }
   NodeHelp& note(const std::string& text) {
     notes_.push_back(text);
     return *this;
