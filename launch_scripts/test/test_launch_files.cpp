@@ -40,13 +40,19 @@ TEST(NodeHelp, EachNodePrintsItsParametersAndExitsWithoutAMaster) {
   const std::vector<NodeHelpCase> cases = {
       {lib + "/quadruped_sim/sim_node",
        {"task", "seed", "model", "urdf", "mode", "action_space", "pace", "episode_steps", "publish_rate",
-        "publish_clock", "publish_robot", "idle_rate", "world_frame", "base_frame", "frame_prefix",
-        "wait_for_subscribers"}},
+        "publish_clock", "publish_robot", "idle_rate", "clock_runs_while_paused", "world_frame", "base_frame",
+        "frame_prefix", "wait_for_subscribers"}},
       {lib + "/quadruped_sim/lockstep_driver",
        {"seed", "steps", "action_low", "action_high", "wait_for_subscribers", "max_rate", "shutdown_when_done"}},
       {lib + "/quadruped_symmetry/symmetry_node",
        {"robot_description_param", "model_path", "world_frame", "base_frame", "source_prefix", "mirrored_prefix",
-        "offset_y", "tf_rate", "publish_twin"}},
+        "offset_y", "twin_clearance", "tf_rate", "publish_twin"}},
+      {lib + "/quadruped_mpo/learner_node",
+       {"preset", "condition", "mode", "sim_namespaces", "mirror_map_topic", "use_mirror", "checkpoint_dir",
+        "csv_path", "resume", "overwrite", "checkpoint_every_steps", "max_environment_steps", "max_gradient_steps",
+        "learning", "statistics_period", "threads", "matmul_precision", "wait_for_subscribers", "action_subscribers",
+        "answer_timeout", "shutdown_grace", "record_bag", "record_topics"}},
+      {lib + "/quadruped_mpo/policy_player", {"checkpoint", "task", "episodes", "sim_namespace"}},
   };
   for (const NodeHelpCase& c : cases) {
     expectHelp(c, "--help");
@@ -56,6 +62,11 @@ TEST(NodeHelp, EachNodePrintsItsParametersAndExitsWithoutAMaster) {
   const ShellResult sim = runShell(kNoMaster + lib + "/quadruped_sim/sim_node --help");
   EXPECT_NE(sim.output.find("~mode (lockstep)"), std::string::npos) << sim.output;
   EXPECT_NE(sim.output.find("~task (walk)"), std::string::npos) << sim.output;
+  // The learner's node parameters, then the agent's hyper-parameters with theirs.
+  const ShellResult learner = runShell(kNoMaster + lib + "/quadruped_mpo/learner_node --help");
+  EXPECT_NE(learner.output.find("~condition (normal)"), std::string::npos) << learner.output;
+  EXPECT_NE(learner.output.find("  ~batch_size "), std::string::npos) << learner.output;
+  EXPECT_LT(learner.output.find("~record_topics ("), learner.output.find("  ~batch_size ")) << learner.output;
 }
 
 std::vector<std::string> launchFiles() {
