@@ -115,6 +115,7 @@ add_library(quadruped_mpo_agent
   src/agent/agent_fields.cpp
   src/agent/presets.cpp
   src/agent/config_file.cpp
+  src/agent/settings_file.cpp
   src/agent/training_statistics.cpp
   src/agent/actor.cpp
   src/agent/update_schedule.cpp

@@ -12,7 +12,9 @@
 #include <string>
 
 #include "quadruped_mpo/agent/agent_fields.h"
+#include "quadruped_common/atomic_file.h"
 #include "quadruped_mpo/agent/config_file.h"
+#include "quadruped_mpo/agent/settings_file.h"
 #include "quadruped_mpo/experiment/experiment_arguments.h"
 #include "quadruped_mpo/agent/presets.h"
 
@@ -115,11 +117,39 @@ TEST_F(ConfigFileTest, BadFilesAreRefusedNamingTheFileAndTheKeyAndChangeNothing)
   refused("n_step: 7\nbach_size: 256\n", "bach_size is not a setting");
   refused("n_step: five\n", "n_step takes an integer, not 'five'");
   refused("n_step: 7\naugmentation: true\n", "augmentation is set by the condition");
+  refused("n_step: 7\ncondition: mirrored\n", "condition: condition 'mirrored'");
   refused("- n_step\n- 5\n", "is not a mapping");
   refused("n_step: [1, [2]]\n", "list of lists");
   refused("n_step: 7\n  bad: indentation\n", "config file");
   EXPECT_THROW(parseExperimentArguments({"--config", path_ + ".missing", "--output-dir", "/tmp/u", "--env-steps", "1"}),
                std::invalid_argument);
+}
+
+// A run's settings text (settings_file.h) is a config file: its fields and condition set the same
+// agent config, its run: mapping is passed over, and a flag given after it wins.
+TEST_F(ConfigFileTest, ARunsSettingsTextIsAConfigFileOfTheSameConfig) {
+  AgentConfig config = presetConfig("paper");
+  config.mpo.condition = Condition::kMirrorLoss;
+  config.mpo.mirror_loss_weight = 3.5f;
+  config.mpo.policy_layers = {64, 32};
+  config.mpo.seed = 12345678901ULL;
+  config.mpo.epsilon_mean = 3.3e-3f;
+  config.mpo.divide_epsilon_mean_by_action_dim = false;
+  config.learner_steps_per_env_step = 0.3;
+  write(settingsText(config, {{"task", "run"}, {"sims", "a,b"}}));
+  const ExperimentArguments parsed =
+      parseExperimentArguments({"--config", path_, "--output-dir", "/tmp/unused", "--env-steps", "10"});
+  EXPECT_EQ(describe(parsed.config.agent), describe(config));
+  EXPECT_EQ(parsed.config.task, ExperimentConfig().task) << "run: is the driver's, not the agent's";
+  EXPECT_EQ(runSettingsOf(quadruped_common::readWholeFile(path_), path_), (RunSettings{{"task", "run"}, {"sims", "a,b"}}));
+  EXPECT_EQ(parseExperimentArguments({"--config", path_, "--condition", "augmented", "--output-dir", "/tmp/unused",
+                                      "--env-steps", "10"})
+                .config.agent.mpo.condition,
+            Condition::kAugmented);
+  // Inside a section, run: is no setting.
+  write("settings:\n  run:\n    task: walk\n");
+  AgentConfig unchanged;
+  EXPECT_THROW(applyConfigFile(path_, &unchanged, "settings"), std::invalid_argument);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "quadruped_mpo/agent/agent_fields.h"
+#include "quadruped_mpo/agent/settings_file.h"
 
 namespace quadruped_mpo {
 
@@ -29,25 +30,25 @@ std::string fieldTextOf(const YAML::Node& node, const std::string& where) {
   return text;
 }
 
-}  // namespace
-
-void applyConfigFile(const std::string& path, AgentConfig* config, const std::string& section) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument("config file '" + path + "': " + e.what());
-  }
-  if (!section.empty()) {
-    if (!root.IsMap()) throw std::invalid_argument("config file '" + path + "' is not a mapping of sections");
-    root = root[section];
-  }
+// Sets config's fields from the settings of root (the whole file, or its section), named source
+// in errors. A settings file's run: (settings_file.h) is the driver's and passed over; the
+// condition is taken by its name.
+void applySettings(const YAML::Node& root, const std::string& source, bool top_level, AgentConfig* config) {
   if (root.IsNull()) return;  // an empty file sets nothing
-  if (!root.IsMap()) throw std::invalid_argument("config file '" + path + "' is not a mapping of settings to values");
+  if (!root.IsMap()) throw std::invalid_argument(source + " is not a mapping of settings to values");
   AgentConfig changed = *config;
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
-    const std::string where = "config file '" + path + "': " + key;
+    const std::string where = source + ": " + key;
+    if (top_level && key == kRunSection) continue;
+    if (key == "condition") {
+      try {
+        changed.mpo.condition = parseCondition(fieldTextOf(entry.second, where));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(where + ": " + e.what());
+      }
+      continue;
+    }
     bool known = false;
     forEachAgentField(changed, [&](const FieldInfo& info, auto& field) {
       if (key != info.name) return;
@@ -58,6 +59,33 @@ void applyConfigFile(const std::string& path, AgentConfig* config, const std::st
     if (!known) throw std::invalid_argument(where + " is not a setting (train_move --help lists them)");
   }
   *config = changed;
+}
+
+}  // namespace
+
+void applyConfigFile(const std::string& path, AgentConfig* config, const std::string& section) {
+  const std::string source = "config file '" + path + "'";
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
+  if (!section.empty()) {
+    if (!root.IsMap()) throw std::invalid_argument(source + " is not a mapping of sections");
+    root = root[section];
+  }
+  applySettings(root, source, section.empty(), config);
+}
+
+void applyConfigText(const std::string& text, const std::string& source, AgentConfig* config) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
+  applySettings(root, source, true, config);
 }
 
 std::string presetDirectory() {
