@@ -139,6 +139,7 @@ target_compile_definitions(quadruped_mpo_agent PRIVATE
 # episode seeds come from the sim node's sequence (quadruped_sim_node_logic, ROS-free) so that a
 # run over ROS sees the same episodes.
 add_library(quadruped_mpo_experiment src/experiment/experiment.cpp src/experiment/experiment_arguments.cpp
+  src/experiment/run_settings.cpp
   src/experiment/policy_evaluation.cpp src/experiment/policy_file.cpp)
 target_link_libraries(quadruped_mpo_experiment PUBLIC
   quadruped_mpo_agent quadruped_move_env quadruped_move_mirror quadruped_sim_node_logic)

@@ -4,7 +4,7 @@
        states, each episode's return on screen; writes nothing into the run. rviz:=true draws the
        robot and its mirrored twin beside it (symmetry.launch, rviz/mirror.rviz).
          roslaunch quadruped_launch play.launch checkpoint:=DIR/checkpoint.bin rviz:=true -->
-  <arg name="checkpoint" default="none" doc="a run's checkpoint.bin (its arguments.txt beside it gives the config); must be given"/>
+  <arg name="checkpoint" default="none" doc="a run's checkpoint.bin (its settings.yaml beside it gives the config); must be given"/>
   <arg name="task" default="none" doc="walk | run; none takes the run's (a learner node's run does not record its sim's task)"/>
   <arg name="episodes" default="0" doc="episodes to play, then stop (0: until Ctrl-C)"/>
   <arg name="mode" default="paced" doc="paced: at the pace below | lockstep: as fast as the player answers"/>

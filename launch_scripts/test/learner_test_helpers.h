@@ -91,7 +91,7 @@ inline std::string readText(const std::string& path) {
   return text.str();
 }
 
-// "key=value" lines (config.txt, the done marker).
+// "key=value" lines (the done marker).
 inline std::map<std::string, std::string> readKeyValues(const std::string& path) {
   std::map<std::string, std::string> values;
   std::istringstream lines(readText(path));
@@ -155,16 +155,11 @@ inline int curveDifferences(const Csv& a, const Csv& b, std::string* why) {
   return count;
 }
 
-// The describe() part of a config.txt (mpo.* and the agent's fields): what both paths ran with.
-inline std::map<std::string, std::string> agentSettings(const std::string& config_path) {
-  std::map<std::string, std::string> all = readKeyValues(config_path), settings;
-  for (const auto& [key, value] : all) {
-    if (key.rfind("mpo.", 0) == 0 || key.rfind("learner_steps_per_env_step", 0) == 0 || key.rfind("evaluation_", 0) == 0 ||
-        key == "schedule") {
-      settings[key] = value;
-    }
-  }
-  return settings;
+// The agent's part of a settings.yaml (its fields and condition: every line before run:, the
+// driver's own settings): what both paths ran with.
+inline std::string agentSettings(const std::string& settings_path) {
+  const std::string text = readText(settings_path);
+  return text.substr(0, text.find("\nrun:"));
 }
 
 inline std::vector<int> parseLayers(const std::string& text) {

@@ -42,6 +42,8 @@ TEST(LearnerFromBag, TheBagGivesTheSameReplayAsTheLiveRun) {
   const std::string offline = testDir() + "/offline";
   ASSERT_EQ(runProgram({"rosrun", "quadruped_mpo", "train_from_bag", "--bag", bag, "--output-dir", offline, "--quiet"}), 0);
   const auto counts = readKeyValues(offline + "/done");
+  // The live run's agent settings, read from the bag.
+  EXPECT_EQ(agentSettings(offline + "/settings.yaml"), agentSettings(testDir() + "/live/settings.yaml"));
   const auto live_done = readKeyValues(testDir() + "/live/done");
   std::cout << "train_from_bag: steps_read " << counts.at("steps_read") << ", steps_fed " << counts.at("steps_fed")
             << ", actions_read " << counts.at("actions_read") << ", missing_actions " << counts.at("missing_actions")

@@ -89,7 +89,9 @@ TEST(LearnerLockstep, SameCurveAsInProcess) {
   quadruped_mpo::ExperimentConfig config = inProcessConfig(ros::NodeHandle("~"), dir() + "/inprocess", kSecondBudget);
   quadruped_mpo::runExperiment(config, std::cout);
   // The same settings on both paths, field by field.
-  EXPECT_EQ(agentSettings(file("config.txt")), agentSettings(dir() + "/inprocess/config.txt"));
+  const std::string settings = agentSettings(file("settings.yaml"));
+  EXPECT_NE(settings.find("batch_size:"), std::string::npos) << settings;
+  EXPECT_EQ(settings, agentSettings(dir() + "/inprocess/settings.yaml"));
 
   const Csv ros_curve = readCsv(file("learning_curve.csv"));
   const Csv in_process = readCsv(dir() + "/inprocess/learning_curve.csv");

@@ -7,7 +7,7 @@
 // righting rate (back starts that end upright), the upright starts' mean return, the policy mirror
 // error, the two torque symmetry indices and the critic's value of the visited back, side and
 // upright states (policy_evaluation.h). The config comes from
-// arguments.txt beside the checkpoint; --task and --episode-steps override it (a learner node's
+// settings.yaml beside the checkpoint; --task and --episode-steps override it (a learner node's
 // run does not know its sim's task). Exit status 0, 1 when the run cannot be read, 2 for bad
 // arguments.
 #include <Eigen/Core>
@@ -27,7 +27,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: evaluate --checkpoint FILE [--episodes N (20)] [--task walk|run] [--episode-steps N]\n"
-    "  FILE: a run's checkpoint.bin (arguments.txt beside it) or a policy file (export_policy)\n";
+    "  FILE: a run's checkpoint.bin (settings.yaml beside it) or a policy file (export_policy)\n";
 
 std::string number(double value) {
   if (std::isnan(value)) return "-";

@@ -1,7 +1,7 @@
 // The policy of a run's checkpoint as a small policy file a robot can load without the suite
 // (policy_file.h; the format in quadruped_mpo/doc/policy_file.md):
 //   rosrun quadruped_mpo export_policy --checkpoint DIR/checkpoint.bin --output FILE [--task walk|run]
-// The config comes from the run (arguments.txt beside the checkpoint, the checkpoint's own
+// The config comes from the run (settings.yaml beside the checkpoint, the checkpoint's own
 // settings); --task overrides it as evaluate's does. evaluate and policy_player read the file as
 // they read a checkpoint. Exit status 0, 1 when the run cannot be read or the file written, 2 for
 // bad arguments.

@@ -1,5 +1,5 @@
 // How symmetric the gait of a trained policy is: loads a run's checkpoint (with the config of its
-// saved command line; runs of train_move, the learner node and train_from_bag alike), runs
+// settings.yaml; runs of train_move, the learner node and train_from_bag alike), runs
 // episodes with the mean policy and prints the policy mirror error and the two torque symmetry
 // indices (policy_evaluation.h says what they measure).
 //   rosrun quadruped_mpo gait_symmetry --run-dir DIR [--episodes N] [--seed S]

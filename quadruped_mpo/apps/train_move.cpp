@@ -1,8 +1,8 @@
 // One MPO training run on the Move task in-process at full speed (no ROS):
 //   rosrun quadruped_mpo train_move --task walk --condition augmented --batch-size 256 --seed 0 \
 //       --env-steps 200000 --output-dir results/walk_augmented_b256_s0 [--resume]
-// Writes learning_curve.csv (a row per episode), checkpoint.bin, config.txt, arguments.txt and, at
-// the end, done. Exit status 0 when the run finished (or was done already), 1 when it failed, 2
+// Writes learning_curve.csv (a row per episode), checkpoint.bin, settings.yaml and, at the end,
+// done. Exit status 0 when the run finished (or was done already), 1 when it failed, 2
 // for bad arguments (an output directory that holds a run, without --resume or --overwrite).
 #include <Eigen/Core>
 
@@ -27,7 +27,6 @@ int main(int argc, char** argv) {
     return 0;
   }
   for (const std::string& warning : parsed.warnings) std::cerr << "train_move: " << warning << "\n";
-  parsed.config.arguments = arguments;
 
   // Parallel runs of a grid each take one core: the learner's products follow --threads.
   Eigen::setNbThreads(parsed.threads);

@@ -4,7 +4,6 @@
 #include <rosbag/view.h>
 #include <std_msgs/String.h>
 
-#include <sstream>
 #include <stdexcept>
 
 namespace quadruped_mpo_node {
@@ -19,16 +18,14 @@ std_msgs::String text(const std::string& s) {
 
 }  // namespace
 
-BagRecorder::BagRecorder(const std::string& path, const std::vector<std::string>& arguments, const std::string& config,
-                         const std::string& robot_description)
-    : path_(path), config_(config), robot_description_(robot_description) {
+BagRecorder::BagRecorder(const std::string& path, const std::string& settings, const std::string& robot_description)
+    : path_(path), settings_(settings), robot_description_(robot_description) {
   try {
     bag_.open(path, rosbag::bagmode::Write);
   } catch (const rosbag::BagException& e) {
     throw std::runtime_error("cannot write the bag ~record_bag = '" + path + "': " + e.what());
   }
   open_ = true;
-  for (const std::string& argument : arguments) arguments_ += argument + "\n";
   ROS_INFO("learner: recording every step and action it handles -> %s", path.c_str());
 }
 
@@ -52,8 +49,7 @@ ros::Time BagRecorder::recordTime(const ros::Time& fallback) {
 void BagRecorder::writeHeader(const ros::Time& time) {
   if (header_written_) return;
   header_written_ = true;
-  bag_.write(kArgumentsTopic, time, text(arguments_));
-  bag_.write(kConfigTopic, time, text(config_));
+  bag_.write(kSettingsTopic, time, text(settings_));
   if (!robot_description_.empty()) bag_.write(kRobotDescriptionTopic, time, text(robot_description_));
 }
 
@@ -120,22 +116,18 @@ void BagRecorder::close() {
            static_cast<unsigned long>(steps_), static_cast<unsigned long>(actions_), static_cast<unsigned long>(others_));
 }
 
-std::vector<std::string> bagArguments(const std::string& path) {
+std::string bagSettings(const std::string& path) {
   rosbag::Bag bag;
   try {
     bag.open(path, rosbag::bagmode::Read);
   } catch (const rosbag::BagException& e) {
     throw std::runtime_error("cannot read the bag '" + path + "': " + e.what());
   }
-  std::vector<std::string> arguments;
-  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(BagRecorder::kArgumentsTopic))) {
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(BagRecorder::kSettingsTopic))) {
     const auto msg = m.instantiate<std_msgs::String>();
-    if (!msg) continue;
-    std::istringstream lines(msg->data);
-    for (std::string line; std::getline(lines, line);) arguments.push_back(line);
-    break;
+    if (msg) return msg->data;
   }
-  return arguments;
+  return {};
 }
 
 }  // namespace quadruped_mpo_node

@@ -1,8 +1,8 @@
 // The learner's own recording of what it trained on (~record_bag): every step it handled and every
 // action it sent, written by the learner itself with the rosbag C++ API, so that nothing is lost
 // under load (a separate `rosbag record` drops what its queue cannot hold). The bag also carries
-// the run's train_move arguments (/learner/arguments), its config.txt (/learner/config) and the
-// robot_description, so that `train_from_bag --bag FILE --output-dir DIR` repeats the run with no
+// the run's settings.yaml text (/learner/settings, settings_file.h) and the robot_description, so
+// that `train_from_bag --bag FILE --output-dir DIR` repeats the run with no
 // other option; with recordTopics (~record_topics: /clock, tf, joint states) `rosbag play --clock`
 // replays the run in rviz. Records are stamped with ROS time (sim time under /use_sim_time, as
 // `rosbag record` stamps them), never going back, so the bag's time is the run's sim time.
@@ -25,14 +25,12 @@ namespace quadruped_mpo_node {
 
 class BagRecorder {
  public:
-  static constexpr const char* kArgumentsTopic = "/learner/arguments";
-  static constexpr const char* kConfigTopic = "/learner/config";
+  static constexpr const char* kSettingsTopic = "/learner/settings";
   static constexpr const char* kRobotDescriptionTopic = "/robot_description";
 
   // Opens path for writing (std::runtime_error naming it when it cannot) and writes the run's
-  // arguments (one per line), its config text and, when not empty, the robot description.
-  BagRecorder(const std::string& path, const std::vector<std::string>& arguments, const std::string& config,
-              const std::string& robot_description);
+  // settings text and, when not empty, the robot description.
+  BagRecorder(const std::string& path, const std::string& settings, const std::string& robot_description);
   ~BagRecorder();
 
   void step(const std::string& topic, const quadruped_msgs::EnvStep& msg);
@@ -52,7 +50,7 @@ class BagRecorder {
   // The record's time: ROS time (fallback while it is still 0, i.e. no /clock yet), never before
   // the last record's. Under mutex_.
   ros::Time recordTime(const ros::Time& fallback);
-  // The run's arguments, config and robot description, once, at the first record's time (so that
+  // The run's settings and robot description, once, at the first record's time (so that
   // the bag starts where the run does in sim time). Under mutex_.
   void writeHeader(const ros::Time& time);
   void onTopic(const std::string& topic, const ros::MessageEvent<topic_tools::ShapeShifter const>& event);
@@ -63,7 +61,7 @@ class BagRecorder {
   std::string path_;
   bool open_ = false;
   bool header_written_ = false;
-  std::string arguments_, config_, robot_description_;
+  std::string settings_, robot_description_;
   ros::Time last_time_;
   std::uint64_t steps_ = 0;
   std::uint64_t actions_ = 0;
@@ -74,7 +72,7 @@ class BagRecorder {
   std::unique_ptr<ros::AsyncSpinner> spinner_;
 };
 
-// The train_move arguments a learner bag carries (empty when it has none: a `rosbag record` bag).
-std::vector<std::string> bagArguments(const std::string& path);
+// The settings text a learner bag carries (empty when it has none: a `rosbag record` bag).
+std::string bagSettings(const std::string& path);
 
 }  // namespace quadruped_mpo_node

@@ -15,8 +15,8 @@
 // (service) per entry of ~sim_namespaces; mirror_map (in, latched, from the symmetry node);
 // statistics (out, quadruped_msgs/LearnerStatistics: one at the start, one per episode, and
 // every ~statistics_period). The run around the agent is train_move's (training_run.h): in
-// ~checkpoint_dir checkpoint.bin, learning_curve.csv (~csv_path overrides), config.txt,
-// arguments.txt (train_move's options for this config: gait_symmetry reads the run) and done.
+// ~checkpoint_dir checkpoint.bin, learning_curve.csv (~csv_path overrides), settings.yaml (the
+// agent's settings and the node's: gait_symmetry and evaluate read the run) and done.
 // A sim that stops answering (its host unreachable, its process gone) is given up after twice
 // ~answer_timeout: its episode ends as interrupted, and its reset is tried again until it answers;
 // the statistics and the done marker count such faults (sim_watch.h), the log says when each
@@ -169,7 +169,7 @@ class LearnerNode {
     for (std::size_t k = 0; k < sims_.size(); ++k) sim_names += (k ? "," : "") + sims_[k]->ns();
     // A resumed run goes on with the settings its checkpoint was made with.
     const std::string resume_from =
-        quadruped_mpo::TrainingRun::resumeSource(nodeRunConfig(config_, agent_config_, sim_names));
+        quadruped_mpo::TrainingRun::resumeSource(nodeRunConfig(config_, sim_names));
     if (!resume_from.empty()) {
       std::vector<std::string> taken;
       agent_config_ = quadruped_mpo::checkpointConfig(resume_from, agent_config_, &taken);
@@ -177,7 +177,7 @@ class LearnerNode {
     }
     agent_ = std::make_unique<quadruped_mpo::Agent>(agent_config_, mirror);
     run_ = std::make_unique<quadruped_mpo::TrainingRun>(
-        nodeRunConfig(config_, agent_config_, sim_names), agent_.get(),
+        nodeRunConfig(config_, sim_names), agent_.get(),
         [](const std::string& line) { ROS_INFO("%s: %s", kNode, line.c_str()); });
     run_->setRowHook([this](const quadruped_mpo::StatisticsRow& row) { onRow(row); });
     if (!run_->open()) {
@@ -189,8 +189,7 @@ class LearnerNode {
     if (!config_.record_bag.empty()) {
       std::string robot_description;
       nh_.getParam("robot_description", robot_description);
-      recorder_ = std::make_unique<BagRecorder>(config_.record_bag, run_->config().arguments, run_->configText(),
-                                                robot_description);
+      recorder_ = std::make_unique<BagRecorder>(config_.record_bag, run_->settingsText(), robot_description);
       recorder_->recordTopics(nh_, config_.record_topics);
     }
     return true;

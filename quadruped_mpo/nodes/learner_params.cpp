@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -149,8 +148,7 @@ LearnerNodeConfig readNodeConfig(ParamReader* reader) {
   return config;
 }
 
-quadruped_mpo::TrainingRunConfig nodeRunConfig(const LearnerNodeConfig& node, const quadruped_mpo::AgentConfig& agent,
-                                               const std::string& sim_names) {
+quadruped_mpo::TrainingRunConfig nodeRunConfig(const LearnerNodeConfig& node, const std::string& sim_names) {
   quadruped_mpo::TrainingRunConfig run;
   run.output_dir = node.checkpoint_dir;
   run.curve_path = node.csv_path;
@@ -165,22 +163,7 @@ quadruped_mpo::TrainingRunConfig nodeRunConfig(const LearnerNodeConfig& node, co
   run.environment_step_budget = node.max_environment_steps;
   run.gradient_step_budget = node.max_gradient_steps;
   run.checkpoint_every_steps = node.checkpoint_every_steps;
-  const char* condition = quadruped_mpo::toString(agent.mpo.condition);
-  std::ostringstream description;
-  description << "condition=" << condition << "\nsim_namespaces=" << sim_names
-              << "\nlearning=" << (node.learning ? "true" : "false")
-              << "\nmax_environment_steps=" << node.max_environment_steps
-              << "\nmax_gradient_steps=" << node.max_gradient_steps << '\n';
-  run.description = description.str();
-  // train_move's options for the same agent (its default preset, then what differs), so that the
-  // tools reading a run (gait_symmetry) rebuild this config. A run without a budget is saved with
-  // the largest one.
-  const std::int64_t budget = node.max_environment_steps > 0 ? node.max_environment_steps
-                                                             : std::numeric_limits<std::int64_t>::max();
-  run.arguments = {"--output-dir", node.checkpoint_dir, "--condition", condition, "--env-steps", std::to_string(budget)};
-  if (node.max_gradient_steps > 0) run.arguments.insert(run.arguments.end(), {"--gradient-steps", std::to_string(node.max_gradient_steps)});
-  const std::vector<std::string> fields = quadruped_mpo::fieldArguments(agent, quadruped_mpo::AgentConfig());
-  run.arguments.insert(run.arguments.end(), fields.begin(), fields.end());
+  run.settings = {{"sim_namespaces", sim_names}, {"learning", node.learning ? "true" : "false"}};
   return run;
 }
 

@@ -60,9 +60,8 @@ std::string learnerUsage();
 LearnerNodeConfig readNodeConfig(ParamReader* reader);
 
 // The run shell's settings for the node's run: the files of ~checkpoint_dir, ~resume, the
-// budgets, the cadence, config.txt's lines, and train_move's arguments for this agent config.
-quadruped_mpo::TrainingRunConfig nodeRunConfig(const LearnerNodeConfig& node, const quadruped_mpo::AgentConfig& agent,
-                                               const std::string& sim_names);
+// budgets, the cadence, and the node's own entries of settings.yaml (the sims, ~learning).
+quadruped_mpo::TrainingRunConfig nodeRunConfig(const LearnerNodeConfig& node, const std::string& sim_names);
 
 // The agent's config from the private parameters of pnh: ~preset (default | paper) gives the values
 // the others start from, then every field of the table (agent_fields.h), then

@@ -1,5 +1,5 @@
 // Plays a trained policy on the sim: the mean policy of any run's checkpoint (train_move, the
-// learner node, train_from_bag; its config from arguments.txt beside it), episode after episode
+// learner node, train_from_bag; its config from settings.yaml beside it), episode after episode
 // from the fixed evaluation set's start states, each episode's return on screen. Writes nothing:
 // the run's files are only read, the agent neither stores nor learns.
 //   roslaunch quadruped_launch play.launch checkpoint:=DIR/checkpoint.bin [rviz:=true episodes:=N]
@@ -31,7 +31,7 @@ constexpr const char* kUsage =
     "usage: rosrun quadruped_mpo policy_player _checkpoint:=FILE [_task:=walk|run] [_episodes:=N] [_sim_namespace:=NS]\n"
     "  the mean policy of the run's checkpoint on the sim (sim_node), one episode after another from\n"
     "  the fixed evaluation set; each episode's return is logged; nothing is written.\n"
-    "  ~checkpoint     a run's checkpoint.bin (its arguments.txt beside it gives the config), or a policy file (export_policy)\n"
+    "  ~checkpoint     a run's checkpoint.bin (its settings.yaml beside it gives the config), or a policy file (export_policy)\n"
     "  ~task           walk | run; '' takes the run's (a learner node's run does not record its sim's)\n"
     "  ~episodes       episodes to play, then exit (0: until stopped)\n"
     "  ~sim_namespace  the sim's namespace ('': this one)\n";

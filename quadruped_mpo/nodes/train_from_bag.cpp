@@ -6,9 +6,9 @@
 // agent's schedule runs its gradient steps as the data streams in: with the live run's options
 // (seed, batch, networks, ratio) this repeats the live run's learning curve. --env-steps, if given,
 // stops at the first episode end at or past it; by default the whole bag is used.
-// The run around it is train_move's (training_run.h): learning_curve.csv, config.txt,
-// arguments.txt (the options given, without the bag's own, so gait_symmetry reads them as
-// train_move's), checkpoint.bin (every --checkpoint-every env steps and at the end) and done. Exit status 0, 1 on failure, 2 for bad
+// The run around it is train_move's (training_run.h): learning_curve.csv, settings.yaml (the
+// agent's settings, and the bag and its topics under run:), checkpoint.bin (every
+// --checkpoint-every env steps and at the end) and done. Exit status 0, 1 on failure, 2 for bad
 // arguments.
 #include <Eigen/Core>
 
@@ -16,7 +16,6 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,6 +23,7 @@
 #include "bag_feed.h"
 #include "bag_recorder.h"
 #include "quadruped_mpo/experiment/experiment_arguments.h"
+#include "quadruped_mpo/experiment/run_settings.h"
 #include "quadruped_mpo/agent/training_run.h"
 #include "quadruped_symmetry/move_mirror.h"
 
@@ -32,7 +32,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: train_from_bag --bag FILE --output-dir DIR [--step-topic /step] [--action-topic /action] [options]\n"
     "  --bag FILE                   a learner's own recording (train.launch record:=true: every step and\n"
-    "                               action, and the run's options, so no other option is needed) or a\n"
+    "                               action, and the run's settings, so no other option is needed) or a\n"
     "                               bag of record.launch (steps and actions of a lockstep run)\n"
     "  --step-topic T               the sim's bundled steps in the bag (/step)\n"
     "  --action-topic T             the learner's answers in the bag (/action)\n"
@@ -44,8 +44,7 @@ struct BagArguments {
   std::string step_topic = "/step";
   std::string action_topic = "/action";
   quadruped_mpo::ExperimentArguments experiment;
-  std::vector<std::string> experiment_arguments;  // train_move's options among them (arguments.txt)
-  bool from_bag_arguments = false;  // the bag carried the live run's options
+  bool from_bag_settings = false;  // the bag carried the live run's settings
 };
 
 BagArguments parseArguments(const std::vector<std::string>& arguments) {
@@ -69,21 +68,21 @@ BagArguments parseArguments(const std::vector<std::string>& arguments) {
   bool output_dir = false;
   for (const std::string& arg : given) output_dir = output_dir || arg == "--output-dir" || arg == "--help" || arg == "-h";
   if (!output_dir) throw std::invalid_argument("--output-dir is missing");
-  // A learner's own recording carries its train_move arguments: they come first, the options
-  // given here after them (a later option wins), so the bag alone repeats the run.
-  std::vector<std::string> rest;
-  if (!parsed.bag.empty()) {
-    for (const std::string& saved : quadruped_mpo_node::bagArguments(parsed.bag)) {
-      if (saved != "--resume") rest.push_back(saved);
-    }
+  // A learner's own recording carries its settings (its agent's and its budgets): the options
+  // given here change them, so the bag alone repeats the run.
+  quadruped_mpo::ExperimentConfig start;
+  const std::string settings = parsed.bag.empty() ? "" : quadruped_mpo_node::bagSettings(parsed.bag);
+  if (!settings.empty()) {
+    start = quadruped_mpo::experimentSettings(
+        settings, "bag '" + parsed.bag + "' " + quadruped_mpo_node::BagRecorder::kSettingsTopic);
+    parsed.from_bag_settings = true;
   }
-  parsed.from_bag_arguments = !rest.empty();
-  rest.insert(rest.end(), given.begin(), given.end());
-  for (const std::string& arg : rest) budget = budget || arg == "--env-steps" || arg == "--gradient-steps";
+  for (const std::string& arg : given) budget = budget || arg == "--env-steps" || arg == "--gradient-steps";
   // No budget: the whole bag.
-  if (!budget) rest.insert(rest.end(), {"--env-steps", std::to_string(std::numeric_limits<std::int64_t>::max())});
-  parsed.experiment = quadruped_mpo::parseExperimentArguments(rest);
-  parsed.experiment_arguments = rest;
+  if (!budget && start.environment_step_budget == 0 && start.gradient_step_budget == 0) {
+    start.environment_step_budget = std::numeric_limits<std::int64_t>::max();
+  }
+  parsed.experiment = quadruped_mpo::parseExperimentArguments(given, start);
   if (!parsed.experiment.help && parsed.bag.empty()) throw std::invalid_argument("--bag is missing");
   return parsed;
 }
@@ -98,16 +97,14 @@ int run(const BagArguments& args) {
   quadruped_mpo::TrainingRunConfig run_config = quadruped_mpo::trainingRunConfig(config);
   run_config.start = quadruped_mpo::RunStart::kFresh;
   run_config.start_options = "--overwrite replaces it; a bag run starts afresh";
-  run_config.description = "bag=" + args.bag + "\nstep_topic=" + args.step_topic + "\naction_topic=" +
-                           args.action_topic + "\ncondition=" + quadruped_mpo::toString(config.agent.mpo.condition) + '\n';
-  run_config.arguments = args.experiment_arguments;
+  run_config.settings = {{"bag", args.bag}, {"step_topic", args.step_topic}, {"action_topic", args.action_topic}};
   quadruped_mpo::TrainingRun::LineSink lines;
   if (config.progress) lines = [](const std::string& line) { std::cout << "train_from_bag: " << line << '\n'; };
   quadruped_mpo::TrainingRun run(run_config, &agent, lines);
   run.open();
 
   // Every episode of the bag, its rows and checkpoints as train_move writes them.
-  if (args.from_bag_arguments) std::cout << "train_from_bag: the live run's options from the bag's " << quadruped_mpo_node::BagRecorder::kArgumentsTopic << '\n';
+  if (args.from_bag_settings) std::cout << "train_from_bag: the live run's settings from the bag's " << quadruped_mpo_node::BagRecorder::kSettingsTopic << '\n';
   const quadruped_mpo_node::BagFeedCounts counts =
       quadruped_mpo_node::feedBag(args.bag, args.step_topic, args.action_topic, &agent, [&run] { return run.afterEpisode(); });
 
@@ -147,7 +144,7 @@ int main(int argc, char** argv) {
     std::cerr << "train_from_bag: " << e.what() << "\n" << kUsage << quadruped_mpo::experimentUsage();
     return 2;
   } catch (const std::runtime_error& e) {
-    std::cerr << "train_from_bag: " << e.what() << "\n";  // the bag cannot be read for its options
+    std::cerr << "train_from_bag: " << e.what() << "\n";  // the bag cannot be read for its settings
     return 1;
   }
   if (parsed.experiment.help) {

@@ -5,7 +5,7 @@
     plot_study.py RUN_DIR_OR_CSV [--output PNG]
 
 A study directory (run_study.py's output: one subdirectory per run with learning_curve.csv and
-config.txt) gives, in STUDY_DIR:
+settings.yaml) gives, in STUDY_DIR:
   returns.png        the paper's figure: a 2x2 grid (walk, run) x (batch 256, 512), return against
                      gradient steps, normal blue and augmented pink, thin lines per seed, thick mean;
   mirror_error.png   the policy mirror error E||mu(M s) - M mu(s)|| over training, same layout;
@@ -27,6 +27,7 @@ import sys
 import warnings
 
 import matplotlib
+import yaml
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -36,6 +37,7 @@ COLORS = {"normal": "#1f5fbf", "augmented": "#e0529c",  # blue, pink (the paper'
           "mirror_loss": "#2a9d3f", "equivariant": "#e08a1e"}  # green, orange
 CONDITIONS = tuple(COLORS)  # drawn and tabulated in this order, those a study has
 CURVE = "learning_curve.csv"
+SETTINGS = "settings.yaml"
 
 
 def read_curve(path):
@@ -60,6 +62,25 @@ def read_config(path):
                 key, value = line.rstrip("\n").split("=", 1)
                 config[key] = value
     return config
+
+
+def run_key(run_dir):
+    """(task, batch, condition, seed) of a run directory from its settings.yaml (the agent's fields at
+    the top, the driver's under run:), or from the config.txt of a directory without one (the older
+    runs kept under doc/); None without either."""
+    path = os.path.join(run_dir, SETTINGS)
+    if os.path.isfile(path):
+        with open(path) as f:
+            settings = yaml.safe_load(f) or {}
+        run = settings.get("run") or {}
+        return (str(run.get("task", "?")), int(settings.get("batch_size", 0)), str(settings.get("condition", "normal")),
+                int(settings.get("seed", 0)))
+    path = os.path.join(run_dir, "config.txt")
+    if os.path.isfile(path):
+        config = read_config(path)
+        return (config.get("task", "?"), int(config.get("mpo.batch_size", "0")), config.get("condition", "normal"),
+                int(config.get("mpo.seed", "0")))
+    return None
 
 
 def block_series(curve, column, x_column="gradient_step"):
@@ -112,13 +133,12 @@ def load_study(study_dir):
     panels = {}
     for name in sorted(os.listdir(study_dir)):
         run_dir = os.path.join(study_dir, name)
-        csv_path, config_path = os.path.join(run_dir, CURVE), os.path.join(run_dir, "config.txt")
-        if not (os.path.isfile(csv_path) and os.path.isfile(config_path)):
+        csv_path = os.path.join(run_dir, CURVE)
+        settings = run_key(run_dir) if os.path.isfile(csv_path) else None
+        if settings is None:
             continue
-        config = read_config(config_path)
-        key = (config.get("task", "?"), int(config.get("mpo.batch_size", "0")))
-        condition = config.get("condition", "normal")
-        panels.setdefault(key, {}).setdefault(condition, []).append((int(config.get("mpo.seed", "0")), read_curve(csv_path)))
+        task, batch, condition, seed = settings
+        panels.setdefault((task, batch), {}).setdefault(condition, []).append((seed, read_curve(csv_path)))
     return panels
 
 
@@ -275,7 +295,7 @@ def main(argv):
         return 1
     panels = load_study(path)
     if not panels:
-        print("plot_study: no runs (subdirectories with %s and config.txt) in %s" % (CURVE, path), file=sys.stderr)
+        print("plot_study: no runs (subdirectories with %s and %s) in %s" % (CURVE, SETTINGS, path), file=sys.stderr)
         return 1
     metric = args.metric
     # Without evaluation episodes fall back to the training returns.

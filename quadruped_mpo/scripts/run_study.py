@@ -15,7 +15,7 @@ backend does. OUTPUT_DIR, train_move and this script must be on a file system th
 sees under the same path.
 
 Runs go to OUTPUT_DIR/<task>_<condition>_b<batch>_s<seed>/ (learning_curve.csv, checkpoint.bin,
-config.txt, train.log and, when finished, done). Every run is started with --resume, so running
+settings.yaml, train.log and, when finished, done). Every run is started with --resume, so running
 the same command again after an interruption skips the finished runs (train_move returns at once
 for a run whose done marker meets the budget) and continues the others from their last checkpoint.
 Each run is deterministic for its seed. At the end plot_study.py draws the figures and the summary

@@ -1,6 +1,6 @@
 // The table of the agent's hyper-parameters (mpo_fields.h, agent_fields.h) and what is made from
 // it: describe() (the checkpoint fingerprint's text, which must not change for a field that did
-// not), train_move's options and their errors, and a run's saved arguments, which rebuild its config.
+// not), train_move's options and their errors.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,7 +12,6 @@
 
 #include "quadruped_mpo/agent/agent_fields.h"
 #include "quadruped_mpo/experiment/experiment_arguments.h"
-#include "quadruped_mpo/agent/presets.h"
 
 namespace quadruped_mpo {
 namespace {
@@ -110,23 +109,6 @@ TEST(AgentFields, ConditionsAreParsedByNameAndReadAsTheirSwitches) {
   arguments = base;
   arguments.insert(arguments.end(), {"--condition", "equivariant"});
   EXPECT_EQ(parseExperimentArguments(arguments).config.agent.mpo.condition, Condition::kEquivariant);
-}
-
-TEST(AgentFields, SavedArgumentsRebuildTheConfig) {
-  AgentConfig config = presetConfig("paper");
-  config.mpo.batch_size = 512;
-  config.mpo.seed = 12345678901ULL;
-  config.mpo.epsilon_mean = 3.3e-3f;
-  config.mpo.divide_epsilon_mean_by_action_dim = false;
-  config.mpo.action_penalization = false;
-  config.learner_steps_per_env_step = 0.3;
-  config.exploration_correlation = 0.9f;
-  std::vector<std::string> arguments = fieldArguments(config, AgentConfig());
-  arguments.insert(arguments.end(), {"--output-dir", "/tmp/unused", "--env-steps", "10"});
-  const ExperimentArguments parsed = parseExperimentArguments(arguments);
-  EXPECT_EQ(describe(parsed.config.agent), describe(config));
-  // Nothing differs from the base: no options.
-  EXPECT_TRUE(fieldArguments(AgentConfig(), AgentConfig()).empty());
 }
 
 TEST(AgentFields, EveryFieldIsAnOptionOfTrainMove) {

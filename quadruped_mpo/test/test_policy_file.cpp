@@ -8,16 +8,19 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "quadruped_common/atomic_file.h"
 #include "quadruped_common/crc32.h"
 #include "quadruped_mpo/experiment/experiment_arguments.h"
 #include "quadruped_mpo/experiment/policy_evaluation.h"
+#include "quadruped_mpo/experiment/run_settings.h"
 #include "quadruped_mpo/experiment/policy_file.h"
 
 namespace quadruped_mpo {
@@ -41,8 +44,7 @@ class PolicyFileTest : public ::testing::Test {
         "--task", "walk", "--seed", "4", "--env-steps", "600", "--episode-steps", "50", "--min-replay-size", "100",
         "--policy-layers", "16,16", "--critic-layers", "16", "--num-samples", "4", "--batch-size", "16", "--samples-per-insert", "4",
         "--evaluation-interval", "0", "--output-dir", *dir_ + "/run", "--quiet"};
-    ExperimentArguments parsed = parseExperimentArguments(arguments);
-    parsed.config.arguments = arguments;
+    const ExperimentArguments parsed = parseExperimentArguments(arguments);
     std::ostringstream progress;
     runExperiment(parsed.config, progress);
   }
@@ -109,6 +111,61 @@ TEST_F(PolicyFileTest, AnExportedPolicyActsAndEvaluatesAsItsCheckpoint) {
     EXPECT_EQ(std::isfinite(q), n > 0) << q << " over " << n << " states";
   }
   EXPECT_TRUE(std::isnan(without.q_back) && std::isnan(without.q_side) && std::isnan(without.q_upright));
+}
+
+// A run directory's settings: settings.yaml (the only settings file a run writes); a directory
+// of the older runs, its arguments.txt; a malformed settings.yaml refused naming the file and key.
+TEST_F(PolicyFileTest, ARunIsReadByItsSettingsFile) {
+  const std::string run_dir = *dir_ + "/run";
+  EXPECT_TRUE(std::filesystem::exists(run_dir + "/" + RunFiles::kSettings));
+  EXPECT_FALSE(std::filesystem::exists(run_dir + "/" + RunFiles::kArguments));
+  EXPECT_FALSE(std::filesystem::exists(run_dir + "/config.txt"));
+  const LoadedRun run = loadRun(checkpoint());
+  EXPECT_EQ(run.config.episode_steps, 50);
+  EXPECT_EQ(run.config.task, quadruped_sim::Task::kWalk);
+  EXPECT_EQ(run.config.agent.mpo.policy_layers, (std::vector<int>{16, 16}));
+  EXPECT_EQ(run.config.agent.mpo.seed, 4u);
+  EXPECT_EQ(readRunSettings(run_dir).environment_step_budget, 600);
+}
+
+TEST_F(PolicyFileTest, AnOlderRunIsReadByItsArguments) {
+  // The same run as the older runs kept it: its command line, no settings.yaml.
+  const std::string old_dir = path("old");
+  std::filesystem::create_directories(old_dir);
+  std::filesystem::copy_file(checkpoint(), old_dir + "/checkpoint.bin", std::filesystem::copy_options::overwrite_existing);
+  quadruped_common::writeFileAtomically(old_dir + "/" + RunFiles::kArguments,
+                                        "--task\nwalk\n--seed\n4\n--env-steps\n600\n--episode-steps\n50\n"
+                                        "--min-replay-size\n100\n--policy-layers\n16,16\n--critic-layers\n16\n--num-samples\n4\n"
+                                        "--batch-size\n16\n--samples-per-insert\n4\n--evaluation-interval\n0\n"
+                                        "--output-dir\n" + old_dir + "\n");
+  const LoadedRun old_run = loadRun(old_dir + "/checkpoint.bin");
+  EXPECT_EQ(old_run.config.episode_steps, 50);
+  EXPECT_TRUE(old_run.policy.network().parameters() == loadRun(checkpoint()).policy.network().parameters());
+  // A run directory committed with the documentation.
+  const ExperimentConfig kept = readRunSettings(std::string(QUADRUPED_MPO_SCRIPTS) + "/../doc/symmetry_conditions/walk_normal_b256_s103");
+  EXPECT_EQ(kept.agent.mpo.seed, 103u);
+  EXPECT_EQ(kept.agent.mpo.batch_size, 256);
+}
+
+TEST_F(PolicyFileTest, AMalformedSettingsFileIsRefusedNamingTheFileAndTheKey) {
+  const std::string bad_dir = path("bad");
+  std::filesystem::create_directories(bad_dir);
+  std::filesystem::copy_file(checkpoint(), bad_dir + "/checkpoint.bin", std::filesystem::copy_options::overwrite_existing);
+  const std::string settings = bad_dir + "/" + RunFiles::kSettings;
+  for (const auto& [text, key] : {std::pair<std::string, std::string>{"batch_size: many\n", "batch_size"},
+                                  {"batch_size: 16\nbach_size: 16\n", "bach_size"},
+                                  {"run:\n  task: swim\n", "run.task"},
+                                  {"run:\n  episode_steps: [1, 2]\n", "run.episode_steps"},
+                                  {"batch_size: 0\n", "batch_size"}}) {
+    quadruped_common::writeFileAtomically(settings, text);
+    try {
+      loadRun(bad_dir + "/checkpoint.bin");
+      ADD_FAILURE() << "loaded a run whose settings are " << text;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(settings), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST_F(PolicyFileTest, DamagedFilesAreRefusedNamingWhatIsWrong) {

@@ -131,7 +131,7 @@ TEST_F(StudyEndToEnd, TheSmallGridRunsPlotsAndResumesWithoutRedoingFinishedRuns)
   ASSERT_EQ(names.size(), 16u);
   for (const std::string& name : names) {
     const std::string run_dir = study + "/" + name;
-    for (const char* file : {"learning_curve.csv", "checkpoint.bin", "config.txt", "done", "train.log"}) {
+    for (const char* file : {"learning_curve.csv", "checkpoint.bin", "settings.yaml", "done", "train.log"}) {
       EXPECT_TRUE(exists(run_dir + "/" + file)) << run_dir << "/" << file;
     }
     const std::vector<std::string> rows = lines(quadruped_common::readWholeFile(run_dir + "/learning_curve.csv"));
@@ -193,7 +193,7 @@ TEST_F(StudyEndToEnd, TheSmallGridRunsPlotsAndResumesWithoutRedoingFinishedRuns)
   std::map<std::string, std::pair<std::int64_t, std::string>> before;
   for (const std::string& name : names) {
     if (study + "/" + name == victim) continue;
-    for (const char* file : {"learning_curve.csv", "checkpoint.bin", "config.txt", "done"}) {
+    for (const char* file : {"learning_curve.csv", "checkpoint.bin", "settings.yaml", "done"}) {
       const std::string path = study + "/" + name + "/" + file;
       before[path] = {mtimeOf(path), quadruped_common::readWholeFile(path)};
     }
@@ -224,7 +224,7 @@ TEST_F(StudyEndToEnd, TheSmallGridRunsPlotsAndResumesWithoutRedoingFinishedRuns)
       << quadruped_common::readWholeFile(dir_ + "/single.log");
   EXPECT_GT(sizeOf(victim + "/learning_curve.png"), 1000);
 
-  // The gait of its final policy: the checkpoint loads with the run's saved arguments.
+  // The gait of its final policy: the checkpoint loads with the run's settings.yaml.
   ASSERT_EQ(run(shellQuote(kGaitSymmetry) + " --episodes 1 --run-dir " + shellQuote(victim), dir_ + "/gait.log"), 0)
       << quadruped_common::readWholeFile(dir_ + "/gait.log");
   const std::string gait = quadruped_common::readWholeFile(dir_ + "/gait.log");
@@ -269,8 +269,8 @@ TEST_F(StudyEndToEnd, PairedStudyGivesTheKnownDifferenceItsIntervalAndTheDetecta
     for (int seed = 1; seed <= 3; ++seed) {
       const std::string run_dir = study + "/walk_" + condition + "_b256_s" + std::to_string(seed);
       ASSERT_EQ(::mkdir(run_dir.c_str(), 0755), 0);
-      std::ofstream(run_dir + "/config.txt") << "task=walk\nmpo.batch_size=256\ncondition=" << condition
-                                             << "\nmpo.seed=" << seed << "\n";
+      std::ofstream(run_dir + "/settings.yaml") << "batch_size: 256\nseed: " << seed << "\ncondition: " << condition
+                                                << "\nrun:\n  task: walk\n";
       const double value = std::string(condition) == "normal" ? 100.0 : 100.0 + 10.0 * seed;
       std::ofstream csv(run_dir + "/learning_curve.csv");
       csv << header() << "\n";
@@ -375,6 +375,7 @@ TEST_F(StudyEndToEnd, PairedStudyTimesToRightingAndReturnWithCensoredSeeds) {
     for (int seed = 1; seed <= 3; ++seed) {
       const std::string run_dir = study + "/walk_" + condition + "_b256_s" + std::to_string(seed);
       ASSERT_EQ(::mkdir(run_dir.c_str(), 0755), 0);
+      // Run directories as the older runs kept them (config.txt, no settings.yaml).
       std::ofstream(run_dir + "/config.txt") << "task=walk\nmpo.batch_size=256\ncondition=" << condition
                                              << "\nmpo.seed=" << seed << "\n";
       std::ofstream csv(run_dir + "/learning_curve.csv");

@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "quadruped_common/atomic_file.h"
+#include "quadruped_mpo/agent/agent_fields.h"
+#include "quadruped_mpo/agent/config_file.h"
 #include "quadruped_mpo/agent/learner_thread.h"
 #include "quadruped_mpo/agent/training_run.h"
 #include "toy_agent_env.h"
@@ -38,8 +40,7 @@ TrainingRunConfig runConfig(const std::string& dir, std::int64_t budget) {
   config.output_dir = dir;
   config.environment_step_budget = budget;
   config.checkpoint_every_steps = 30;
-  config.description = "driver=test\n";
-  config.arguments = {"--output-dir", dir, "--env-steps", std::to_string(budget)};
+  config.settings = {{"driver", "test"}};
   return config;
 }
 
@@ -81,6 +82,34 @@ std::vector<std::string> curveRows(const std::string& path) {
   return rows;
 }
 
+// A run's settings.yaml given back as a config file (train_move --config) is its agent's config,
+// field for field.
+TEST(TrainingRun, ItsSettingsFileAsAConfigFileGivesTheAgentConfig) {
+  const std::string dir = scratch("settings");
+  AgentConfig config = testing::tinyConfig();
+  config.mpo.seed = 12345678901ULL;
+  config.mpo.epsilon_mean = 3.3e-3f;
+  config.mpo.init_log_temperature = 0.1f;
+  config.learner_steps_per_env_step = 0.3;
+  config.exploration_correlation = 0.9f;
+  config.mpo.critic_layer_norm = true;
+  config.mpo.condition = Condition::kAugmented;
+  Agent agent(config, testing::toyMirror());
+  TrainingRun run(runConfig(dir, 20), &agent);
+  ASSERT_TRUE(run.open());
+  AgentConfig read;
+  applyConfigFile(dir + "/" + RunFiles::kSettings, &read);
+  std::vector<std::string> expected, got;
+  forEachAgentField(agent.config(), [&](const FieldInfo& info, const auto& field) {
+    expected.push_back(std::string(info.name) + "=" + fieldText(field));
+  });
+  forEachAgentField(read, [&](const FieldInfo& info, const auto& field) {
+    got.push_back(std::string(info.name) + "=" + fieldText(field));
+  });
+  EXPECT_EQ(got, expected);
+  EXPECT_EQ(describe(read), describe(agent.config()));
+}
+
 TEST(TrainingRun, AFreshRunWritesItsFilesAndOneDoneMarker) {
   const std::string dir = scratch("fresh");
   Agent agent(testing::tinyConfig(), testing::toyMirror());
@@ -93,13 +122,21 @@ TEST(TrainingRun, AFreshRunWritesItsFilesAndOneDoneMarker) {
 
   EXPECT_EQ(summary.environment_steps, 100);
   EXPECT_TRUE(summary.checkpoint_saved);
-  for (const char* file : {RunFiles::kCurve, RunFiles::kCheckpoint, RunFiles::kConfig, RunFiles::kArguments, RunFiles::kDone}) {
+  for (const char* file : {RunFiles::kCurve, RunFiles::kCheckpoint, RunFiles::kSettings, RunFiles::kDone}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
   }
-  // config.txt: the driver's lines, then the agent's describe(); arguments.txt one per line.
-  const std::string config = quadruped_common::readWholeFile(dir + "/" + RunFiles::kConfig);
-  EXPECT_EQ(config, "driver=test\n" + describe(agent.config()));
-  EXPECT_EQ(quadruped_common::readWholeFile(dir + "/" + RunFiles::kArguments), "--output-dir\n" + dir + "\n--env-steps\n100\n");
+  // One settings file: under run: the driver's entries, then the shell's and the schedule.
+  for (const char* file : {"config.txt", RunFiles::kArguments}) {
+    EXPECT_FALSE(std::filesystem::exists(dir + "/" + file)) << file;
+  }
+  const std::string settings = quadruped_common::readWholeFile(dir + "/" + RunFiles::kSettings);
+  EXPECT_EQ(settings, run.settingsText());
+  const RunSettings expected{{"driver", "test"},
+                             {"environment_step_budget", "100"},
+                             {"gradient_step_budget", "0"},
+                             {"checkpoint_every_steps", "30"},
+                             {"schedule", "lockstep"}};
+  EXPECT_EQ(runSettingsOf(settings, RunFiles::kSettings), expected);
   // The done marker: the common keys, then the driver's.
   const auto done = keyValues(dir + "/" + RunFiles::kDone);
   for (const char* key : {"reason", "checkpoint_saved", "gradient_steps", "environment_steps", "evaluation_steps",

@@ -7,20 +7,6 @@
 
 namespace quadruped_mpo {
 
-std::vector<std::string> fieldArguments(const AgentConfig& config, const AgentConfig& base) {
-  // The table's two walks side by side: the values of base, then those of config that differ.
-  std::vector<std::string> base_texts;
-  forEachAgentField(base, [&](const FieldInfo&, const auto& field) { base_texts.push_back(fieldText(field)); });
-  std::vector<std::string> arguments;
-  std::size_t i = 0;
-  forEachAgentField(config, [&](const FieldInfo& info, const auto& field) {
-    const std::string text = fieldText(field);
-    if (info.option && text != base_texts[i]) arguments.insert(arguments.end(), {flagOf(info), text});
-    ++i;
-  });
-  return arguments;
-}
-
 namespace {
 
 // What a usage line shows for a field: a placeholder by its type, and its default readably

@@ -135,13 +135,8 @@ bool TrainingRun::open() {
   }
   std::remove(done_path_.c_str());
 
-  // config.txt, arguments.txt, the curve (appended after the checkpoint's rows).
-  quadruped_common::writeFileAtomically(config_.output_dir + "/" + RunFiles::kConfig, configText());
-  if (!config_.arguments.empty()) {
-    std::string arguments;
-    for (const std::string& argument : config_.arguments) arguments += argument + "\n";
-    quadruped_common::writeFileAtomically(config_.output_dir + "/" + RunFiles::kArguments, arguments);
-  }
+  // settings.yaml, the curve (appended after the checkpoint's rows).
+  quadruped_common::writeFileAtomically(config_.output_dir + "/" + RunFiles::kSettings, settingsText());
   const auto parent = std::filesystem::path(curve_path_).parent_path();
   if (!parent.empty()) makeDirectories(parent.string(), "learning curve");
   curve_ = std::make_unique<quadruped_common::CsvWriter>(curve_path_, statisticsColumns(), /*append=*/summary_.resumed);
@@ -152,7 +147,15 @@ bool TrainingRun::open() {
   return true;
 }
 
-std::string TrainingRun::configText() const { return config_.description + describe(agent_->config()); }
+std::string TrainingRun::settingsText() const {
+  // The driver's settings, then the shell's own and the schedule, which every driver has.
+  RunSettings run = config_.settings;
+  run.insert(run.end(), {{"environment_step_budget", std::to_string(config_.environment_step_budget)},
+                         {"gradient_step_budget", std::to_string(config_.gradient_step_budget)},
+                         {"checkpoint_every_steps", std::to_string(config_.checkpoint_every_steps)},
+                         {"schedule", toString(agent_->config().schedule)}});
+  return quadruped_mpo::settingsText(agent_->config(), run);
+}
 
 void TrainingRun::startClock() {
   start_gradient_steps_ = agent_->gradientSteps();

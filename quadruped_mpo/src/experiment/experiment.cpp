@@ -1,11 +1,11 @@
 #include "quadruped_mpo/experiment/experiment.h"
 
 #include <ostream>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "quadruped_mpo/agent/checkpoint_config.h"
+#include "quadruped_mpo/experiment/run_settings.h"
 #include "quadruped_symmetry/move_mirror.h"
 
 namespace quadruped_mpo {
@@ -53,14 +53,7 @@ TrainingRunConfig trainingRunConfig(const ExperimentConfig& config) {
   run.environment_step_budget = config.environment_step_budget;
   run.gradient_step_budget = config.gradient_step_budget;
   run.checkpoint_every_steps = config.checkpoint_every_steps;
-  std::ostringstream description;
-  description << "task=" << quadruped_sim::toString(config.task) << "\ncondition=" << toString(config.agent.mpo.condition)
-              << "\nepisode_steps=" << config.episode_steps
-              << "\naction_space=" << quadruped_sim::toString(config.action_space)
-              << "\nenvironment_step_budget=" << config.environment_step_budget
-              << "\ngradient_step_budget=" << config.gradient_step_budget << '\n';
-  run.description = description.str();
-  run.arguments = config.arguments;
+  run.settings = experimentRunSettings(config);
   return run;
 }
 

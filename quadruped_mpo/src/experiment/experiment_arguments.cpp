@@ -64,8 +64,9 @@ std::int64_t parseInteger(const std::string& name, const std::string& text) {
 
 std::string experimentUsage() { return runUsage() + fieldUsage(AgentConfig()); }
 
-ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arguments) {
+ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arguments, const ExperimentConfig& start) {
   ExperimentArguments parsed;
+  parsed.config = start;
   ExperimentConfig& config = parsed.config;
   // The preset first, then the config files, wherever they stand: the other options change their
   // fields.

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "quadruped_mpo/agent/checkpoint_config.h"
-#include "quadruped_mpo/experiment/experiment_arguments.h"
+#include "quadruped_mpo/experiment/run_settings.h"
 #include "quadruped_mpo/core/mirror_augmentation.h"
 #include "quadruped_symmetry/move_mirror.h"
 
@@ -102,14 +102,14 @@ LoadedRun loadRun(const std::string& checkpoint_path, std::optional<quadruped_si
     throw std::runtime_error("checkpoint '" + checkpoint_path + "' does not exist");
   }
   if (isPolicyFile(checkpoint_path)) return loadPolicyFile(checkpoint_path, task, episode_steps);
-  // The config from the run's saved command line, then the checkpoint.
+  // The config from the run's settings, then the checkpoint.
   std::string dir = std::filesystem::path(checkpoint_path).parent_path().string();
   if (dir.empty()) dir = ".";
   LoadedRun run;
   try {
-    run.config = parseExperimentArguments(readRunArguments(dir)).config;
+    run.config = readRunSettings(dir);
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error("'" + dir + "/" + RunFiles::kArguments + "' is not a train_move command line: " + e.what());
+    throw std::runtime_error(e.what());
   }
   if (task) run.config.task = *task;
   if (episode_steps) run.config.episode_steps = *episode_steps;

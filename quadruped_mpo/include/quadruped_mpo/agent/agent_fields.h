@@ -1,10 +1,9 @@
 // The agent's own hyper-parameters (AgentConfig's, after MpoConfig's in mpo_fields.h), declared
-// once, and what is made from the whole table: the saved arguments of a run, the usage text.
+// once, and what is made from the whole table: the usage texts.
 #pragma once
 
 #include <string>
 #include <type_traits>
-#include <vector>
 
 #include "quadruped_mpo/agent/agent_config.h"
 #include "quadruped_mpo/core/mpo_fields.h"
@@ -38,10 +37,6 @@ void forEachAgentField(Config& c, Visitor&& visit) {
   forEachMpoField(c.mpo, visit);
   forEachAgentOwnField(c, visit);
 }
-
-// The options of the table that differ from base's value, as train_move takes them ("--flag",
-// "value", ...): what a run saves so that its config can be rebuilt from the preset it started from.
-std::vector<std::string> fieldArguments(const AgentConfig& config, const AgentConfig& base);
 
 // The same as ROS parameters ("  ~name   help (default)"): the learner node's --help.
 std::string fieldParameterUsage(const AgentConfig& config);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "quadruped_mpo/agent/agent.h"
+#include "quadruped_mpo/agent/settings_file.h"
 #include "quadruped_mpo/agent/training_statistics.h"
 
 namespace quadruped_common {
@@ -26,8 +27,11 @@ namespace quadruped_mpo {
 struct RunFiles {
   static constexpr const char* kCurve = "learning_curve.csv";
   static constexpr const char* kCheckpoint = "checkpoint.bin";
-  static constexpr const char* kConfig = "config.txt";
+  static constexpr const char* kSettings = "settings.yaml";  // settings_file.h
   static constexpr const char* kDone = "done";
+  // A directory without settings.yaml (the runs kept under quadruped_mpo/doc/) holds its settings
+  // as this train_move command line, one argument per line, and config.txt ("key=value" lines):
+  // the readers fall back to them.
   static constexpr const char* kArguments = "arguments.txt";
 };
 
@@ -59,12 +63,9 @@ struct TrainingRunConfig {
   // environment steps (0: only at the end).
   std::int64_t checkpoint_every_steps = 20000;
 
-  // The driver's own "key=value" lines, written to config.txt before the agent's describe().
-  std::string description;
-  // The command line of train_move that rebuilds this run's config (experiment_arguments.h),
-  // saved as arguments.txt for the tools that read its checkpoint later (gait_symmetry); empty:
-  // not written.
-  std::vector<std::string> arguments;
+  // The driver's own settings: settings.yaml's run: mapping lists them, then the budgets, the
+  // checkpoint cadence and the agent's schedule.
+  RunSettings settings;
 
   // Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;
@@ -98,8 +99,8 @@ class TrainingRun {
   ~TrainingRun();
 
   // Opens the run: the directory, a done run skipped (false: nothing to run), the agent loaded
-  // from the checkpoint when resuming (the curve's rows after it dropped), config.txt,
-  // arguments.txt and the curve. Throws std::runtime_error naming the file when one cannot be
+  // from the checkpoint when resuming (the curve's rows after it dropped), settings.yaml and the
+  // curve. Throws std::runtime_error naming the file when one cannot be
   // read or written (the agent is then as it was), and ExistingRun, changing nothing, for a fresh
   // run into a directory that holds one without overwrite.
   bool open();
@@ -135,8 +136,8 @@ class TrainingRun {
   RunSummary finish(const std::string& reason, const std::vector<std::pair<std::string, std::string>>& extra = {});
 
   const TrainingRunConfig& config() const { return config_; }
-  // What config.txt holds: the driver's lines, then the agent's describe().
-  std::string configText() const;
+  // What settings.yaml holds: the agent's settings, the driver's under run:.
+  std::string settingsText() const;
   const RunSummary& summary() const { return summary_; }
   const std::string& checkpointPath() const { return checkpoint_path_; }
   const std::string& curvePath() const { return curve_path_; }

@@ -1,8 +1,8 @@
 // Every hyper-parameter of the MPO learner declared once (the agent's own fields follow in
 // agent_fields.h): its name (describe()'s line, the ROS parameter, the YAML key, and train_move's
 // flag, flagOf()), an older spelling of the flag where there was one, and its help line. The default is the field's initialiser in MpoConfig; describe(), the
-// command line (its parser and its usage text), the learner node's parameters and a run's saved
-// arguments all walk this table, so a field added here reaches every one of them. Each field's
+// command line (its parser and its usage text), the learner node's parameters, the config files
+// and a run's settings.yaml all walk this table, so a field added here reaches every one of them. Each field's
 // own check is declared here too; MpoConfig::validate applies them, then checks fields against
 // each other (min_replay_size against replay_size).
 #pragma once

@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <iosfwd>
 #include <string>
-#include <vector>
 
 #include "quadruped_mpo/agent/agent.h"
 #include "quadruped_mpo/core/mirror_augmentation.h"
@@ -39,9 +38,6 @@ struct ExperimentConfig {
   bool resume = false;
   bool overwrite = false;
   bool progress = true;  // a line per episode on the progress stream
-  // The command line that made this config (experiment_arguments.h), saved with the run so that
-  // its checkpoint can be read back with the same config later; empty: not saved.
-  std::vector<std::string> arguments;
 
   // Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;
@@ -54,8 +50,8 @@ StepInfo toStepInfo(const quadruped_sim::TimeStep& step);
 // URDF shipped with quadruped_sim).
 MpoMirror moveMirror(const quadruped_sim::MoveEnv& env);
 
-// The run shell's settings for this experiment: directory, start, budgets, cadence, config.txt's
-// own lines and the saved command line.
+// The run shell's settings for this experiment: directory, start, budgets, cadence and the run's
+// own entries of settings.yaml (run_settings.h).
 TrainingRunConfig trainingRunConfig(const ExperimentConfig& config);
 
 // Runs (or resumes) one training run; progress lines go to progress. Throws std::runtime_error or

@@ -1,6 +1,5 @@
-// The command line of a training run (train_move's), parsed into an ExperimentConfig. A run saves
-// its arguments (RunFiles::kArguments) so that tools reading its checkpoint later
-// (gait_symmetry) rebuild exactly the config the checkpoint was written with.
+// The command line of a training run (train_move's, train_from_bag's), parsed into an
+// ExperimentConfig.
 #pragma once
 
 #include <string>
@@ -24,12 +23,14 @@ struct ExperimentArguments {
   std::vector<std::string> warnings;
 };
 
-// Parses arguments (argv without the program name). Throws std::invalid_argument naming the bad
-// argument or value; the config is validated unless help is set.
-ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arguments);
+// Parses arguments (argv without the program name), which change start (train_from_bag's: a
+// learner bag's settings; --preset replaces its agent config). Throws std::invalid_argument naming
+// the bad argument or value; the config is validated unless help is set.
+ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arguments,
+                                             const ExperimentConfig& start = ExperimentConfig());
 
-// The arguments of a run directory's saved command line (RunFiles::kArguments, one per
-// line). Throws std::runtime_error naming the file when it is missing.
+// The arguments of a run directory's arguments.txt (RunFiles::kArguments, one per line).
+// Throws std::runtime_error naming the file when it is missing.
 std::vector<std::string> readRunArguments(const std::string& run_dir);
 
 }  // namespace quadruped_mpo

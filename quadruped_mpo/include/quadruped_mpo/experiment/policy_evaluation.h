@@ -1,5 +1,5 @@
 // A trained policy measured on the Move environment in-process: a run's checkpoint loaded with the
-// config of its saved command line (arguments.txt, which every driver writes), then episodes of
+// config of its settings (settings.yaml, which every driver writes), then episodes of
 // the mean policy from given reset seeds, with what `evaluate` and `gait_symmetry` report:
 //   - the returns, the righting rate of the back starts and the upright starts' mean return, as an
 //     evaluation block counts them (training_statistics.h);
@@ -40,8 +40,8 @@ struct LoadedRun {
   std::unique_ptr<Agent> agent;
 };
 
-// Loads a run's checkpoint with the config of arguments.txt in the same directory (and the
-// checkpoint's own settings), or a policy file (told apart by its magic). task and episode_steps
+// Loads a run's checkpoint with the config of the run directory holding it (readRunSettings:
+// its settings.yaml; then the checkpoint's own settings), or a policy file (told apart by its magic). task and episode_steps
 // override the saved ones when given (a learner node's run does not know its sim's). Throws
 // std::runtime_error naming the file that is missing or does not fit this model: a policy file
 // whose observation or action layout, action ranges or mirror differ from the Move environment's.
