@@ -1,5 +1,5 @@
 // Plays a trained policy on the sim: the mean policy of any run's checkpoint (train_move, the
-// learner node, train_from_bag; its config from arguments.txt beside it), episode after episode
+// learner node, train_from_bag; its config from settings.yaml beside it), episode after episode
 // from the fixed evaluation set's start states, each episode's return on screen. Writes nothing:
 // the run's files are only read, the agent neither stores nor learns.
 //   roslaunch quadruped_launch play.launch checkpoint:=DIR/checkpoint.bin [rviz:=true episodes:=N]
@@ -41,7 +41,7 @@ void forEachPlayerParam(Config& c, Visitor&& visit) {
   using quadruped_common::ParamCheck;
   using quadruped_common::ParamInfo;
   visit(ParamInfo{"checkpoint",
-                  "required: a run's checkpoint.bin (its arguments.txt beside it gives the config), or a policy\n"
+                  "required: a run's checkpoint.bin (its settings.yaml beside it gives the config), or a policy\n"
                   "      file (export_policy)",
                   ParamCheck::kNotEmpty},
         c.checkpoint);
