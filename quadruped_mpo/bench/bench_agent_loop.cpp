@@ -3,7 +3,7 @@
 //                    [--threads 1]
 // For batch 256 and 512, normal and augmented: gradient steps per second of Agent::learnerStep()
 // alone (a filled replay), and environment steps per second of the lockstep loop with learning
-// (MoveEnv walk + Agent::observe at the default ratio samples_per_insert / batch_size). Rates over
+// (MoveEnv walk + Agent::observe at the default ratio, learner_steps_per_env_step). Rates over
 // wall time and over this thread's CPU time (steadier when other processes share the cores), with
 // the load average before and after (the machine may be shared). One learner thread by default (as
 // run_study runs); --threads 2 is the main job's question (is train.launch threads:=2 faster?).

@@ -6,7 +6,7 @@
 #      (step message -> policy -> action message -> MuJoCo step, per step); 1b. the same with two
 #      sims feeding the learner at once;
 #   2. lockstep, learning on: environment and gradient steps per second (the gradient steps run
-#      between step and action, samples_per_insert / batch per env step once the replay is ready);
+#      between step and action, learner_steps_per_env_step of them per env step once the replay is ready);
 #   3. free-running: the learner thread's gradient steps per second while the sim runs paced at
 #      the paper's 1000 steps per 30 s;
 # and, for comparison, the in-process runner (train_move) with the settings of run 2.

@@ -22,10 +22,10 @@ quadruped_mpo::AgentConfig readAgentConfig(ParamReader* reader, const LearnerNod
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("parameter ~preset: ") + e.what());
   }
-  // Every field by its name; the condition's switches come from ~condition.
+  // Every setting by its name; the condition's switches come from ~condition.
   quadruped_mpo::forEachAgentField(config, [&](const quadruped_mpo::FieldInfo& info, auto& field) {
     if constexpr (!std::is_same_v<std::decay_t<decltype(field)>, quadruped_mpo::ConditionSwitch<quadruped_mpo::Condition>>) {
-      reader->read(info.name, &field);
+      if (info.option) reader->read(info.name, &field);
     }
   });
   try {

@@ -105,16 +105,18 @@ TEST(Agent, GradientStepsFollowTheRatioOnceTheReplayIsReady) {
   EXPECT_EQ(rows[1].gradient_step, agent.gradientSteps());
 }
 
-TEST(Agent, TheDefaultRatioIsSamplesPerInsertOverBatch) {
-  AgentConfig config = tinyConfig();
-  config.learner_steps_per_env_step = 0;
-  config.mpo.samples_per_insert = 4;  // 4 / 16: one update per 4 steps
-  EXPECT_DOUBLE_EQ(config.learnerStepsPerEnvironmentStep(), 0.25);
-  config.mpo.batch_size = 256;
+TEST(Agent, TheRatioIsOneSettingWhateverTheBatch) {
+  // One gradient step per 2 env steps by default, at any batch size; samples_per_insert, which
+  // the checkpoints' fingerprints list, does not change it.
+  AgentConfig config;
+  EXPECT_DOUBLE_EQ(config.learnerStepsPerEnvironmentStep(), 0.5);
+  config.mpo.batch_size = 512;
   config.mpo.samples_per_insert = 32;
-  EXPECT_DOUBLE_EQ(config.learnerStepsPerEnvironmentStep(), 1.0 / 8);
-  config.learner_steps_per_env_step = -1;
-  EXPECT_THROW(config.validate(), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(config.learnerStepsPerEnvironmentStep(), 0.5);
+  for (const double bad : {0.0, -1.0}) {
+    config.learner_steps_per_env_step = bad;
+    EXPECT_THROW(config.validate(), std::invalid_argument) << bad;
+  }
 }
 
 TEST(Agent, EvaluationEpisodesUseTheMeanAndChangeNothing) {
@@ -295,16 +297,8 @@ TEST(AgentConfig, ARatioSoLargeItsUpdateCountCouldOverflowIsRefusedByName) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("learner_steps_per_env_step"), std::string::npos) << e.what();
   }
-  config.learner_steps_per_env_step = 0;
-  config.mpo.samples_per_insert = 1e30f;
-  try {
-    config.validate();
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("samples_per_insert"), std::string::npos) << e.what();
-  }
+  config.learner_steps_per_env_step = 0.5;
   config.exploration_correlation = 1.0f;
-  config.mpo.samples_per_insert = 32;
   EXPECT_THROW(config.validate(), std::invalid_argument);  // white to almost constant: [0, 1)
 }
 

@@ -192,6 +192,15 @@ TEST(AgentFields, FlagsAreTheFieldNamesAndOldSpellingsWarn) {
   const ExperimentArguments current = parseExperimentArguments(arguments);
   EXPECT_TRUE(current.warnings.empty());
   EXPECT_EQ(describe(current.config.agent), describe(old.config.agent));
+  // The update ratio given the older way (an arguments.txt of the runs under doc/ holds it):
+  // samples_per_insert / batch_size gradient steps per env step, whichever flag comes first.
+  arguments = base;
+  arguments.insert(arguments.end(), {"--samples-per-insert", "32", "--batch-size", "128"});
+  const ExperimentArguments ratio = parseExperimentArguments(arguments);
+  EXPECT_DOUBLE_EQ(ratio.config.agent.learner_steps_per_env_step, 0.25);
+  EXPECT_EQ(ratio.config.agent.mpo.samples_per_insert, AgentConfig().mpo.samples_per_insert);
+  ASSERT_EQ(ratio.warnings.size(), 1u);
+  EXPECT_NE(ratio.warnings[0].find("--learner-steps-per-env-step"), std::string::npos) << ratio.warnings[0];
   // Every option's flag is "--" and its name, '_' as '-'; the usage lists those, not the aliases.
   const std::string usage = experimentUsage();
   const AgentConfig defaults;

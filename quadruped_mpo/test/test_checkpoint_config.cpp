@@ -56,8 +56,8 @@ bool hasEntry(const std::vector<std::string>& taken, const std::string& prefix) 
 TEST_F(CheckpointConfigTest, TakesEveryFieldButTheShapesFromTheFile) {
   AgentConfig saved = tinyConfig();
   saved.mpo.policy_learning_rate = 1e-3f;
-  saved.mpo.samples_per_insert = 4.0f;
-  saved.learner_steps_per_env_step = 0.0;  // the ratio from samples_per_insert / batch_size: 1/4
+  saved.mpo.samples_per_insert = 4.0f;  // as the fingerprints of older checkpoints list it
+  saved.learner_steps_per_env_step = 0.25;
   saved.exploration_correlation = 0.5f;
   saveTrained(saved, 6);
 

@@ -78,13 +78,13 @@ TEST_F(ConfigFileTest, EveryStudyPresetsSettingsAreFieldsThatValidate) {
 }
 
 TEST_F(ConfigFileTest, AFileSetsFieldsByNameAndTrainMoveReadsIt) {
-  write("critic_layers: [256, 256]\nsamples_per_insert: 256\ndivide_epsilon_mean_by_action_dim: true\n"
+  write("critic_layers: [256, 256]\nlearner_steps_per_env_step: 1\ndivide_epsilon_mean_by_action_dim: true\n"
         "evaluation_interval: 10\npolicy_layers: 32,32\n");
   AgentConfig config;
   applyConfigFile(path_, &config);
   EXPECT_EQ(config.mpo.critic_layers, (std::vector<int>{256, 256}));
   EXPECT_EQ(config.mpo.policy_layers, (std::vector<int>{32, 32}));
-  EXPECT_EQ(config.mpo.samples_per_insert, 256.0f);
+  EXPECT_EQ(config.learner_steps_per_env_step, 1.0);
   EXPECT_TRUE(config.mpo.divide_epsilon_mean_by_action_dim);
   EXPECT_EQ(config.evaluation_interval, 10);
   // After the preset, before the flags, wherever --config stands.
@@ -117,6 +117,7 @@ TEST_F(ConfigFileTest, BadFilesAreRefusedNamingTheFileAndTheKeyAndChangeNothing)
   refused("n_step: 7\nbach_size: 256\n", "bach_size is not a setting");
   refused("n_step: five\n", "n_step takes an integer, not 'five'");
   refused("n_step: 7\naugmentation: true\n", "augmentation is set by the condition");
+  refused("n_step: 7\nsamples_per_insert: 32\n", "samples_per_insert is not a setting: give learner_steps_per_env_step");
   refused("n_step: 7\ncondition: mirrored\n", "condition: condition 'mirrored'");
   refused("- n_step\n- 5\n", "is not a mapping");
   refused("n_step: [1, [2]]\n", "list of lists");

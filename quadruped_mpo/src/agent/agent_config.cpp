@@ -33,13 +33,7 @@ void AgentConfig::validate() const {
   if (learner_steps_per_env_step > kMaxLearnerStepsPerEnvStep) {
     std::ostringstream message;
     message << "AgentConfig.learner_steps_per_env_step = " << learner_steps_per_env_step
-            << " is invalid: must be in [0, " << kMaxLearnerStepsPerEnvStep << "] (0: samples_per_insert / batch_size)";
-    throw std::invalid_argument(message.str());
-  }
-  if (learnerStepsPerEnvironmentStep() > kMaxLearnerStepsPerEnvStep) {
-    std::ostringstream message;
-    message << "MpoConfig.samples_per_insert = " << mpo.samples_per_insert << " is invalid: with batch_size "
-            << mpo.batch_size << " it asks for more than " << kMaxLearnerStepsPerEnvStep << " gradient steps per env step";
+            << " is invalid: must be in (0, " << kMaxLearnerStepsPerEnvStep << "]";
     throw std::invalid_argument(message.str());
   }
   if (upright_index < -1 || upright_index >= mpo.observation_dim) {
@@ -47,10 +41,6 @@ void AgentConfig::validate() const {
                                 " is invalid: must be -1 (none) or an index of the observation (< " +
                                 std::to_string(mpo.observation_dim) + ")");
   }
-}
-
-double AgentConfig::learnerStepsPerEnvironmentStep() const {
-  return learner_steps_per_env_step > 0 ? learner_steps_per_env_step : mpo.learnerStepsPerEnvironmentStep();
 }
 
 std::string describe(const AgentConfig& config) {
@@ -61,7 +51,6 @@ std::string describe(const AgentConfig& config) {
   forEachAgentOwnField(config, [&text](const FieldInfo& info, const auto& field) {
     text += std::string(info.name) + "=" + fieldText(field) + "\n";
   });
-  text += "learner_steps_per_env_step_used=" + fieldText(config.learnerStepsPerEnvironmentStep()) + "\n";
   text += std::string("schedule=") + toString(config.schedule) + "\n";
   return text;
 }

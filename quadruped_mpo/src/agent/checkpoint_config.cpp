@@ -75,7 +75,7 @@ AgentConfig checkpointConfig(const std::string& path, const AgentConfig& request
   forEachMpoField(config.mpo, [&](const FieldInfo& info, auto& field) { take(info, default_texts[i++], &field); });
 
   // The agent's own: the evaluation schedule, the exploration noise (listed when not white), and the
-  // ratio the run used (learner_steps_per_env_step 0 when it is samples_per_insert / batch_size).
+  // update ratio.
   take(FieldInfo{"evaluation_interval", nullptr, ""}, fieldText(defaults.evaluation_interval), &config.evaluation_interval);
   take(FieldInfo{"evaluation_episodes", nullptr, ""}, fieldText(defaults.evaluation_episodes), &config.evaluation_episodes);
   {
@@ -94,7 +94,7 @@ AgentConfig checkpointConfig(const std::string& path, const AgentConfig& request
     double ratio = 0;
     parseSaved("learner_steps_per_env_step", line->second, &ratio);
     const double asked = requested.learnerStepsPerEnvironmentStep();
-    config.learner_steps_per_env_step = ratio == config.mpo.learnerStepsPerEnvironmentStep() ? 0.0 : ratio;
+    config.learner_steps_per_env_step = ratio;
     if (ratio != asked) {
       changes.push_back("learner_steps_per_env_step=" + line->second + " (asked: " + fieldText(asked) + ")");
     }

@@ -53,7 +53,10 @@ void applySettings(const YAML::Node& root, const std::string& source, bool top_l
     forEachAgentField(changed, [&](const FieldInfo& info, auto& field) {
       if (key != info.name) return;
       known = true;
-      if (!info.option) throw std::invalid_argument(where + " is set by the condition, not on its own");
+      if (!info.option) {
+        throw std::invalid_argument(where + (info.instead != nullptr ? std::string(" is not a setting: give ") + info.instead
+                                                                     : std::string(" is set by the condition, not on its own")));
+      }
       parseField(where, fieldTextOf(entry.second, where), &field);
     });
     if (!known) throw std::invalid_argument(where + " is not a setting (train_move --help lists them)");

@@ -76,6 +76,7 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
   for (std::size_t i = 0; i + 1 < arguments.size(); ++i) {
     if (arguments[i] == "--config") applyConfigFile(arguments[i + 1], &config.agent);
   }
+  float samples_per_insert = 0;  // --samples-per-insert, when given
   // Every option takes one value except the flags --resume, --overwrite, --quiet and --help.
   for (std::size_t i = 0; i < arguments.size(); ++i) {
     const std::string& arg = arguments[i];
@@ -114,6 +115,13 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
     }
     else if (arg == "--action-space") config.action_space = quadruped_sim::parseActionSpace(value.c_str());
     else if (arg == "--threads") parseField(arg, value, &parsed.threads);
+    else if (arg == "--samples-per-insert") {
+      // The older way to give the update ratio (an arguments.txt of the runs under doc/ holds it):
+      // samples_per_insert / batch_size gradient steps per env step, once the batch size is known.
+      parseField(arg, value, &samples_per_insert);
+      parsed.warnings.push_back("--samples-per-insert is an older way to give the update ratio: "
+                                "--learner-steps-per-env-step is samples_per_insert / batch_size");
+    }
     else if (arg == "--matmul-precision") {
       try {
         parsed.matmul_precision = parseProductPrecision(value);
@@ -134,6 +142,9 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
       });
       if (!known) throw std::invalid_argument("unknown argument '" + arg + "'");
     }
+  }
+  if (samples_per_insert > 0) {
+    config.agent.learner_steps_per_env_step = samples_per_insert / config.agent.mpo.batch_size;
   }
   if (parsed.threads < 1) throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(parsed.threads));
   config.validate();

@@ -25,13 +25,14 @@ const char* toString(LearnerSchedule schedule);
 struct AgentConfig {
   MpoConfig mpo;
 
-  // Gradient steps per environment step once the replay holds mpo.min_replay_size transitions;
-  // 0 takes mpo.learnerStepsPerEnvironmentStep() = samples_per_insert / batch_size (1/2 at batch
-  // 256, 1/4 at 512: every transition is sampled about samples_per_insert times). The paper's
-  // learner was data-limited (an actor slowed to a few thousand steps per 30 s, the learner
-  // free-running); a fixed ratio reproduces that regime deterministically: the learner never sees
-  // more data per gradient step than the ratio allows, whatever the machine's speed.
-  double learner_steps_per_env_step = 0.0;
+  // Gradient steps per environment step once the replay holds mpo.min_replay_size transitions,
+  // whatever the batch size: the one update-ratio setting. At 1/8 (Acme's 32 samples per insert
+  // at batch 256) no walk run righted itself by 1M env steps; at 1/2 five of six did
+  // (quadruped_mpo/doc/learning.md). The paper's learner was data-limited (an actor slowed to a
+  // few thousand steps per 30 s, the learner free-running); a fixed ratio reproduces that regime
+  // deterministically: the learner never sees more data per gradient step than the ratio allows,
+  // whatever the machine's speed.
+  double learner_steps_per_env_step = 0.5;
   static constexpr double kMaxLearnerStepsPerEnvStep = 1000.0;
 
   // evaluation_episodes evaluation episodes (mean action, no inserts, no learning) after every
@@ -57,8 +58,8 @@ struct AgentConfig {
   // Throws std::invalid_argument naming the first bad field (mpo's included) and its value.
   void validate() const;
 
-  // The ratio actually used (learner_steps_per_env_step, or the mpo config's when 0).
-  double learnerStepsPerEnvironmentStep() const;
+  // The update ratio (learner_steps_per_env_step).
+  double learnerStepsPerEnvironmentStep() const { return learner_steps_per_env_step; }
 };
 
 // A text listing of every field, "name=value" per line (mpo's prefixed "mpo."): logs, and the

@@ -15,8 +15,8 @@ namespace quadruped_mpo {
 template <typename Config, typename Visitor>
 void forEachAgentOwnField(Config& c, Visitor&& visit) {
   static_assert(std::is_same_v<std::remove_const_t<Config>, AgentConfig>, "an AgentConfig");
-  visit(FieldInfo{"learner_steps_per_env_step", nullptr,
-                  "gradient steps per env step (0: samples_per_insert / batch_size)", FieldCheck::kNonNegative},
+  visit(FieldInfo{"learner_steps_per_env_step", nullptr, "gradient steps per env step, whatever the batch size",
+                  FieldCheck::kPositive},
         c.learner_steps_per_env_step);
   visit(FieldInfo{"evaluation_interval", "--eval-interval", "evaluation after every K training episodes (0: none)",
                   FieldCheck::kNonNegative},

@@ -76,9 +76,9 @@ struct MpoConfig {
   int n_step = 5;
   int replay_size = 1000000;
   int min_replay_size = 1000;
-  // One learner step per batch_size / samples_per_insert env steps: 1/2 at batch 256. At 1/8
-  // (32, Acme's value) no walk run righted itself by 1M env steps; at 1/2 five of six did
-  // (quadruped_mpo/doc/learning.md).
+  // Not a setting, and not read by the learner: the fingerprint of every checkpoint lists it
+  // (describe()), so it stays, at the value those checkpoints hold. The update ratio is
+  // AgentConfig::learner_steps_per_env_step.
   float samples_per_insert = 128.0f;
 
   std::uint64_t seed = 0;
@@ -94,9 +94,6 @@ struct MpoConfig {
 
   // Per-dimension mean KL bound as the loss uses it.
   float epsilonMeanPerDimension() const;
-
-  // Learner steps per environment step implied by samples_per_insert and batch_size.
-  double learnerStepsPerEnvironmentStep() const { return samples_per_insert / batch_size; }
 };
 
 // A text listing of every field, one "name=value" per line (logs, checkpoint fingerprints).

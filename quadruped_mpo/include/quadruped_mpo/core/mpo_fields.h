@@ -35,8 +35,11 @@ struct FieldInfo {
   // describe() lists the field at its default too. False for fields added after checkpoints were
   // written: they are listed only when set, so those checkpoints' fingerprints still match.
   bool listed_at_default = true;
-  // train_move takes it as flagOf(info); false: set through another option (the condition).
+  // train_move takes it as flagOf(info); false: set through another option (the condition), or
+  // not a setting at all.
   bool option = true;
+  // A field that is not an option: what to set instead (nullptr: the condition sets it).
+  const char* instead = nullptr;
 };
 
 // A field's train_move flag: "--" and its name with '-' for '_' ("--target-update-period").
@@ -105,7 +108,9 @@ void forEachMpoField(Config& m, Visitor&& visit) {
   visit(FieldInfo{"n_step", nullptr, "n-step return length", FieldCheck::kPositive}, m.n_step);
   visit(FieldInfo{"replay_size", nullptr, "replay capacity", FieldCheck::kPositive}, m.replay_size);
   visit(FieldInfo{"min_replay_size", "--min-replay", "transitions before learning starts"}, m.min_replay_size);
-  visit(FieldInfo{"samples_per_insert", nullptr, "replay ratio", FieldCheck::kPositive}, m.samples_per_insert);
+  visit(FieldInfo{"samples_per_insert", nullptr, "listed in the checkpoints' fingerprints; not a setting",
+                  FieldCheck::kPositive, true, false, "learner_steps_per_env_step (gradient steps per env step)"},
+        m.samples_per_insert);
   visit(FieldInfo{"seed", nullptr, "learner and episode seeds"}, m.seed);
   // The condition as three on/off lines (the checkpoints' fingerprints list them so), set by the
   // condition (normal | augmented | mirror_loss | equivariant), not on their own.
