@@ -62,7 +62,8 @@ StepLog* g_steps = nullptr;
 pid_t startSmallLearner(std::int64_t budget) {
   return startLearner({"__name:=learner", "_checkpoint_dir:=" + dir(), "_resume:=auto", "_condition:=normal",
                        "_use_mirror:=false", "_policy_layers:=16,16", "_critic_layers:=16,16", "_batch_size:=16",
-                       "_min_replay_size:=50", "_evaluation_interval:=0", "_statistics_period:=0.1",
+                       "_learner_steps_per_env_step:=8", "_min_replay_size:=50", "_evaluation_interval:=0",
+                       "_statistics_period:=0.1",
                        "_wait_for_subscribers:=1",  // its start message (where it resumed) reaches us
                        "_checkpoint_every_steps:=" + std::to_string(kCheckpointEvery),
                        "_max_environment_steps:=" + std::to_string(budget)});

@@ -53,7 +53,7 @@ TEST_F(LearnerTwoHosts, ARemoteSimsStepsReachTheLearnerAndItsActionsComeBack) {
 
   // Host A: train.launch with simb as a remote sim (sim 0 heard here once it is up: see below); it ends when the budget is reached.
   const std::string out = dir_ + "/run";
-  std::ofstream(dir_ + "/learner.yaml") << "batch_size: 16\npolicy_layers: [16]\ncritic_layers: [16]\nmin_replay_size: 50\n"
+  std::ofstream(dir_ + "/learner.yaml") << "learner_steps_per_env_step: 8\nbatch_size: 16\npolicy_layers: [16]\ncritic_layers: [16]\nmin_replay_size: 50\n"
                                            "evaluation_interval: 0\nstatistics_period: 0\nwait_for_subscribers: 1\n"
                                            "action_subscribers: 2\n";
   const size_t train = onHost("train_a", ns_a_, address_a_,
