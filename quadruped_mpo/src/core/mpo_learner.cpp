@@ -35,8 +35,12 @@ double lap(PhaseClock::time_point* start) {
 }
 
 // Sample columns per target-critic chunk: activations of a chunk stay in cache, and chunks
-// spread over threads. 640 columns keep Eigen's products near their peak (see bench_mpo_step).
+// spread over threads. 640 columns keep Eigen's products near their peak for critics up to 128
+// wide (the default); wider ones take 160, where 320 and 640 run the E-step's products at half
+// the speed (bench_mpo_step at 256-256: 6.7 ms a step against 14-18; benchmarks page).
 constexpr int kTargetChunkColumns = 640;
+constexpr int kWideTargetChunkColumns = 160;
+constexpr int kNarrowCriticWidth = 128;
 // Next states of a batch that the policy_mirror_error statistic is measured on.
 constexpr Eigen::Index kMirrorErrorStates = 64;
 // States per target-policy chunk.
@@ -171,7 +175,9 @@ void MpoLearner::evaluateTargetPolicy() {
 void MpoLearner::evaluateTargetCritic(const Eigen::MatrixXf& next_observation) {
   const int batch = static_cast<int>(next_observation.cols()), n = config_.num_samples;
   ws_.q_samples.resize(n, batch);
-  const int chunk = std::max(1, kTargetChunkColumns / n);
+  const int widest = *std::max_element(config_.critic_layers.begin(), config_.critic_layers.end());
+  const int chunk_columns = widest <= kNarrowCriticWidth ? kTargetChunkColumns : kWideTargetChunkColumns;
+  const int chunk = std::max(1, chunk_columns / n);
   const int chunks = (batch + chunk - 1) / chunk;
   const int team = threads();
   if (static_cast<int>(ws_.target_critic.size()) < team) ws_.target_critic.resize(team);
