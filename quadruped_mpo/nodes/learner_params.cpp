@@ -78,7 +78,7 @@ std::string scheduleText(bool learning, const quadruped_mpo::AgentConfig& config
   if (!learning) return "no gradient steps";
   if (config.schedule == quadruped_mpo::LearnerSchedule::kFreeRunning) return "gradient steps on a learner thread";
   std::ostringstream out;
-  out << config.learnerStepsPerEnvironmentStep() << " gradient steps per env step";
+  out << config.learner_steps_per_env_step << " gradient steps per env step";
   return out.str();
 }
 

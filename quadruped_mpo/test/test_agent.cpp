@@ -109,10 +109,10 @@ TEST(Agent, TheRatioIsOneSettingWhateverTheBatch) {
   // One gradient step per 2 env steps by default, at any batch size; samples_per_insert, which
   // the checkpoints' fingerprints list, does not change it.
   AgentConfig config;
-  EXPECT_DOUBLE_EQ(config.learnerStepsPerEnvironmentStep(), 0.5);
+  EXPECT_DOUBLE_EQ(config.learner_steps_per_env_step, 0.5);
   config.mpo.batch_size = 512;
   config.mpo.samples_per_insert = 32;
-  EXPECT_DOUBLE_EQ(config.learnerStepsPerEnvironmentStep(), 0.5);
+  EXPECT_DOUBLE_EQ(config.learner_steps_per_env_step, 0.5);
   for (const double bad : {0.0, -1.0}) {
     config.learner_steps_per_env_step = bad;
     EXPECT_THROW(config.validate(), std::invalid_argument) << bad;

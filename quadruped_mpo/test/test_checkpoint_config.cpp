@@ -73,7 +73,7 @@ TEST_F(CheckpointConfigTest, TakesEveryFieldButTheShapesFromTheFile) {
   EXPECT_EQ(config.mpo.seed, 7u);
   EXPECT_EQ(config.mpo.policy_learning_rate, 1e-3f);
   EXPECT_EQ(config.mpo.epsilon, tinyConfig().mpo.epsilon);
-  EXPECT_EQ(config.learnerStepsPerEnvironmentStep(), 0.25);
+  EXPECT_EQ(config.learner_steps_per_env_step, 0.25);
   EXPECT_EQ(config.exploration_correlation, 0.5f);
   EXPECT_EQ(config.evaluation_interval, 2);
   for (const char* field : {"seed=7 (asked: 99)", "policy_learning_rate=", "epsilon=", "samples_per_insert=",

@@ -23,7 +23,7 @@ TEST(MpoConfig, DefaultsAreTheChosenOnesAndThePaperPresetTheReference) {
   EXPECT_FLOAT_EQ(d.policy_learning_rate, 3e-4f);
   EXPECT_FLOAT_EQ(d.critic_learning_rate, 3e-4f);
   EXPECT_EQ(d.target_update_period, 100);
-  EXPECT_DOUBLE_EQ(presetConfig("default").learnerStepsPerEnvironmentStep(), 0.5);  // one gradient step per 2 env steps
+  EXPECT_DOUBLE_EQ(presetConfig("default").learner_steps_per_env_step, 0.5);  // one gradient step per 2 env steps
   // The paper's MPO: Acme's control-suite defaults with the paper's target period.
   const MpoConfig c = presetConfig("paper").mpo;
   EXPECT_NO_THROW(c.validate());
@@ -48,7 +48,7 @@ TEST(MpoConfig, DefaultsAreTheChosenOnesAndThePaperPresetTheReference) {
   EXPECT_FLOAT_EQ(c.discount, 0.99f);
   EXPECT_EQ(c.replay_size, 1000000);
   EXPECT_EQ(c.min_replay_size, 1000);
-  EXPECT_DOUBLE_EQ(presetConfig("paper").learnerStepsPerEnvironmentStep(), 1.0 / 8);
+  EXPECT_DOUBLE_EQ(presetConfig("paper").learner_steps_per_env_step, 1.0 / 8);
   EXPECT_EQ(c.condition, Condition::kNormal);
   // Only the fields the project changed differ; an unknown preset is refused by name.
   EXPECT_EQ(presetConfig("default").mpo.policy_layers, d.policy_layers);

@@ -37,7 +37,7 @@ Agent::Agent(const AgentConfig& config, std::optional<MpoMirror> mirror)
       replay_(config_.mpo.observation_dim, config_.mpo.action_dim, replayConfig(config_.mpo)),
       n_step_config_(nStepConfig(config_.mpo)),
       replay_rng_(quadruped_common::seededEngine(config_.mpo.seed, 3)),
-      updates_(config_.learnerStepsPerEnvironmentStep()),
+      updates_(config_.learner_steps_per_env_step),
       evaluations_(config_.evaluation_interval, config_.evaluation_episodes),
       acting_policy_(&learner_, config_.schedule == LearnerSchedule::kLockstep,
                      quadruped_common::seededEngine(config_.mpo.seed, 4)) {

@@ -84,7 +84,7 @@ std::string learnerScratchPath(const std::string& path) { return path + ".learne
 std::string agentCheckpointFingerprint(const AgentConfig& config) {
   std::ostringstream out;
   out.precision(17);
-  out << describe(config.mpo) << "learner_steps_per_env_step=" << config.learnerStepsPerEnvironmentStep() << '\n'
+  out << describe(config.mpo) << "learner_steps_per_env_step=" << config.learner_steps_per_env_step << '\n'
       << "evaluation_interval=" << config.evaluation_interval << '\n'
       << "evaluation_episodes=" << config.evaluation_episodes << '\n';
   // Named only when set (white noise is the default and lists nothing).

@@ -93,7 +93,7 @@ AgentConfig checkpointConfig(const std::string& path, const AgentConfig& request
     if (line == saved.end()) fail("its config listing has no learner_steps_per_env_step");
     double ratio = 0;
     parseSaved("learner_steps_per_env_step", line->second, &ratio);
-    const double asked = requested.learnerStepsPerEnvironmentStep();
+    const double asked = requested.learner_steps_per_env_step;
     config.learner_steps_per_env_step = ratio;
     if (ratio != asked) {
       changes.push_back("learner_steps_per_env_step=" + line->second + " (asked: " + fieldText(asked) + ")");

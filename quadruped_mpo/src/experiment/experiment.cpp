@@ -84,7 +84,7 @@ RunSummary runExperiment(const ExperimentConfig& config_in, std::ostream& progre
   if (config.progress) {
     progress << "train_move: " << quadruped_sim::toString(config.task) << ", " << toString(config.agent.mpo.condition)
              << ", batch " << config.agent.mpo.batch_size << ", seed " << config.agent.mpo.seed << ", "
-             << config.agent.learnerStepsPerEnvironmentStep() << " gradient steps per env step -> "
+             << config.agent.learner_steps_per_env_step << " gradient steps per env step -> "
              << config.output_dir
              << (run.resumed() ? " (resumed at episode " + std::to_string(agent.episodes()) + ")" : std::string()) << '\n';
   }

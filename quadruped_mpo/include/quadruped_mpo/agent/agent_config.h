@@ -57,9 +57,6 @@ struct AgentConfig {
 
   // Throws std::invalid_argument naming the first bad field (mpo's included) and its value.
   void validate() const;
-
-  // The update ratio (learner_steps_per_env_step).
-  double learnerStepsPerEnvironmentStep() const { return learner_steps_per_env_step; }
 };
 
 // A text listing of every field, "name=value" per line (mpo's prefixed "mpo."): logs, and the

@@ -10,7 +10,7 @@ namespace quadruped_mpo {
 
 class UpdateSchedule {
  public:
-  // ratio: gradient steps per environment step (AgentConfig::learnerStepsPerEnvironmentStep()).
+  // ratio: gradient steps per environment step (AgentConfig::learner_steps_per_env_step).
   explicit UpdateSchedule(double ratio) : ratio_(ratio) {}
 
   // One training step: counted as ready when the replay could be sampled at it.
