@@ -143,13 +143,9 @@ class NetworkFaults : public TwoHosts {
     ASSERT_EQ(started, "") << logs();
     statistics_ = std::make_unique<StatisticsLog>();
     out_ = dir_ + "/run";
-    // 8 gradient steps per env step pace the sims to a few hundred steps a second, so that the
-    // link goes down mid-episode (midEpisode()), not after simb's episode has ended.
-    std::ofstream(dir_ + "/learner.yaml") << "answer_timeout: " << kAnswerTimeout << "\n"
-                                          << "checkpoint_every_steps: 0\nlearner_steps_per_env_step: 8\nbatch_size: 16\n"
-                                             "policy_layers: [16]\ncritic_layers: [16]\nmin_replay_size: 50\n"
-                                             "evaluation_interval: 0\nstatistics_period: 1\nwait_for_subscribers: 1\n"
-                                             "action_subscribers: 2\n";
+    // Its pace puts the link's fall mid-episode (midEpisode()), not after simb's episode has ended.
+    std::ofstream(dir_ + "/learner.yaml") << kTwoHostsLearnerSettings << "answer_timeout: " << kAnswerTimeout
+                                          << "\ncheckpoint_every_steps: 0\nstatistics_period: 1\n";
     train_ = onHost("train_a", ns_a_, address_a_,
                     {"roslaunch", "--wait", "quadruped_launch", "train.launch", "remote_sims:=simb",
                      "max_environment_steps:=0", "episode_steps:=" + std::to_string(kEpisodeSteps),

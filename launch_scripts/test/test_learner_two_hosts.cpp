@@ -53,9 +53,7 @@ TEST_F(LearnerTwoHosts, ARemoteSimsStepsReachTheLearnerAndItsActionsComeBack) {
 
   // Host A: train.launch with simb as a remote sim (sim 0 heard here once it is up: see below); it ends when the budget is reached.
   const std::string out = dir_ + "/run";
-  std::ofstream(dir_ + "/learner.yaml") << "learner_steps_per_env_step: 8\nbatch_size: 16\npolicy_layers: [16]\ncritic_layers: [16]\nmin_replay_size: 50\n"
-                                           "evaluation_interval: 0\nstatistics_period: 0\nwait_for_subscribers: 1\n"
-                                           "action_subscribers: 2\n";
+  std::ofstream(dir_ + "/learner.yaml") << kTwoHostsLearnerSettings << "statistics_period: 0\n";
   const size_t train = onHost("train_a", ns_a_, address_a_,
                          {"roslaunch", "--wait", "quadruped_launch", "train.launch", "remote_sims:=simb",
                           "max_environment_steps:=" + std::to_string(kBudget), "episode_steps:=" + std::to_string(kEpisodeSteps),

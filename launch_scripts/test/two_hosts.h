@@ -53,6 +53,14 @@ inline int runShell(const std::string& command, const std::string& log) {
 
 inline void sleepSeconds(double seconds) { std::this_thread::sleep_for(std::chrono::duration<double>(seconds)); }
 
+// The learner config (config:=) of host A's train.launch in these tests: a tiny learner, no
+// evaluation, its start held until the statistics and each sim's actions have their listeners (the
+// sim and the test's watch). 8 gradient steps per env step pace the sims to a few hundred steps a
+// second, so that a fault set mid-episode falls in one. A test appends its own lines.
+inline const char* const kTwoHostsLearnerSettings =
+    "learner_steps_per_env_step: 8\nbatch_size: 16\npolicy_layers: [16]\ncritic_layers: [16]\n"
+    "min_replay_size: 50\nevaluation_interval: 0\nwait_for_subscribers: 1\naction_subscribers: 2\n";
+
 // A process this test started (fork + exec), output into log.
 struct Process {
   std::string name, log;
