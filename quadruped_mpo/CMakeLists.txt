@@ -33,6 +33,7 @@ set(quadruped_mpo_core_sources
     src/core/mlp.cpp
     src/core/gaussian_policy.cpp
     src/core/critic.cpp
+    src/core/observation_normalizer.cpp
     src/core/adam.cpp
     src/core/random_normal.cpp
     src/core/exploration_noise.cpp
@@ -96,6 +97,7 @@ if(CATKIN_ENABLE_TESTING)
       test_symmetry_conditions
       test_checkpoint
       test_replay_buffer
+      test_observation_normalizer
       test_n_step_adder
       )
     catkin_add_gtest(${test_name} test/${test_name}.cpp)

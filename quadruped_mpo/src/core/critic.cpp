@@ -79,7 +79,11 @@ const MatrixX<S>& Critic<S>::networkForward(Workspace& ws, const ConstMatrixRef<
   requireShapes("Critic::forward", observations.rows(), actions.rows(), observation_size_, action_size_,
                 observations.cols(), actions.cols(), 1);
   ws.input.resize(observation_size_ + action_size_, observations.cols());
-  ws.input.topRows(observation_size_) = observations;
+  if (normalizer_.isIdentity()) {
+    ws.input.topRows(observation_size_) = observations;
+  } else {
+    normalizer_.apply<S>(observations, ws.input.topRows(observation_size_));
+  }
   ws.input.bottomRows(action_size_) = actions.array().max(S(-1)).min(S(1));
   return network_.forward(ws.net, ws.input);
 }
@@ -94,7 +98,12 @@ const MatrixX<S>& Critic<S>::networkForwardSampled(Workspace& ws, const ConstMat
   // into each of its samples' columns, the second accumulated onto it.
   ws.observation_part.resize(w0.rows(), observations.cols());
   ws.observation_part.colwise() = network_.bias(network_.parameters(), 0);
-  ws.observation_part.noalias() += w0.leftCols(observation_size_) * observations;
+  if (normalizer_.isIdentity()) {
+    ws.observation_part.noalias() += w0.leftCols(observation_size_) * observations;
+  } else {
+    normalizer_.apply<S>(observations, ws.normalized);
+    ws.observation_part.noalias() += w0.leftCols(observation_size_) * ws.normalized;
+  }
   ws.input.resize(action_size_, actions.cols());
   ws.input = actions.array().max(S(-1)).min(S(1));
   ws.net.outputs.resize(network_.numLinear());

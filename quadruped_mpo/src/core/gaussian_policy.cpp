@@ -43,7 +43,10 @@ void GaussianPolicy<S>::backward(VectorRef<S> grad_parameters, Workspace& ws, co
 template <typename S>
 void GaussianPolicy<S>::networkForward(Workspace& ws, const ConstMatrixRef<S>& observations, MatrixX<S>& mean,
                                        MatrixX<S>& stddev) const {
-  const MatrixX<S>& out = network_.forward(ws.net, observations);
+  // Under a normaliser the network runs on the normalised observations (backward reuses them).
+  if (!normalizer_.isIdentity()) normalizer_.apply<S>(observations, ws.normalized);
+  const MatrixX<S>& out =
+      normalizer_.isIdentity() ? network_.forward(ws.net, observations) : network_.forward(ws.net, ws.normalized);
   mean = out.topRows(action_size_);
   stddev.resize(action_size_, out.cols());
   // The bottom half of the output is the stddev pre-activation.
@@ -67,7 +70,11 @@ void GaussianPolicy<S>::networkBackward(VectorRef<S> grad_parameters, Workspace&
       ws.grad_output(action_size_ + d, c) = grad_stddev(d, c) * sigmoid<S>(out(action_size_ + d, c)) * stddev_scale_;
     }
   }
-  network_.backward(grad_parameters, nullptr, ws.net, observations, ws.grad_output);
+  if (normalizer_.isIdentity()) {
+    network_.backward(grad_parameters, nullptr, ws.net, observations, ws.grad_output);
+  } else {
+    network_.backward(grad_parameters, nullptr, ws.net, ws.normalized, ws.grad_output);
+  }
 }
 
 template class GaussianPolicy<float>;

@@ -73,6 +73,7 @@ ReplayBuffer::ReplayBuffer(int observation_size, int action_size, const ReplayBu
   config_.chunk_size = std::min(config_.chunk_size, config_.capacity);
   const int64_t chunk_count = (config_.capacity + config_.chunk_size - 1) / config_.chunk_size;
   chunks_.resize(static_cast<std::size_t>(chunk_count));
+  if (config_.track_observation_moments) moments_ = ObservationMoments(observation_size);
 }
 
 void ReplayBuffer::add(const ConstVector& observation, const ConstVector& action, float reward, float discount,
@@ -88,9 +89,13 @@ void ReplayBuffer::add(const ConstVector& observation, const ConstVector& action
   }
   requireFiniteVector(next_observation, observation_size_, "ReplayBuffer::add: next_observation");
 
-  // Overwrite the oldest slot once full: FIFO.
+  // Overwrite the oldest slot once full: FIFO (its observation leaves the moments).
   Chunk& c = writableChunk(head_);
   const int64_t col = column(head_);
+  if (config_.track_observation_moments) {
+    if (size_ == config_.capacity) moments_.remove(c.observation.col(col));
+    moments_.add(observation);
+  }
   c.observation.col(col) = observation;
   c.action.col(col) = action;
   c.reward[col] = reward;
@@ -155,11 +160,17 @@ void ReplayBuffer::clear() {
   head_ = 0;
   size_ = 0;
   total_added_ = 0;
+  if (config_.track_observation_moments) moments_.clear();
 }
 
 std::size_t ReplayBuffer::serializedSize() const {
   const std::size_t record_floats = 2 * static_cast<std::size_t>(observation_size_) + action_size_ + 2;
-  return kHeaderBytes + static_cast<std::size_t>(size_) * record_floats * sizeof(float) + kCrcBytes;
+  return kHeaderBytes + static_cast<std::size_t>(size_) * record_floats * sizeof(float) + momentsBytes() + kCrcBytes;
+}
+
+std::size_t ReplayBuffer::momentsBytes() const {
+  if (!config_.track_observation_moments) return 0;
+  return sizeof(int64_t) + 2 * static_cast<std::size_t>(observation_size_) * sizeof(double);
 }
 
 std::string ReplayBuffer::serialize() const {
@@ -200,6 +211,14 @@ void ReplayBuffer::serializeTo(std::string* out) const {
     std::memcpy(p, c.next_observation.col(col).data(), obs_bytes);
     p += obs_bytes;
   }
+  // The running moments as they stand (track_observation_moments only).
+  if (config_.track_observation_moments) {
+    std::memcpy(p, &moments_.count, sizeof(int64_t));
+    p += sizeof(int64_t);
+    std::memcpy(p, moments_.sum.data(), observation_size_ * sizeof(double));
+    p += observation_size_ * sizeof(double);
+    std::memcpy(p, moments_.sum_squares.data(), observation_size_ * sizeof(double));
+  }
   const uint32_t crc = quadruped_common::crc32(out->data() + start, out->size() - start);
   out->append(reinterpret_cast<const char*>(&crc), sizeof(crc));
 }
@@ -236,7 +255,8 @@ void ReplayBuffer::deserialize(const std::string& blob) {
                                 std::to_string(size) + " stored (corrupted)");
   }
   const std::size_t record_floats = 2 * static_cast<std::size_t>(observation_size_) + action_size_ + 2;
-  const std::size_t expected = kHeaderBytes + static_cast<std::size_t>(size) * record_floats * sizeof(float) + kCrcBytes;
+  const std::size_t expected =
+      kHeaderBytes + static_cast<std::size_t>(size) * record_floats * sizeof(float) + momentsBytes() + kCrcBytes;
   if (blob.size() != expected) {
     throw std::invalid_argument(where + "blob of " + std::to_string(blob.size()) + " bytes, expected " +
                                 std::to_string(expected) + " for " + std::to_string(size) +
@@ -267,6 +287,15 @@ void ReplayBuffer::deserialize(const std::string& blob) {
                                   " holds a non-finite value or a discount outside [0, 1]");
     }
   }
+  if (config_.track_observation_moments) {
+    fresh.moments_.count = records.get<int64_t>("observation count");
+    records.getBytes(fresh.moments_.sum.data(), observation_size_ * sizeof(double), "observation sums");
+    records.getBytes(fresh.moments_.sum_squares.data(), observation_size_ * sizeof(double), "observation squares");
+    if (fresh.moments_.count != size || !fresh.moments_.sum.allFinite() || !fresh.moments_.sum_squares.allFinite()) {
+      throw std::invalid_argument(where + "observation moments of " + std::to_string(fresh.moments_.count) +
+                                  " observations for " + std::to_string(size) + " stored (corrupted)");
+    }
+  }
   fresh.head_ = size % config_.capacity;
   fresh.size_ = size;
   fresh.total_added_ = total_added;
@@ -274,6 +303,7 @@ void ReplayBuffer::deserialize(const std::string& blob) {
   head_ = fresh.head_;
   size_ = fresh.size_;
   total_added_ = fresh.total_added_;
+  moments_ = std::move(fresh.moments_);
 }
 
 int64_t ReplayBuffer::slotOf(int64_t i) const {

@@ -6,6 +6,7 @@
 
 #include "quadruped_mpo/core/mlp.h"
 #include "quadruped_mpo/core/mpo_mirror.h"
+#include "quadruped_mpo/core/observation_normalizer.h"
 
 namespace quadruped_mpo {
 
@@ -18,6 +19,7 @@ class Critic {
     MatrixX<S> observation_part;   // forwardSampled: W0_obs s + b0 per state
     // Symmetrised (setMirror): [s | M_s s], [a | M_a a], the averaged Q and the network's gradient.
     MatrixX<S> observations, actions, q, grad_net_q;
+    MatrixX<S> normalized;  // forwardSampled under a normaliser: the normalised observations
   };
 
   Critic() = default;
@@ -33,6 +35,11 @@ class Critic {
   // (q(s, a) + q(M_s s, M_a a)) / 2, at twice the cost. nullopt: the network's own q.
   void setMirror(std::optional<MpoMirror> mirror) { mirror_ = std::move(mirror); }
   const std::optional<MpoMirror>& mirror() const { return mirror_; }
+
+  // The network sees normalizer's image of the observation part of its input, never of the
+  // action (observation_normalization); the identity by default.
+  void setObservationNormalizer(ObservationNormalizer normalizer) { normalizer_ = std::move(normalizer); }
+  const ObservationNormalizer& observationNormalizer() const { return normalizer_; }
 
   // Q(s_j, clip(a_j)) for every column j: 1 x B.
   const MatrixX<S>& forward(Workspace& ws, const ConstMatrixRef<S>& observations,
@@ -56,6 +63,7 @@ class Critic {
 
   Mlp<S> network_;
   std::optional<MpoMirror> mirror_;
+  ObservationNormalizer normalizer_;
   int observation_size_ = 0;
   int action_size_ = 0;
 };

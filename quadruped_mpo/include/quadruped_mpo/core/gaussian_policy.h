@@ -8,6 +8,7 @@
 
 #include "quadruped_mpo/core/mlp.h"
 #include "quadruped_mpo/core/mpo_mirror.h"
+#include "quadruped_mpo/core/observation_normalizer.h"
 
 namespace quadruped_mpo {
 
@@ -21,6 +22,7 @@ class GaussianPolicy {
     MatrixX<S> grad_output;  // backward scratch
     // Symmetrised (setMirror): the network's pass at [s | M_s s] and its gradients.
     MatrixX<S> input, net_mean, net_stddev, grad_net_mean, grad_net_stddev;
+    MatrixX<S> normalized;  // the network's input under a normaliser, kept for backward
   };
 
   GaussianPolicy() = default;
@@ -36,6 +38,11 @@ class GaussianPolicy {
   // nullopt: the network's own mean and stddev. The parameters are the network's either way.
   void setMirror(std::optional<MpoMirror> mirror) { mirror_ = std::move(mirror); }
   const std::optional<MpoMirror>& mirror() const { return mirror_; }
+
+  // The network sees normalizer's image of every observation (observation_normalization);
+  // the identity by default. Inside the symmetrisation: s and M_s s are normalised each.
+  void setObservationNormalizer(ObservationNormalizer normalizer) { normalizer_ = std::move(normalizer); }
+  const ObservationNormalizer& observationNormalizer() const { return normalizer_; }
 
   // Mean and stddev of the policy at every column of observations, into ws.mean and ws.stddev.
   void forward(Workspace& ws, const ConstMatrixRef<S>& observations) const;
@@ -54,6 +61,7 @@ class GaussianPolicy {
 
   Mlp<S> network_;
   std::optional<MpoMirror> mirror_;
+  ObservationNormalizer normalizer_;
   int action_size_ = 0;
   S stddev_scale_ = S(1);  // init_stddev / softplus(0)
   S min_stddev_ = S(0);

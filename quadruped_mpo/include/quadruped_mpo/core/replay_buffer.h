@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "quadruped_mpo/core/observation_normalizer.h"
 #include "quadruped_mpo/core/transition_batch.h"
 
 namespace quadruped_mpo {
@@ -18,6 +19,8 @@ struct ReplayBufferConfig {
   // Columns allocated at a time: memory grows with the contents, so a 1e6 buffer costs nothing up
   // front and a full one is never copied (no geometric resize of a 700 MB block).
   int64_t chunk_size = 16384;
+  // Keep the running moments of the stored observations (observation_normalization); off: no cost.
+  bool track_observation_moments = false;
 
   // Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;
@@ -71,6 +74,10 @@ class ReplayBuffer {
   // Floats allocated so far (grows chunk by chunk).
   int64_t allocatedTransitions() const;
 
+  // Count, sum and sum of squares of the stored transitions' observations, added on insert and
+  // removed on eviction (track_observation_moments; empty otherwise).
+  const ObservationMoments& observationMoments() const { return moments_; }
+
   // Drops every transition and the counter; keeps the allocated memory.
   void clear();
 
@@ -83,7 +90,10 @@ class ReplayBuffer {
   std::size_t serializedSize() const;
   // Replaces the contents by a serialize() blob. Throws std::invalid_argument naming the problem
   // (bad magic, byte order, sizes that differ from this buffer, more transitions than capacity(),
-  // truncated or corrupted data); the buffer is unchanged then.
+  // truncated or corrupted data); the buffer is unchanged then. With track_observation_moments the
+  // blob also holds the running moments after the records (bit for bit what the running sums were,
+  // so a resumed run normalises exactly as the original; sums recomputed from the contents would
+  // differ in their last bits).
   void deserialize(const std::string& blob);
 
  private:
@@ -96,6 +106,8 @@ class ReplayBuffer {
     Eigen::MatrixXf next_observation;
   };
 
+  // Bytes of the running moments in a blob: 0 unless track_observation_moments.
+  std::size_t momentsBytes() const;
   // Storage slot of the i-th oldest transition.
   int64_t slotOf(int64_t i) const;
   // The chunk holding slot, allocated on first use for writing.
@@ -112,6 +124,7 @@ class ReplayBuffer {
   int64_t head_ = 0;  // next slot written
   int64_t size_ = 0;
   int64_t total_added_ = 0;
+  ObservationMoments moments_;
 };
 
 }  // namespace quadruped_mpo
