@@ -23,7 +23,7 @@ TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
   // Every field away from its default, in one of two configs (one condition each).
   AgentConfig changed;
   changed.mpo.condition = Condition::kMirrorLoss;
-  changed.mpo.critic_layer_norm = true;
+  changed.mpo.critic_layer_norm = changed.mpo.observation_normalization = true;
   changed.mpo.mirror_loss_weight = 0.5f;
   AgentConfig equivariant = changed;
   equivariant.mpo.condition = Condition::kEquivariant;
@@ -40,7 +40,7 @@ TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
     EXPECT_EQ(text.find(line) != std::string::npos, info.listed_at_default) << info.name;
     EXPECT_NE(changed_text.find(line), std::string::npos) << info.name;
   });
-  EXPECT_EQ(fields, 44);  // 39 of MpoConfig, 5 of AgentConfig: a new field is added to the table
+  EXPECT_EQ(fields, 45);  // 40 of MpoConfig, 5 of AgentConfig: a new field is added to the table
 }
 
 // The text of the default config's learner fingerprint (checkpoints compare it line by line): a

@@ -117,6 +117,68 @@ TEST_F(CheckpointTest, EveryConditionResumesBitIdenticallyAndIsPartOfTheConfig) 
   }
 }
 
+// observation_normalization: the normaliser set before each update (from the moments of every
+// batch so far, as the agent sets the replay's) is saved with the learner; the resumed learner
+// continues to the bit, in the normal condition and in the equivariant one (symmetrised moments).
+// A learner without the option refuses the file by the field.
+TEST_F(CheckpointTest, ObservationNormalizationResumesBitIdentically) {
+  const Bandit t = linearBandit();
+  const MpoMirror mirror{quadruped_symmetry::SignedPermutation({1, 0, 2}, {1, 1, -1}),
+                         quadruped_symmetry::SignedPermutation({1, 0}, {1, 1})};
+  for (Condition condition : {Condition::kNormal, Condition::kEquivariant}) {
+    SCOPED_TRACE(toString(condition));
+    MpoConfig config = config_;
+    config.observation_normalization = true;
+    config.condition = condition;
+    MpoLearner original(config, mirror);
+    ObservationMoments moments(t.observation_dim);
+    std::mt19937_64 data(51);
+    auto step = [&](MpoLearner& learner, const TransitionBatch& batch) {
+      learner.setObservationMoments(moments);
+      return learner.update(batch);
+    };
+    // Observations moved off zero and scaled, so that the normaliser does something.
+    auto nextBatch = [&]() {
+      TransitionBatch batch = testing::banditBatch(t, 32, data);
+      batch.observation = (batch.observation.array() * 3.0f + 1.5f).matrix();
+      batch.next_observation = (batch.next_observation.array() * 3.0f + 1.5f).matrix();
+      for (Eigen::Index j = 0; j < batch.observation.cols(); ++j) moments.add(batch.observation.col(j));
+      return batch;
+    };
+    original.save(path_);  // before the first update: the identity is saved as such
+    MpoLearner fresh(config, mirror);
+    fresh.load(path_);
+    EXPECT_TRUE(fresh.observationNormalizer().isIdentity());
+    for (int k = 0; k < 10; ++k) step(original, nextBatch());
+    EXPECT_FALSE(original.observationNormalizer().isIdentity());
+    original.save(path_);
+    MpoLearner resumed(config, mirror);
+    resumed.load(path_);
+    EXPECT_TRUE(fingerprint(resumed) == fingerprint(original));
+    EXPECT_TRUE(resumed.observationNormalizer().shift() == original.observationNormalizer().shift());
+    EXPECT_TRUE(resumed.observationNormalizer().scale() == original.observationNormalizer().scale());
+    EXPECT_TRUE(resumed.targetCritic().observationNormalizer().scale() == original.observationNormalizer().scale());
+    const Eigen::VectorXf probe = Eigen::VectorXf::Constant(3, 0.3f);
+    EXPECT_TRUE(original.act(probe, false) == resumed.act(probe, false));
+    for (int k = 0; k < 8; ++k) {
+      const TransitionBatch batch = nextBatch();
+      const MpoStatistics a = step(original, batch), b = step(resumed, batch);
+      EXPECT_EQ(a.critic_loss, b.critic_loss);
+      EXPECT_EQ(a.policy_loss, b.policy_loss);
+    }
+    EXPECT_TRUE(fingerprint(resumed) == fingerprint(original));
+    if (condition == Condition::kEquivariant) {
+      // Still exactly equivariant under the symmetrised normaliser (up to float rounding of the mean).
+      EXPECT_LT(original.mirrorError(nextBatch().observation, mirror), 1e-5f);
+    }
+    MpoConfig off = config;
+    off.observation_normalization = false;
+    MpoLearner plain(off, mirror);
+    expectRefused(plain, "observation_normalization=1");
+    EXPECT_THROW(plain.setObservationMoments(moments), std::logic_error);
+  }
+}
+
 TEST_F(CheckpointTest, CorruptTruncatedForeignAndMissingFilesAreRefused) {
   const Bandit t = linearBandit();
   MpoLearner learner(config_);

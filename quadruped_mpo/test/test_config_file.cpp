@@ -116,6 +116,7 @@ TEST_F(ConfigFileTest, BadFilesAreRefusedNamingTheFileAndTheKeyAndChangeNothing)
   };
   refused("n_step: 7\nbach_size: 256\n", "bach_size is not a setting");
   refused("n_step: five\n", "n_step takes an integer, not 'five'");
+  refused("n_step: 7\nobservation_normalization: 2\n", "observation_normalization takes 0|1");
   refused("n_step: 7\naugmentation: true\n", "augmentation is set by the condition");
   refused("n_step: 7\nsamples_per_insert: 32\n", "samples_per_insert is not a setting: give learner_steps_per_env_step");
   refused("n_step: 7\ncondition: mirrored\n", "condition: condition 'mirrored'");

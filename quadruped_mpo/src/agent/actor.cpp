@@ -17,7 +17,12 @@ void ActingPolicy::act(const Eigen::VectorXf& observation, ExplorationNoise* noi
 }
 
 void ActingPolicy::refresh() {
-  if (!lockstep_) copy_.network().parameters() = learner_->policyParameters();
+  if (lockstep_) return;
+  copy_.network().parameters() = learner_->policyParameters();
+  // The normaliser the update used (observation_normalization; the identity otherwise).
+  if (!learner_->policy().observationNormalizer().isIdentity() || !copy_.observationNormalizer().isIdentity()) {
+    copy_.setObservationNormalizer(learner_->policy().observationNormalizer());
+  }
 }
 
 void ActingPolicy::reset() { copy_ = learner_->policy(); }

@@ -16,6 +16,8 @@ ReplayBufferConfig replayConfig(const MpoConfig& mpo) {
   config.min_size = mpo.min_replay_size;
   // Small replays (tests, short runs) need no 16k-column chunks.
   config.chunk_size = std::min<int64_t>(config.chunk_size, mpo.replay_size);
+  // observation_normalization: the learner normalises by the moments of what the replay holds.
+  config.track_observation_moments = mpo.observation_normalization;
   return config;
 }
 
@@ -184,6 +186,7 @@ bool Agent::learnerStep() {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!replay_.ready()) return false;
     replay_.sample(&batch_, config_.mpo.batch_size, replay_rng_);
+    setObservationMomentsLocked();
   }
   const MpoStatistics stats = learner_.update(batch_);
   std::lock_guard<std::mutex> lock(mutex_);
@@ -194,8 +197,13 @@ bool Agent::learnerStep() {
 bool Agent::learnerStepLocked() {
   if (!replay_.ready()) return false;
   replay_.sample(&batch_, config_.mpo.batch_size, replay_rng_);
+  setObservationMomentsLocked();
   publishUpdate(learner_.update(batch_));
   return true;
+}
+
+void Agent::setObservationMomentsLocked() {
+  if (config_.mpo.observation_normalization) learner_.setObservationMoments(replay_.observationMoments());
 }
 
 void Agent::publishUpdate(const MpoStatistics& stats) {

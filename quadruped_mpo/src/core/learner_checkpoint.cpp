@@ -141,6 +141,16 @@ std::string MpoLearner::serialize() const {
   w.put<std::int64_t>(s.skipped_updates);
   w.putString(engineText(s.learner_rng));
   w.putString(engineText(s.actor_rng));
+  // observation_normalization only (a default checkpoint is what it always was): whether the
+  // networks normalise yet, then the normaliser all four share.
+  if (config_.observation_normalization) {
+    const ObservationNormalizer& normalizer = s.policy.observationNormalizer();
+    w.put<std::uint8_t>(normalizer.isIdentity() ? 0 : 1);
+    if (!normalizer.isIdentity()) {
+      w.putVector(normalizer.shift());
+      w.putVector(normalizer.scale());
+    }
+  }
   const std::uint64_t payload = w.bytes().size() - payload_begin;
   std::memcpy(&w.bytes()[payload_begin - sizeof(payload)], &payload, sizeof(payload));
   w.put<std::uint32_t>(quadruped_common::crc32(w.bytes().data(), w.bytes().size()));
@@ -198,6 +208,19 @@ MpoLearner::State MpoLearner::deserialize(const std::string& bytes, const std::s
   learner_rng >> s.learner_rng;
   actor_rng >> s.actor_rng;
   if (learner_rng.fail() || actor_rng.fail()) r.fail("unreadable random state");
+  if (config_.observation_normalization) {
+    ObservationNormalizer normalizer;
+    const std::uint8_t normalised = r.get<std::uint8_t>("observation normaliser flag");
+    if (normalised > 1) r.fail("observation normaliser flag is " + std::to_string(normalised) + ", not 0|1");
+    if (normalised == 1) {
+      Eigen::VectorXf shift = r.getVector("observation shift", config_.observation_dim);
+      Eigen::VectorXf scale = r.getVector("observation scale", config_.observation_dim);
+      if ((scale.array() <= 0.0f).any()) r.fail("observation scale holds entries <= 0");
+      normalizer = ObservationNormalizer(std::move(shift), std::move(scale));
+    }
+    for (auto* policy : {&s.policy, &s.target_policy}) policy->setObservationNormalizer(normalizer);
+    for (auto* critic : {&s.critic, &s.target_critic}) critic->setObservationNormalizer(normalizer);
+  }
   if (!r.atEnd()) r.fail("bytes left after the last field");
   return s;
 }

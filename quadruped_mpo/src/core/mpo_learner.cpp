@@ -118,6 +118,27 @@ MpoLearner::MpoLearner(const MpoConfig& config, std::optional<MpoMirror> mirror)
   s.dual_adam = AdamState(s.duals.size());
 }
 
+void MpoLearner::setObservationMoments(const ObservationMoments& moments) {
+  if (!config_.observation_normalization) {
+    throw std::logic_error("MpoLearner::setObservationMoments: observation_normalization is off");
+  }
+  if (moments.size() != config_.observation_dim) {
+    throw std::invalid_argument("MpoLearner::setObservationMoments: moments of size " + std::to_string(moments.size()) +
+                                ", observation_dim " + std::to_string(config_.observation_dim));
+  }
+  const bool mirrored = config_.condition != Condition::kNormal && augmentation_.mirror();
+  setObservationNormalizer(ObservationNormalizer::fromMoments(
+      mirrored ? moments.symmetrised(augmentation_.mirror()->observation) : moments));
+}
+
+void MpoLearner::setObservationNormalizer(const ObservationNormalizer& normalizer) {
+  State& s = state_;
+  s.policy.setObservationNormalizer(normalizer);
+  s.target_policy.setObservationNormalizer(normalizer);
+  s.critic.setObservationNormalizer(normalizer);
+  s.target_critic.setObservationNormalizer(normalizer);
+}
+
 Eigen::VectorXf MpoLearner::act(const Eigen::Ref<const Eigen::VectorXf>& observation, bool sample) {
   requireFinite("MpoLearner::act", "observation", observation, config_.observation_dim, 1);
   state_.policy.forward(ws_.act, observation);

@@ -27,7 +27,8 @@ class ActingPolicy {
 
   // The action at observation: sampled with noise's next draw (training) or the mean.
   void act(const Eigen::VectorXf& observation, ExplorationNoise* noise, bool sample, Eigen::VectorXf* action);
-  // Free-running: takes the learner's parameters after an update. No-op in lockstep.
+  // Free-running: takes the learner's parameters (and observation normaliser) after an update.
+  // No-op in lockstep.
   void refresh();
   // After the learner was loaded: the copy starts from its policy again.
   void reset();

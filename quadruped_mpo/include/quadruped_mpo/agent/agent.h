@@ -160,6 +160,8 @@ class Agent {
   void finishEpisode(Actor& actor);
   void interruptLocked(Actor& actor);
   bool learnerStepLocked();
+  // observation_normalization: the learner's normaliser from the replay's moments, before an update.
+  void setObservationMomentsLocked();
   // After an update, under the state lock: the statistics, the counters rows report and the
   // free actors' policy.
   void publishUpdate(const MpoStatistics& stats);

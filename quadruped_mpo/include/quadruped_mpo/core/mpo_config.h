@@ -34,6 +34,11 @@ struct MpoConfig {
   // A LayerNorm in every hidden layer of the critic, as SimBa's and BRO's critics (not only the
   // first, as Acme's LayerNormMLP): what lets high update ratios work in the literature.
   bool critic_layer_norm = false;
+  // Every network input observation s becomes clip((s - mean) / sqrt(var + 1e-4), -10, 10) with
+  // the mean and variance of the observations in the replay (SimBa's RSNorm, symmetrised in the
+  // mirrored conditions): observation_normalizer.h. The normaliser travels with checkpoints and
+  // exported policies.
+  bool observation_normalization = false;
   // Hidden weights: uniform variance scaling, variance init_scale / fan_out (Acme's LayerNormMLP).
   float init_scale = 0.333f;
   // Output weights: uniform variance scaling, variance output_init_scale / fan_in (Acme's heads).

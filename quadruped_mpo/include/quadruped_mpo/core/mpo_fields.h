@@ -133,6 +133,11 @@ void forEachMpoField(Config& m, Visitor&& visit) {
   visit(FieldInfo{"critic_layer_norm", nullptr, "LayerNorm in every hidden layer of the critic, 0|1", FieldCheck::kAny,
                   false},
         m.critic_layer_norm);
+  visit(FieldInfo{"observation_normalization", nullptr,
+                  "normalise every network input observation by the replay's running mean and variance, "
+                  "(s - mean) / sqrt(var + 1e-4) clipped to [-10, 10] (SimBa's RSNorm), 0|1",
+                  FieldCheck::kAny, false},
+        m.observation_normalization);
 }
 
 // A field's value as describe() and the command line write it (floats with 9 significant digits,

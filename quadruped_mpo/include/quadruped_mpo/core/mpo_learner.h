@@ -86,6 +86,14 @@ class MpoLearner {
   // then. A non-finite loss or gradient skips the step (see MpoStatistics::skipped).
   MpoStatistics update(const TransitionBatch& batch);
 
+  // observation_normalization: the normaliser of all four networks (online and target policy and
+  // critic) from the moments of the replay's observations, set before every update. In a mirrored
+  // condition the moments are symmetrised first, so that the mirrored data it trains on is
+  // normalised alike and the equivariant networks stay exactly equivariant. Throws
+  // std::logic_error when the option is off (a default learner never normalises).
+  void setObservationMoments(const ObservationMoments& moments);
+  const ObservationNormalizer& observationNormalizer() const { return state_.policy.observationNormalizer(); }
+
   // Checkpoint: networks, targets, Adam states, duals, counters and both random streams, in a
   // versioned binary file with a CRC-32, written atomically. load() throws std::runtime_error
   // naming the file and the problem (missing, truncated, corrupt, another version, another
@@ -139,6 +147,8 @@ class MpoLearner {
   };
 
   void validateBatch(const TransitionBatch& batch) const;
+  // The same normaliser into all four networks of state_.
+  void setObservationNormalizer(const ObservationNormalizer& normalizer);
   // Policy evaluation: critic loss and clipped gradient into ws_ and stats.
   void fitCritic(const TransitionBatch& batch, MpoStatistics& stats);
   // E-step, M-step and dual gradients into ws_ and stats; false if a temperature loss is not finite.
