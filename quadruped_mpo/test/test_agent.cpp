@@ -409,32 +409,39 @@ TEST(Agent, TheSameSeedGivesTheSameRowsAndAnotherSeedOthers) {
   EXPECT_NE(a.back().critic_loss, n.back().critic_loss);
 }
 
+// With observation_normalization too: the replay's running moments travel with it, so the
+// resumed agent normalises exactly as the original.
 TEST(Agent, ACheckpointContinuesExactly) {
-  const AgentConfig config = tinyConfig();
-  const std::string path = scratchPath("continue.bin");
-  ToyEnv env(20);
-  // The original runs 4 episodes, saves, runs 4 more.
-  Agent original(config, toyMirror());
-  runEpisodes(original, env, 4);
-  popAll(original);
-  original.save(path);
-  std::vector<Eigen::VectorXf> actions_original;
-  runEpisodes(original, env, 4,
-              [&](const StepInfo&, const Eigen::VectorXf& a) { actions_original.push_back(a); });
-  const std::vector<StatisticsRow> rows_original = popAll(original);
+  for (bool normalise : {false, true}) {
+    SCOPED_TRACE(normalise ? "observation_normalization" : "default");
+    AgentConfig config = tinyConfig();
+    config.mpo.observation_normalization = normalise;
+    if (normalise) config.mpo.replay_size = 50;  // evictions before the save: the moments' removals
+    const std::string path = scratchPath("continue.bin");
+    ToyEnv env(20);
+    // The original runs 4 episodes, saves, runs 4 more.
+    Agent original(config, toyMirror());
+    runEpisodes(original, env, 4);
+    popAll(original);
+    original.save(path);
+    std::vector<Eigen::VectorXf> actions_original;
+    runEpisodes(original, env, 4,
+                [&](const StepInfo&, const Eigen::VectorXf& a) { actions_original.push_back(a); });
+    const std::vector<StatisticsRow> rows_original = popAll(original);
 
-  // A fresh agent loads the checkpoint and runs the same 4 episodes.
-  Agent resumed(config, toyMirror());
-  resumed.load(path);
-  EXPECT_EQ(resumed.episodes(), 4);
-  std::vector<Eigen::VectorXf> actions_resumed;
-  runEpisodes(resumed, env, 4, [&](const StepInfo&, const Eigen::VectorXf& a) { actions_resumed.push_back(a); });
-  expectSameRows(rows_original, popAll(resumed));
-  ASSERT_EQ(actions_original.size(), actions_resumed.size());
-  for (size_t i = 0; i < actions_original.size(); ++i) EXPECT_EQ(actions_original[i], actions_resumed[i]) << i;
-  EXPECT_EQ(resumed.replaySize(), original.replaySize());
-  EXPECT_EQ(resumed.gradientSteps(), original.gradientSteps());
-  std::remove(path.c_str());
+    // A fresh agent loads the checkpoint and runs the same 4 episodes.
+    Agent resumed(config, toyMirror());
+    resumed.load(path);
+    EXPECT_EQ(resumed.episodes(), 4);
+    std::vector<Eigen::VectorXf> actions_resumed;
+    runEpisodes(resumed, env, 4, [&](const StepInfo&, const Eigen::VectorXf& a) { actions_resumed.push_back(a); });
+    expectSameRows(rows_original, popAll(resumed));
+    ASSERT_EQ(actions_original.size(), actions_resumed.size());
+    for (size_t i = 0; i < actions_original.size(); ++i) EXPECT_EQ(actions_original[i], actions_resumed[i]) << i;
+    EXPECT_EQ(resumed.replaySize(), original.replaySize());
+    EXPECT_EQ(resumed.gradientSteps(), original.gradientSteps());
+    std::remove(path.c_str());
+  }
 }
 
 TEST(Agent, ACheckpointInsideAnEvaluationBlockKeepsTheBlocksStatistics) {
