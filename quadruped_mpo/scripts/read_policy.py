@@ -67,6 +67,15 @@ class PolicyFile:
                                    np.array(_ints(h["observation_mirror_signs"]), dtype=np.float32))
         self.action_mirror = (np.array(_ints(h["action_mirror_permutation"])),
                               np.array(_ints(h["action_mirror_signs"]), dtype=np.float32))
+        # observation_normalization: clip((s - shift) * scale, -clip, clip) before the network.
+        self.observation_shift = self.observation_scale = None
+        if "observation_shift" in h or "observation_scale" in h or "observation_clip" in h:
+            self.observation_shift = np.array(_floats(h["observation_shift"]), dtype=np.float32)
+            self.observation_scale = np.array(_floats(h["observation_scale"]), dtype=np.float32)
+            self.observation_clip = np.float32(float(h["observation_clip"]))
+            if self.observation_shift.shape != (self.observation_dim,) or \
+                    self.observation_scale.shape != (self.observation_dim,):
+                raise fail("has an observation normaliser that is not of observation_dim entries")
         # Mlp's flat layout: W0 (column-major) b0 gain offset, then W b of every further layer.
         sizes = [self.observation_dim] + self.layers + [2 * self.action_dim]
         self.weights, self.biases, at = [], [], 0
@@ -83,6 +92,9 @@ class PolicyFile:
 
     def _network(self, s):
         """The network's mean at observation s (float32, as the C++ forward pass)."""
+        if self.observation_shift is not None:
+            s = np.clip((s - self.observation_shift) * self.observation_scale,
+                        -self.observation_clip, self.observation_clip)
         x = self.weights[0] @ s + self.biases[0]
         x = x - x.mean()
         x = x / np.sqrt(np.float32((x * x).mean()) + np.float32(self.epsilon))

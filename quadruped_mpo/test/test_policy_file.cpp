@@ -201,6 +201,52 @@ TEST_F(PolicyFileTest, DamagedFilesAreRefusedNamingWhatIsWrong) {
   expectRefused(file, "11 action_names for 12 entries");
 }
 
+// observation_normalization: the normaliser's shift and scale round-trip to the bit and the
+// policy read back applies them; a file without them has no such keys; a bad one is refused.
+TEST_F(PolicyFileTest, TheObservationNormalizerRoundTripsAndIsApplied) {
+  PolicyFile file = policyFileOf(loadRun(checkpoint()));
+  EXPECT_TRUE(file.observation_shift.empty());
+  EXPECT_EQ(policyFileBytes(file).find("observation_shift"), std::string::npos);
+  std::mt19937_64 rng(12);
+  std::normal_distribution<float> normal;
+  for (int i = 0; i < file.observation_dim; ++i) {
+    file.observation_shift.push_back(normal(rng) / 3.0f);
+    file.observation_scale.push_back(0.25f + std::abs(normal(rng)) / 7.0f);
+  }
+  const std::string name = path("normalised.qpol");
+  writePolicyFile(name, file);
+  const PolicyFile read = readPolicyFile(name);
+  EXPECT_EQ(read.observation_shift, file.observation_shift);
+  EXPECT_EQ(read.observation_scale, file.observation_scale);
+  // The policy of the file is the plain network at clip((s - shift) * scale, -10, 10).
+  const GaussianPolicy<float> policy = policyOf(read);
+  PolicyFile plain_file = read;
+  plain_file.observation_shift.clear();
+  plain_file.observation_scale.clear();
+  const GaussianPolicy<float> plain = policyOf(plain_file);
+  Eigen::VectorXf s(file.observation_dim), normalised(file.observation_dim);
+  for (int i = 0; i < file.observation_dim; ++i) {
+    s(i) = 3.0f * normal(rng);
+    normalised(i) = std::min(10.0f, std::max(-10.0f, (s(i) - file.observation_shift[i]) * file.observation_scale[i]));
+  }
+  GaussianPolicy<float>::Workspace ws, plain_ws;
+  policy.forward(ws, s);
+  plain.forward(plain_ws, normalised);
+  EXPECT_TRUE(ws.mean == plain_ws.mean);
+  // A loaded run of the file acts with it (loadRun, as evaluate and policy_player load it).
+  const LoadedRun run = loadRun(name);
+  EXPECT_TRUE(run.policy.observationNormalizer().shift() == policy.observationNormalizer().shift());
+  // Bad normalisers are refused by name.
+  PolicyFile wrong = file;
+  wrong.observation_scale.pop_back();
+  writePolicyFile(name, wrong);
+  expectRefused(name, "observation_scale for");
+  wrong = file;
+  wrong.observation_scale[3] = 0.0f;
+  writePolicyFile(name, wrong);
+  expectRefused(name, "observation normaliser that is not finite with scale > 0 at entry 3");
+}
+
 TEST_F(PolicyFileTest, AFileOfAnotherModelIsRefused) {
   const PolicyFile good = policyFileOf(loadRun(checkpoint()));
   const std::string file = path("other.qpol");
@@ -229,8 +275,17 @@ TEST_F(PolicyFileTest, ThePythonReaderComputesTheSameMeanAction) {
   std::normal_distribution<float> normal;
   // Parameters of a visible size, so that the comparison is not of near-zero outputs.
   for (Eigen::Index i = 0; i < file.parameters.size(); ++i) file.parameters(i) = 0.3f * normal(rng);
-  for (bool symmetrised : {false, true}) {
+  std::vector<float> shift(78), scale(78);
+  for (int i = 0; i < 78; ++i) {
+    shift[i] = 0.5f * normal(rng);
+    scale[i] = 0.5f + std::abs(normal(rng));
+  }
+  for (int variant = 0; variant < 4; ++variant) {
+    const bool symmetrised = variant % 2 == 1;
     file.symmetrised = symmetrised;
+    // Variants 2 and 3 with an observation normaliser (observation_normalization).
+    file.observation_shift = variant >= 2 ? shift : std::vector<float>();
+    file.observation_scale = variant >= 2 ? scale : std::vector<float>();
     writePolicyFile(path("reader.qpol"), file);
     Eigen::VectorXf observation(78);
     for (int i = 0; i < 78; ++i) observation(i) = normal(rng);
@@ -253,7 +308,7 @@ TEST_F(PolicyFileTest, ThePythonReaderComputesTheSameMeanAction) {
     for (std::string item; std::getline(values, item, ',');) {
       ASSERT_LT(k, 12);
       EXPECT_NEAR(std::stod(item), ws.mean(k, 0), 1e-5 + 1e-5 * std::abs(ws.mean(k, 0))) << "action " << k
-                                                                                           << (symmetrised ? " (symmetrised)" : "");
+                                                                                           << " variant " << variant;
       ++k;
     }
     EXPECT_EQ(k, 12);

@@ -71,6 +71,7 @@ LoadedRun loadPolicyFile(const std::string& path, std::optional<quadruped_sim::T
   run.config.agent.mpo.observation_dim = file.observation_dim;
   run.config.agent.mpo.action_dim = file.action_dim;
   run.config.agent.mpo.policy_layers = file.policy_layers;
+  run.config.agent.mpo.observation_normalization = !file.observation_shift.empty();
   quadruped_sim::MoveEnv env(envConfig(run.config));
   run.mirror = quadruped_symmetry::deriveMoveMirror(env);
   if (file.observation_names != observationNames(env)) fail("its observation layout differs from the Move environment's");
@@ -136,6 +137,11 @@ PolicyFile policyFileOf(const LoadedRun& run) {
   file.min_stddev = mpo.min_stddev;
   file.symmetrised = mpo.condition == Condition::kEquivariant;
   file.parameters = run.policy.network().parameters();
+  const ObservationNormalizer& normalizer = run.policy.observationNormalizer();
+  if (!normalizer.isIdentity()) {
+    file.observation_shift.assign(normalizer.shift().data(), normalizer.shift().data() + normalizer.shift().size());
+    file.observation_scale.assign(normalizer.scale().data(), normalizer.scale().data() + normalizer.scale().size());
+  }
   file.observation_names = observationNames(env);
   for (const quadruped_sim::ActuatorInfo& a : env.actuators()) {
     file.action_names.push_back(a.name);

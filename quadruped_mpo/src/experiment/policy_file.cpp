@@ -69,6 +69,12 @@ std::string headerText(const PolicyFile& f) {
     << "action_mirror_signs=" << joinNumbers(f.action_mirror_signs) << "\n"
     << "task=" << f.task << "\ncondition=" << f.condition << "\n"
     << "environment_steps=" << f.environment_steps << "\ngradient_steps=" << f.gradient_steps << "\n";
+  // Only with a normaliser: a file without one is byte for byte what it always was.
+  if (!f.observation_shift.empty() || !f.observation_scale.empty()) {
+    h << "observation_shift=" << joinNumbers(f.observation_shift) << "\n"
+      << "observation_scale=" << joinNumbers(f.observation_scale) << "\n"
+      << "observation_clip=" << fieldText(ObservationNormalizer::kClip) << "\n";
+  }
   return h.str();
 }
 
@@ -201,6 +207,21 @@ PolicyFile readPolicyFileBytes(const std::string& bytes, const std::string& name
   f.action_mirror_signs = numbers<int>("action_mirror_signs", value("action_mirror_signs"), fail);
   f.task = value("task");
   f.condition = value("condition");
+  // The normaliser, optional: both vectors or neither, with the clip this reader applies.
+  if (h.count("observation_shift") || h.count("observation_scale") || h.count("observation_clip")) {
+    f.observation_shift = numbers<float>("observation_shift", value("observation_shift"), fail);
+    f.observation_scale = numbers<float>("observation_scale", value("observation_scale"), fail);
+    double clip = 0;
+    try {
+      parseField("observation_clip", value("observation_clip"), &clip);
+    } catch (const std::invalid_argument& e) {
+      fail(std::string("has a bad header value: ") + e.what());
+    }
+    if (clip != ObservationNormalizer::kClip) {
+      fail("has observation_clip " + value("observation_clip") + " where this reader clips at " +
+           fieldText(ObservationNormalizer::kClip));
+    }
+  }
 
   // Sizes against each other: every list as long as its dimension, sane layers and stddev.
   if (f.observation_dim < 1 || f.action_dim < 1 || f.observation_dim > 65536 || f.action_dim > 65536) {
@@ -226,6 +247,15 @@ PolicyFile readPolicyFileBytes(const std::string& bytes, const std::string& name
   expect(f.observation_mirror_signs.size(), f.observation_dim, "observation_mirror_signs");
   expect(f.action_mirror_permutation.size(), f.action_dim, "action_mirror_permutation");
   expect(f.action_mirror_signs.size(), f.action_dim, "action_mirror_signs");
+  if (!f.observation_shift.empty() || !f.observation_scale.empty()) {
+    expect(f.observation_shift.size(), f.observation_dim, "observation_shift");
+    expect(f.observation_scale.size(), f.observation_dim, "observation_scale");
+    for (int i = 0; i < f.observation_dim; ++i) {
+      if (!std::isfinite(f.observation_shift[i]) || !(std::isfinite(f.observation_scale[i]) && f.observation_scale[i] > 0)) {
+        fail("has an observation normaliser that is not finite with scale > 0 at entry " + std::to_string(i));
+      }
+    }
+  }
   if (f.action_space != "canonical" && f.action_space != "raw") fail("has action_space '" + f.action_space + "'");
   for (int k = 0; k < f.action_dim; ++k) {
     if (!(std::isfinite(f.action_low[k]) && std::isfinite(f.action_high[k]) && f.action_low[k] < f.action_high[k])) {
@@ -285,6 +315,11 @@ GaussianPolicy<float> policyOf(const PolicyFile& file) {
                                file.min_stddev);
   policy.network().parameters() = file.parameters;
   if (file.symmetrised) policy.setMirror(mirrorOf(file));
+  if (!file.observation_shift.empty()) {
+    policy.setObservationNormalizer(ObservationNormalizer(
+        Eigen::Map<const Eigen::VectorXf>(file.observation_shift.data(), static_cast<Eigen::Index>(file.observation_shift.size())),
+        Eigen::Map<const Eigen::VectorXf>(file.observation_scale.data(), static_cast<Eigen::Index>(file.observation_scale.size()))));
+  }
   return policy;
 }
 

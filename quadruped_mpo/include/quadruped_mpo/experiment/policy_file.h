@@ -33,6 +33,9 @@ struct PolicyFile {
   float min_stddev = 0;
   bool symmetrised = false;
   Eigen::VectorXf parameters;
+  // observation_normalization: the network's input is clip((s - observation_shift) *
+  // observation_scale, -10, 10), inside the symmetrisation. Empty (the header keys absent): s.
+  std::vector<float> observation_shift, observation_scale;
 
   // What the numbers are: one name per observation entry (block.source.kind.component) and per
   // action entry (the actuator), how an action reaches the actuators (canonical: [-1, 1] onto
