@@ -34,6 +34,7 @@ set(quadruped_mpo_core_sources
     src/core/gaussian_policy.cpp
     src/core/critic.cpp
     src/core/adam.cpp
+    src/core/network_reset.cpp
     src/core/random_normal.cpp
     src/core/exploration_noise.cpp
     src/core/mpo_losses.cpp

@@ -1,5 +1,6 @@
 #include "quadruped_mpo/core/mlp.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -49,18 +50,30 @@ Mlp<S>::Mlp(int input_size, std::vector<int> hidden_sizes, int output_size, bool
 }
 
 template <typename S>
-void Mlp<S>::setGainsToOne() {
-  gain(parameters_).setOnes();
-  for (int l = 1; hidden_layer_norm_ && l < numLinear() - 1; ++l) {
+void Mlp<S>::setGainsToOne(int first) {
+  if (first == 0) gain(parameters_).setOnes();
+  for (int l = std::max(first, 1); hidden_layer_norm_ && l < numLinear() - 1; ++l) {
     parameters_.segment(hidden_gain_offset_[l], rowsOf(l)).setOnes();
   }
 }
 
 template <typename S>
 void Mlp<S>::initialize(std::mt19937_64& rng, S hidden_scale, S output_scale) {
-  parameters_.setZero();
-  setGainsToOne();
-  for (int l = 0; l < numLinear(); ++l) {
+  reinitializeLastLayers(rng, numLinear(), hidden_scale, output_scale);
+}
+
+template <typename S>
+void Mlp<S>::reinitializeLastLayers(std::mt19937_64& rng, int layers, S hidden_scale, S output_scale) {
+  if (layers < 1 || layers > numLinear()) {
+    throw std::invalid_argument("Mlp::reinitializeLastLayers: " + std::to_string(layers) + " layers of " +
+                                std::to_string(numLinear()) + ", expected 1 to " + std::to_string(numLinear()));
+  }
+  // The layers' parameters are the tail of the flat vector: biases and offsets 0, gains 1, then
+  // the weights drawn layer by layer, column-major.
+  const int first = numLinear() - layers;
+  parameters_.tail(num_parameters_ - layerOffset(first)).setZero();
+  setGainsToOne(first);
+  for (int l = first; l < numLinear(); ++l) {
     const bool output = l == numLinear() - 1;
     // Uniform on [-limit, limit] has variance limit^2 / 3.
     const double variance = output ? double(output_scale) / colsOf(l) : double(hidden_scale) / rowsOf(l);

@@ -35,6 +35,10 @@ class Mlp {
   // Hidden weights uniform with variance hidden_scale / fan_out, output weights uniform with
   // variance output_scale / fan_in, biases 0, LayerNorm gain 1 and offset 0.
   void initialize(std::mt19937_64& rng, S hidden_scale, S output_scale);
+  // The same for the last `layers` linear layers only (their LayerNorms included), drawn in
+  // initialize()'s order; the earlier layers are left as they are. 1 <= layers <= numLinear()
+  // (std::invalid_argument). initialize() is reinitializeLastLayers(rng, numLinear(), ...).
+  void reinitializeLastLayers(std::mt19937_64& rng, int layers, S hidden_scale, S output_scale);
 
   int inputSize() const { return input_size_; }
   int outputSize() const { return output_size_; }
@@ -43,6 +47,9 @@ class Mlp {
   // Linear layers, the output layer included.
   int numLinear() const { return static_cast<int>(hidden_sizes_.size()) + 1; }
   Eigen::Index numParameters() const { return num_parameters_; }
+  // Where linear layer l's parameters begin in the flat vector: layers l, l + 1, ... (with their
+  // LayerNorms) fill it from there to the end.
+  Eigen::Index layerOffset(int l) const { return weight_offset_[l]; }
 
   VectorX<S>& parameters() { return parameters_; }
   const VectorX<S>& parameters() const { return parameters_; }
@@ -84,8 +91,9 @@ class Mlp {
   VectorX<S> parameters_;
 
   int rowsOf(int l) const { return l < numLinear() - 1 ? hidden_sizes_[l] : output_size_; }
-  // Every LayerNorm gain 1 (construction and initialize()).
-  void setGainsToOne();
+  // The gain of every LayerNorm of linear layers first, first + 1, ... set to 1 (construction,
+  // initialize() and reinitializeLastLayers()).
+  void setGainsToOne(int first = 0);
   int colsOf(int l) const { return l == 0 ? input_size_ : hidden_sizes_[l - 1]; }
 };
 
