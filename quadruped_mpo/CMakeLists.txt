@@ -98,6 +98,7 @@ if(CATKIN_ENABLE_TESTING)
       test_checkpoint
       test_replay_buffer
       test_n_step_adder
+      test_network_reset
       )
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     target_link_libraries(${test_name} quadruped_mpo_core ${GTEST_MAIN_LIBRARIES})

@@ -24,6 +24,8 @@ TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
   AgentConfig changed;
   changed.mpo.condition = Condition::kMirrorLoss;
   changed.mpo.critic_layer_norm = true;
+  changed.mpo.reset_period = 2000;
+  changed.mpo.reset_layers = 2;
   changed.mpo.mirror_loss_weight = 0.5f;
   AgentConfig equivariant = changed;
   equivariant.mpo.condition = Condition::kEquivariant;
@@ -40,7 +42,7 @@ TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
     EXPECT_EQ(text.find(line) != std::string::npos, info.listed_at_default) << info.name;
     EXPECT_NE(changed_text.find(line), std::string::npos) << info.name;
   });
-  EXPECT_EQ(fields, 44);  // 39 of MpoConfig, 5 of AgentConfig: a new field is added to the table
+  EXPECT_EQ(fields, 46);  // 41 of MpoConfig, 5 of AgentConfig: a new field is added to the table
 }
 
 // The text of the default config's learner fingerprint (checkpoints compare it line by line): a

@@ -78,6 +78,7 @@ class CheckpointTest : public ::testing::Test {
       EXPECT_EQ(a.policy_loss, b.policy_loss);
       EXPECT_EQ(a.temperature, b.temperature);
       EXPECT_EQ(a.mirror_loss, b.mirror_loss);
+      EXPECT_EQ(a.reset, b.reset);
       EXPECT_TRUE(original.act(batch.observation.col(0), true) == resumed.act(batch.observation.col(0), true));
     }
     EXPECT_TRUE(fingerprint(resumed) == fingerprint(original));
@@ -89,6 +90,16 @@ class CheckpointTest : public ::testing::Test {
 };
 
 TEST_F(CheckpointTest, ResumedLearnerContinuesBitIdentically) { expectResumesBitIdentically(config_, std::nullopt, 31); }
+
+// Saved after 10 steps, just before a reset (period 10: it follows the step from step 10, and the
+// one from step 20 in the continued run): the resumed learner resets at the same steps and draws
+// the same layers, the two last layers of both networks here.
+TEST_F(CheckpointTest, ResumedLearnerResetsAtTheSameStepsBitIdentically) {
+  MpoConfig config = config_;
+  config.reset_period = 10;
+  config.reset_layers = 2;
+  expectResumesBitIdentically(config, std::nullopt, 33);
+}
 
 // Each condition that needs the mirror resumes bit-identically, and its file is refused by a learner of another
 // condition, naming the switch: the condition is part of the config listing.

@@ -82,6 +82,11 @@ TEST(MpoConfig, EachBadFieldIsNamedWithItsValue) {
       {[](MpoConfig& c) { c.adam_beta2 = 1; }, "adam_beta2 = 1"},
       {[](MpoConfig& c) { c.max_gradient_norm = 0; }, "max_gradient_norm = 0"},
       {[](MpoConfig& c) { c.target_update_period = 0; }, "target_update_period = 0"},
+      {[](MpoConfig& c) { c.reset_period = -1; }, "reset_period = -1"},
+      {[](MpoConfig& c) { c.reset_layers = 0; }, "reset_layers = 0"},
+      // More layers than the networks' three linear ones (two hidden and the output).
+      {[](MpoConfig& c) { c.reset_layers = 4; }, "reset_layers = 4"},
+      {[](MpoConfig& c) { c.critic_layers = {128}, c.reset_layers = 3; }, "reset_layers = 3"},
       {[](MpoConfig& c) { c.batch_size = 0; }, "batch_size = 0"},
       {[](MpoConfig& c) { c.discount = 1.5f; }, "discount = 1.5"},
       {[](MpoConfig& c) { c.n_step = 0; }, "n_step = 0"},

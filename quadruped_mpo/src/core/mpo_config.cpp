@@ -2,6 +2,7 @@
 
 #include "quadruped_mpo/core/mpo_fields.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -69,6 +70,10 @@ void MpoConfig::validate() const {
   // Across fields.
   if (min_replay_size < 1 || min_replay_size > replay_size) {
     reject("min_replay_size", min_replay_size, "must be in [1, replay_size]");
+  }
+  const std::size_t fewest_layers = std::min(policy_layers.size(), critic_layers.size()) + 1;
+  if (static_cast<std::size_t>(reset_layers) > fewest_layers) {
+    reject("reset_layers", reset_layers, "must be at most the linear layers of the policy and of the critic");
   }
 }
 

@@ -16,6 +16,7 @@
 
 #include "quadruped_mpo/core/equivariant_networks.h"
 #include "quadruped_mpo/core/mpo_losses.h"
+#include "quadruped_mpo/core/network_reset.h"
 #include "quadruped_mpo/core/random_normal.h"
 
 namespace quadruped_mpo {
@@ -361,6 +362,19 @@ MpoStatistics MpoLearner::update(const TransitionBatch& batch) {
     adamStep(s.duals, s.dual_adam, ws.dual_gradient, dual_adam);
     s.duals = s.duals.cwiseMax(config_.dual_floor);
     ++s.steps;
+    // Periodic resets after the step taken from a multiple of reset_period, so once per multiple
+    // (a refused step retries) and after that step's target copy. The targets are not reset: they
+    // keep the old function until the next copy (up to target_update_period steps), so that the TD
+    // targets and the E-step's values do not jump to a fresh network's ~0. The policy's output
+    // layer afresh puts its mean near 0 and its stddev back at init_stddev, as the resets of SAC's
+    // actor do: exploration starts again.
+    if (resetFollowsStep(s.steps - 1, config_.reset_period)) {
+      resetLastLayers(s.policy.network(), s.policy_adam, s.learner_rng, config_.reset_layers, config_.init_scale,
+                      config_.output_init_scale);
+      resetLastLayers(s.critic.network(), s.critic_adam, s.learner_rng, config_.reset_layers, config_.init_scale,
+                      config_.output_init_scale);
+      stats.reset = true;
+    }
   }
   phase_times_.adam += lap(&phase);
   ++phase_times_.updates;

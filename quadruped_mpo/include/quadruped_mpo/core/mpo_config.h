@@ -69,6 +69,10 @@ struct MpoConfig {
   float adam_epsilon = 1e-8f;
   float max_gradient_norm = 40.0f;   // global norm, policy and critic separately
   int target_update_period = 100;    // learner steps between hard target copies (Acme; the paper 250)
+  // Periodic resets (network_reset.h; Nikishin et al. 2022): every reset_period gradient steps the
+  // last reset_layers linear layers of the online policy and critic are drawn afresh. 0: never.
+  int reset_period = 0;
+  int reset_layers = 1;  // 1: the output layer; 2: and the last hidden layer; at most the layers
   int batch_size = 256;
 
   // Data: what the replay and the actor loop use (the learner reads the discount from the batch).

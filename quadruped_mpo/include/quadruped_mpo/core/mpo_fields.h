@@ -103,6 +103,12 @@ void forEachMpoField(Config& m, Visitor&& visit) {
   visit(FieldInfo{"max_gradient_norm", nullptr, "global gradient norm clip", FieldCheck::kPositive}, m.max_gradient_norm);
   visit(FieldInfo{"target_update_period", "--target-period", "learner steps between target copies", FieldCheck::kPositive},
         m.target_update_period);
+  visit(FieldInfo{"reset_period", nullptr, "learner steps between resets of the last layers, 0: never",
+                  FieldCheck::kNonNegative, false},
+        m.reset_period);
+  visit(FieldInfo{"reset_layers", nullptr, "linear layers a reset draws afresh, the output layer first",
+                  FieldCheck::kPositive, false},
+        m.reset_layers);
   visit(FieldInfo{"batch_size", nullptr, "learner batch", FieldCheck::kPositive}, m.batch_size);
   visit(FieldInfo{"discount", nullptr, "discount", FieldCheck::kUnitClosed}, m.discount);
   visit(FieldInfo{"n_step", nullptr, "n-step return length", FieldCheck::kPositive}, m.n_step);

@@ -31,6 +31,7 @@ struct MpoStatistics {
   std::int64_t steps = 0;            // updates applied so far
   std::int64_t skipped_updates = 0;  // updates refused so far for a non-finite loss or gradient
   bool skipped = false;              // this update was refused: parameters, optimisers and duals kept
+  bool reset = false;                // the last layers were reset after this step (MpoConfig::reset_period)
   float critic_loss = 0;             // mean 0.5 (y - Q(s, a))^2 (over the augmented batch when on)
   float policy_loss = 0;             // -mean_j sum_i w_ij [log pi_mu + log pi_sigma]
   float kl_loss = 0;                 // sum_d alpha_d KL_d, mean and stddev parts together
@@ -107,6 +108,9 @@ class MpoLearner {
   const GaussianPolicy<float>& targetPolicy() const { return state_.target_policy; }
   const Critic<float>& critic() const { return state_.critic; }
   const Critic<float>& targetCritic() const { return state_.target_critic; }
+  // The online policy's and critic's Adam states (laid out like their network's parameters).
+  const AdamState& policyAdam() const { return state_.policy_adam; }
+  const AdamState& criticAdam() const { return state_.critic_adam; }
   // Raw (pre-softplus) duals: temperature, penalty temperature, alpha_mean (A), alpha_stddev (A).
   const Eigen::VectorXf& rawDuals() const { return state_.duals; }
   // The online policy's flat parameters, e.g. for an actor process (GaussianPolicy layout).
