@@ -35,6 +35,7 @@ set(quadruped_mpo_core_sources
     src/core/critic.cpp
     src/core/observation_normalizer.cpp
     src/core/adam.cpp
+    src/core/network_reset.cpp
     src/core/random_normal.cpp
     src/core/exploration_noise.cpp
     src/core/mpo_losses.cpp
@@ -99,6 +100,7 @@ if(CATKIN_ENABLE_TESTING)
       test_replay_buffer
       test_observation_normalizer
       test_n_step_adder
+      test_network_reset
       )
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     target_link_libraries(${test_name} quadruped_mpo_core ${GTEST_MAIN_LIBRARIES})

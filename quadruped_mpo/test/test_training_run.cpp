@@ -94,6 +94,7 @@ TEST(TrainingRun, ItsSettingsFileAsAConfigFileGivesTheAgentConfig) {
   config.exploration_correlation = 0.9f;
   config.mpo.critic_layer_norm = true;
   config.mpo.observation_normalization = true;
+  config.mpo.reset_period = 2000;
   config.mpo.condition = Condition::kAugmented;
   Agent agent(config, testing::toyMirror());
   TrainingRun run(runConfig(dir, 20), &agent);
