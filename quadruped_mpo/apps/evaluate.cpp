@@ -90,6 +90,12 @@ int main(int argc, char** argv) {
                 number(result.q_back).c_str(), static_cast<long long>(result.states_back), number(result.q_side).c_str(),
                 static_cast<long long>(result.states_side), number(result.q_upright).c_str(),
                 static_cast<long long>(result.states_upright));
+    std::printf("policy_stddev_back: %s\npolicy_stddev_side: %s\npolicy_stddev_upright: %s\n",
+                number(result.stddev_back).c_str(), number(result.stddev_side).c_str(),
+                number(result.stddev_upright).c_str());
+    std::printf("mean_beyond_clip_back: %s\nmean_beyond_clip_side: %s\nmean_beyond_clip_upright: %s\n",
+                number(result.beyond_clip_back).c_str(), number(result.beyond_clip_side).c_str(),
+                number(result.beyond_clip_upright).c_str());
   } catch (const std::exception& e) {
     std::cerr << "evaluate: " << e.what() << "\n";
     return 1;

@@ -111,6 +111,19 @@ TEST_F(PolicyFileTest, AnExportedPolicyActsAndEvaluatesAsItsCheckpoint) {
     EXPECT_EQ(std::isfinite(q), n > 0) << q << " over " << n << " states";
   }
   EXPECT_TRUE(std::isnan(without.q_back) && std::isnan(without.q_side) && std::isnan(without.q_upright));
+  // The policy's figures by posture come with both (the same policy), where a posture was visited.
+  const std::int64_t counts[3] = {with_critic.states_back, with_critic.states_side, with_critic.states_upright};
+  const double stddevs[3] = {without.stddev_back, without.stddev_side, without.stddev_upright};
+  const double beyond[3] = {without.beyond_clip_back, without.beyond_clip_side, without.beyond_clip_upright};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(std::isfinite(stddevs[k]), counts[k] > 0) << k;
+    if (counts[k] == 0) continue;
+    EXPECT_GT(stddevs[k], 0.0) << k;
+    EXPECT_GE(beyond[k], 0.0) << k;
+    EXPECT_LE(beyond[k], 1.0) << k;
+  }
+  EXPECT_EQ(with_critic.stddev_back, without.stddev_back);
+  EXPECT_EQ(with_critic.beyond_clip_side, without.beyond_clip_side);
 }
 
 // A run directory's settings: settings.yaml (the only settings file a run writes); a directory

@@ -212,41 +212,59 @@ PolicyEvaluation evaluatePolicy(const LoadedRun& run, const std::vector<std::uin
   result.upright_return = row.upright_return;
   const int dim = run.config.agent.mpo.observation_dim;
   GaussianPolicy<float>::Workspace mirror_ws;
-  result.policy_mirror_error = policyMirrorError(
-      policy, mirror_ws, mpo_mirror,
-      Eigen::Map<const Eigen::MatrixXf>(states.data(), dim, static_cast<Eigen::Index>(states.size() / dim)));
+  const Eigen::Map<const Eigen::MatrixXf> visited(states.data(), dim, static_cast<Eigen::Index>(states.size() / dim));
+  result.policy_mirror_error = policyMirrorError(policy, mirror_ws, mpo_mirror, visited);
   double robinson_diff = 0, robinson_norm = 0;
   for (size_t p = 0; p < pairs.size(); ++p) {
     robinson_diff += std::fabs(mean_abs_a[p] - mean_abs_b[p]) / static_cast<double>(result.steps);
     robinson_norm += 0.5 * (mean_abs_a[p] + mean_abs_b[p]) / static_cast<double>(result.steps);
     result.pairs.push_back(pairs[p].name);
   }
-  // The critic's values of the visited states by posture (checkpoints only: a policy file has none).
+  result.torque_symmetry_instantaneous = instant_norm > 0 ? instant_diff / instant_norm : nan;
+  result.torque_symmetry_robinson = robinson_norm > 0 ? robinson_diff / robinson_norm : nan;
+  // The visited states' postures by torso_upright: 0 on the back, 1 on the side, 2 upright.
+  result.stddev_back = result.stddev_side = result.stddev_upright = nan;
+  result.beyond_clip_back = result.beyond_clip_side = result.beyond_clip_upright = nan;
   result.q_back = result.q_side = result.q_upright = nan;
-  if (run.agent && upright >= 0 && !states.empty()) {
-    const Eigen::Map<const Eigen::MatrixXf> visited(states.data(), dim, static_cast<Eigen::Index>(states.size() / dim));
-    GaussianPolicy<float>::Workspace mean_ws;
-    policy.forward(mean_ws, visited);
+  if (upright < 0 || states.empty()) return result;
+  std::vector<int> postures(static_cast<size_t>(visited.cols()));
+  std::int64_t counts[3] = {0, 0, 0};
+  for (Eigen::Index c = 0; c < visited.cols(); ++c) {
+    const float u = visited(upright, c);
+    postures[c] = u < -0.5f ? 0 : u > 0.5f ? 2 : 1;
+    ++counts[postures[c]];
+  }
+  result.states_back = counts[0];
+  result.states_side = counts[1];
+  result.states_upright = counts[2];
+  auto perPosture = [&](const double* sums, double per_state, int k) {
+    return counts[k] > 0 ? sums[k] / (per_state * static_cast<double>(counts[k])) : nan;
+  };
+  // The policy's mean stddev and its means beyond the clip, by posture (every run).
+  GaussianPolicy<float>::Workspace mean_ws;
+  policy.forward(mean_ws, visited);
+  double stddev[3] = {0, 0, 0}, beyond[3] = {0, 0, 0};
+  for (Eigen::Index c = 0; c < visited.cols(); ++c) {
+    stddev[postures[c]] += mean_ws.stddev.col(c).cast<double>().sum();
+    beyond[postures[c]] += static_cast<double>((mean_ws.mean.col(c).array().abs() > 1.0f).count());
+  }
+  const double action_dims = static_cast<double>(mean_ws.mean.rows());
+  result.stddev_back = perPosture(stddev, action_dims, 0);
+  result.stddev_side = perPosture(stddev, action_dims, 1);
+  result.stddev_upright = perPosture(stddev, action_dims, 2);
+  result.beyond_clip_back = perPosture(beyond, action_dims, 0);
+  result.beyond_clip_side = perPosture(beyond, action_dims, 1);
+  result.beyond_clip_upright = perPosture(beyond, action_dims, 2);
+  // The critic's values Q(s, mu(s)) by posture (checkpoints only: a policy file has none).
+  if (run.agent) {
     Critic<float>::Workspace critic_ws;
     const Eigen::MatrixXf q = run.agent->learner().critic().forward(critic_ws, visited, mean_ws.mean);
     double sums[3] = {0, 0, 0};
-    std::int64_t counts[3] = {0, 0, 0};
-    for (Eigen::Index c = 0; c < visited.cols(); ++c) {
-      const float u = visited(upright, c);
-      const int posture = u < -0.5f ? 0 : u > 0.5f ? 2 : 1;
-      sums[posture] += q(0, c);
-      ++counts[posture];
-    }
-    auto mean = [&](int k) { return counts[k] > 0 ? sums[k] / static_cast<double>(counts[k]) : nan; };
-    result.q_back = mean(0);
-    result.q_side = mean(1);
-    result.q_upright = mean(2);
-    result.states_back = counts[0];
-    result.states_side = counts[1];
-    result.states_upright = counts[2];
+    for (Eigen::Index c = 0; c < visited.cols(); ++c) sums[postures[c]] += q(0, c);
+    result.q_back = perPosture(sums, 1.0, 0);
+    result.q_side = perPosture(sums, 1.0, 1);
+    result.q_upright = perPosture(sums, 1.0, 2);
   }
-  result.torque_symmetry_instantaneous = instant_norm > 0 ? instant_diff / instant_norm : nan;
-  result.torque_symmetry_robinson = robinson_norm > 0 ? robinson_diff / robinson_norm : nan;
   return result;
 }
 

@@ -66,6 +66,12 @@ struct PolicyEvaluation {
   // has no critic (a policy file) or no upright index. What the critic expects from each posture.
   double q_back = 0, q_side = 0, q_upright = 0;
   std::int64_t states_back = 0, states_side = 0, states_upright = 0;
+  // The policy at the same visited states, by the same postures (NaN where none was visited or the
+  // run has no upright index): its mean stddev over action dimensions, and the share of action
+  // dimensions whose mean lies outside [-1, 1], where the environment clips it. A mean beyond the
+  // clip with a small stddev explores nothing: every sample is clipped to the same action.
+  double stddev_back = 0, stddev_side = 0, stddev_upright = 0;
+  double beyond_clip_back = 0, beyond_clip_side = 0, beyond_clip_upright = 0;
 };
 
 // Episodes of run's mean policy on a Move environment of its config, one per seed.
