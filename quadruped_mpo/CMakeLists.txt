@@ -33,6 +33,7 @@ set(quadruped_mpo_core_sources
     src/core/mlp.cpp
     src/core/gaussian_policy.cpp
     src/core/critic.cpp
+    src/core/categorical_critic.cpp
     src/core/observation_normalizer.cpp
     src/core/adam.cpp
     src/core/network_reset.cpp

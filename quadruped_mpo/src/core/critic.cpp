@@ -23,8 +23,11 @@ void requireShapes(const char* what, Eigen::Index obs_rows, Eigen::Index act_row
 }  // namespace
 
 template <typename S>
-Critic<S>::Critic(int observation_size, int action_size, std::vector<int> hidden_sizes, bool hidden_layer_norm)
-    : network_(observation_size + action_size, std::move(hidden_sizes), 1, hidden_layer_norm),
+Critic<S>::Critic(int observation_size, int action_size, std::vector<int> hidden_sizes, bool hidden_layer_norm,
+                  CategoricalSupport support)
+    : network_(observation_size + action_size, std::move(hidden_sizes), support.categorical() ? support.atoms : 1,
+               hidden_layer_norm),
+      support_(support),
       observation_size_(observation_size),
       action_size_(action_size) {}
 
@@ -61,13 +64,23 @@ const MatrixX<S>& Critic<S>::forwardSampled(Workspace& ws, const ConstMatrixRef<
 }
 
 template <typename S>
+const MatrixX<S>& Critic<S>::values(Workspace& ws, const ConstMatrixRef<S>& observations,
+                                    const ConstMatrixRef<S>& actions) const {
+  const MatrixX<S>& out = forward(ws, observations, actions);
+  if (!support_.categorical()) return out;
+  softmaxColumns<S>(ws.probabilities, out);
+  expectedValues<S>(ws.values, ws.probabilities, support_);
+  return ws.values;
+}
+
+template <typename S>
 void Critic<S>::backward(VectorRef<S> grad_parameters, Workspace& ws, const ConstMatrixRef<S>& grad_q) const {
   if (!mirror_) {
     network_.backward(grad_parameters, nullptr, ws.net, ws.input, grad_q);
     return;
   }
   const Eigen::Index b = grad_q.cols();
-  ws.grad_net_q.resize(1, 2 * b);
+  ws.grad_net_q.resize(grad_q.rows(), 2 * b);
   ws.grad_net_q.leftCols(b) = S(0.5) * grad_q;
   ws.grad_net_q.rightCols(b) = S(0.5) * grad_q;
   network_.backward(grad_parameters, nullptr, ws.net, ws.input, ws.grad_net_q);
