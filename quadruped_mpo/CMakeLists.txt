@@ -102,6 +102,7 @@ if(CATKIN_ENABLE_TESTING)
       test_observation_normalizer
       test_n_step_adder
       test_network_reset
+      test_categorical_critic
       )
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     target_link_libraries(${test_name} quadruped_mpo_core ${GTEST_MAIN_LIBRARIES})

@@ -123,6 +123,7 @@ std::string usage() {
          "  --policy-layers A,B,...   policy hidden sizes (" + quadruped_mpo::fieldText(defaults.policy_layers) + ")\n"
          "  --critic-layers A,B,...   critic hidden sizes (" + quadruped_mpo::fieldText(defaults.critic_layers) + ")\n"
          "  --reference               the reference sizes instead: policy 256,256,256, critic 512,512,256\n"
+         "  --critic-atoms N          a categorical critic of N atoms, 0: scalar (" + std::to_string(defaults.critic_atoms) + ")\n"
          "  --num-samples N           action samples per state (" + std::to_string(defaults.num_samples) + ")\n"
          "  --batch B,...             batch sizes (256,512)\n"
          "  --threads T,...           thread counts (1,2)\n"
@@ -147,7 +148,7 @@ int main(int argc, char** argv) {
   std::string batches = "256,512", threads = "1,2", modes = "normal,augmented,mirror_loss,equivariant";
   std::string precisions = "float32", steps_text = "30";
   MpoConfig sizes;
-  std::string policy_text, critic_text, samples_text;
+  std::string policy_text, critic_text, samples_text, atoms_text;
   for (int i = 1; i < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--reference") {
@@ -164,6 +165,8 @@ int main(int argc, char** argv) {
       policy_text = argv[i + 1];
     } else if (flag == "--critic-layers") {
       critic_text = argv[i + 1];
+    } else if (flag == "--critic-atoms") {
+      atoms_text = argv[i + 1];
     } else if (flag == "--num-samples") {
       samples_text = argv[i + 1];
     } else if (flag == "--batch") {
@@ -191,6 +194,7 @@ int main(int argc, char** argv) {
     if (!policy_text.empty()) quadruped_mpo::parseField("--policy-layers", policy_text, &sizes.policy_layers);
     if (!critic_text.empty()) quadruped_mpo::parseField("--critic-layers", critic_text, &sizes.critic_layers);
     if (!samples_text.empty()) sizes.num_samples = parseCount("--num-samples", samples_text);
+    if (!atoms_text.empty()) quadruped_mpo::parseField("--critic-atoms", atoms_text, &sizes.critic_atoms);
     sizes.validate();
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "%s\n", e.what());

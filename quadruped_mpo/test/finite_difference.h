@@ -36,6 +36,14 @@ inline Eigen::MatrixXd randomMatrix(int rows, int cols, unsigned seed, double lo
   return m;
 }
 
+// Each column of states repeated samples times in place, state-major: the direct pass's input
+// that the critic's forwardSampled computes once per state.
+inline Eigen::MatrixXf repeatColumns(const Eigen::MatrixXf& states, int samples) {
+  Eigen::MatrixXf repeated(states.rows(), states.cols() * samples);
+  for (Eigen::Index j = 0; j < states.cols(); ++j) repeated.middleCols(j * samples, samples).colwise() = states.col(j);
+  return repeated;
+}
+
 // Largest entrywise error relative to the larger of the gradient's scale and 1.
 inline double relativeError(const Eigen::VectorXd& analytic, const Eigen::VectorXd& numeric) {
   const double scale = std::max({1.0, analytic.cwiseAbs().maxCoeff(), numeric.cwiseAbs().maxCoeff()});

@@ -26,6 +26,9 @@ TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
   changed.mpo.critic_layer_norm = changed.mpo.observation_normalization = true;
   changed.mpo.reset_period = 2000;
   changed.mpo.reset_layers = 2;
+  changed.mpo.critic_atoms = 51;
+  changed.mpo.critic_value_min = -10.0f;
+  changed.mpo.critic_value_max = 110.0f;
   changed.mpo.mirror_loss_weight = 0.5f;
   AgentConfig equivariant = changed;
   equivariant.mpo.condition = Condition::kEquivariant;
@@ -42,7 +45,7 @@ TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
     EXPECT_EQ(text.find(line) != std::string::npos, info.listed_at_default) << info.name;
     EXPECT_NE(changed_text.find(line), std::string::npos) << info.name;
   });
-  EXPECT_EQ(fields, 47);  // 42 of MpoConfig, 5 of AgentConfig: a new field is added to the table
+  EXPECT_EQ(fields, 50);  // 45 of MpoConfig, 5 of AgentConfig: a new field is added to the table
 }
 
 // The text of the default config's learner fingerprint (checkpoints compare it line by line): a

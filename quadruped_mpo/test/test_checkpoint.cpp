@@ -128,6 +128,23 @@ TEST_F(CheckpointTest, EveryConditionResumesBitIdenticallyAndIsPartOfTheConfig) 
   }
 }
 
+// A categorical critic (critic_atoms 51, a support around the bandit's negative rewards) resumes to
+// the bit, plain and equivariant (the mirror averages its logits); a scalar learner refuses the file
+// by the field.
+TEST_F(CheckpointTest, CategoricalCriticResumesBitIdentically) {
+  using quadruped_symmetry::SignedPermutation;
+  const MpoMirror mirror{SignedPermutation({1, 0, 2}, {1, 1, -1}), SignedPermutation({1, 0}, {1, 1})};
+  MpoConfig config = config_;
+  config.critic_atoms = 51;
+  config.critic_value_min = -10.0f;
+  config.critic_value_max = 10.0f;
+  expectResumesBitIdentically(config, std::nullopt, 43);
+  MpoLearner scalar(config_);
+  expectRefused(scalar, "critic_atoms=51");
+  config.condition = Condition::kEquivariant;
+  expectResumesBitIdentically(config, mirror, 44);
+}
+
 // observation_normalization: the normaliser set before each update (from the moments of every
 // batch so far, as the agent sets the replay's) is saved with the learner; the resumed learner
 // continues to the bit, in the normal condition and in the equivariant one (symmetrised moments).

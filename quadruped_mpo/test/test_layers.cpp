@@ -25,6 +25,7 @@ using Vd = Eigen::VectorXd;
 constexpr double kTolerance = 1e-6;
 
 using testing::randomMatrix;
+using testing::repeatColumns;
 
 TEST(Layers, LinearGradientsMatchFiniteDifferences) {
   Md w = randomMatrix(4, 3, 1), x = randomMatrix(3, 5, 2), r = randomMatrix(4, 5, 3);
@@ -293,10 +294,7 @@ TEST(Critic, SampledForwardEqualsForwardOnRepeatedStates) {
   const int states = 4, samples = 3;
   Eigen::MatrixXf s = randomMatrix(5, states, 25).cast<float>();
   Eigen::MatrixXf a = randomMatrix(3, states * samples, 26, -1.5, 1.5).cast<float>();
-  Eigen::MatrixXf repeated(5, states * samples);
-  for (int j = 0; j < states; ++j) {
-    for (int i = 0; i < samples; ++i) repeated.col(j * samples + i) = s.col(j);
-  }
+  const Eigen::MatrixXf repeated = repeatColumns(s, samples);
   Critic<float>::Workspace ws;
   const Eigen::MatrixXf direct = critic.forward(ws, repeated, a);
   const Eigen::MatrixXf sampled = critic.forwardSampled(ws, s, a, samples);

@@ -34,7 +34,8 @@ bool isShapeField(const std::string& name) {
 const std::vector<std::string>& checkpointShapeFields() {
   static const std::vector<std::string> fields{"observation_dim", "action_dim",   "policy_layers", "critic_layers",
                                                "replay_size",     "augmentation", "mirror_loss",   "equivariant",
-                                               "critic_layer_norm", "observation_normalization"};
+                                               "critic_layer_norm", "observation_normalization", "critic_atoms",
+                                               "critic_value_min", "critic_value_max"};
   return fields;
 }
 

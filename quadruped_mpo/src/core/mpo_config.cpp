@@ -75,6 +75,9 @@ void MpoConfig::validate() const {
   if (static_cast<std::size_t>(reset_layers) > fewest_layers) {
     reject("reset_layers", reset_layers, "must be at most the linear layers of the policy and of the critic");
   }
+  if (!(critic_value_max > critic_value_min)) {
+    reject("critic_value_max", critic_value_max, "must be > critic_value_min");
+  }
 }
 
 float MpoConfig::epsilonMeanPerDimension() const {

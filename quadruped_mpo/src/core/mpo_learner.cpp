@@ -14,6 +14,7 @@
 #include <omp.h>
 #endif
 
+#include "quadruped_mpo/core/categorical_critic.h"
 #include "quadruped_mpo/core/equivariant_networks.h"
 #include "quadruped_mpo/core/mpo_losses.h"
 #include "quadruped_mpo/core/network_reset.h"
@@ -100,7 +101,8 @@ MpoLearner::MpoLearner(const MpoConfig& config, std::optional<MpoMirror> mirror)
   const int obs = config_.observation_dim, act = config_.action_dim;
   State& s = state_;
   s.policy = GaussianPolicy<float>(obs, config_.policy_layers, act, config_.init_stddev, config_.min_stddev);
-  s.critic = Critic<float>(obs, act, config_.critic_layers, config_.critic_layer_norm);
+  s.critic = Critic<float>(obs, act, config_.critic_layers, config_.critic_layer_norm,
+                           CategoricalSupport{config_.critic_atoms, config_.critic_value_min, config_.critic_value_max});
   s.learner_rng = quadruped_common::seededEngine(config_.seed, 1);
   s.actor_rng = quadruped_common::seededEngine(config_.seed, 2);
   s.policy.network().initialize(s.learner_rng, config_.init_scale, config_.output_init_scale);
@@ -197,6 +199,8 @@ void MpoLearner::evaluateTargetPolicy() {
 void MpoLearner::evaluateTargetCritic(const Eigen::MatrixXf& next_observation) {
   const int batch = static_cast<int>(next_observation.cols()), n = config_.num_samples;
   ws_.q_samples.resize(n, batch);
+  const CategoricalSupport& support = state_.target_critic.support();
+  if (support.categorical()) ws_.next_distribution.resize(support.atoms, batch);
   const int widest = *std::max_element(config_.critic_layers.begin(), config_.critic_layers.end());
   const int chunk_columns = widest <= kNarrowCriticWidth ? kTargetChunkColumns : kWideTargetChunkColumns;
   const int chunk = std::max(1, chunk_columns / n);
@@ -209,8 +213,23 @@ void MpoLearner::evaluateTargetCritic(const Eigen::MatrixXf& next_observation) {
     const Eigen::MatrixXf& q = state_.target_critic.forwardSampled(
         ws_.target_critic[thread], next_observation.middleCols(first, count),
         ws_.sampled_actions.middleCols(static_cast<Eigen::Index>(first) * n, static_cast<Eigen::Index>(count) * n), n);
-    // q is 1 x count*N, state-major: exactly the N x count block of q_samples.
-    std::copy(q.data(), q.data() + q.size(), ws_.q_samples.data() + static_cast<Eigen::Index>(first) * n);
+    if (!support.categorical()) {
+      // q is 1 x count*N, state-major: exactly the N x count block of q_samples.
+      std::copy(q.data(), q.data() + q.size(), ws_.q_samples.data() + static_cast<Eigen::Index>(first) * n);
+      return;
+    }
+    // Categorical: q holds logits, atoms x count*N. The samples' expected values go to the E-step
+    // and the mean of their distributions (the mixture over the sampled actions, as Acme's DMPO) to
+    // the TD target.
+    Critic<float>::Workspace& w = ws_.target_critic[thread];
+    softmaxColumns<float>(w.probabilities, q);
+    expectedValues<float>(w.values, w.probabilities, support);
+    std::copy(w.values.data(), w.values.data() + w.values.size(),
+              ws_.q_samples.data() + static_cast<Eigen::Index>(first) * n);
+    for (int j = 0; j < count; ++j) {
+      ws_.next_distribution.col(first + j) =
+          w.probabilities.middleCols(static_cast<Eigen::Index>(j) * n, n).rowwise().mean();
+    }
   });
 }
 
@@ -221,8 +240,24 @@ void MpoLearner::fitCritic(const TransitionBatch& batch, MpoStatistics& stats) {
   augmentation_.criticBatch(ws.critic_observations, ws.critic_actions, ws.critic_targets, batch.observation,
                             batch.action, ws.targets);
   const Eigen::MatrixXf& q = s.critic.forward(ws.critic, ws.critic_observations, ws.critic_actions);
-  stats.q_mean = q.mean();
-  stats.critic_loss = criticLoss<float>(ws.grad_q, q, ws.critic_targets);
+  const CategoricalSupport& support = s.critic.support();
+  if (support.categorical()) {
+    // q holds logits: the loss is the cross-entropy to the projected target distribution (the
+    // mirrored copies share the original's), q_mean the mean expected value.
+    const int copies = augmentation_.copies();
+    ws.critic_target_distribution.resize(support.atoms, ws.target_distribution.cols() * copies);
+    for (int c = 0; c < copies; ++c) {
+      ws.critic_target_distribution.middleCols(c * ws.target_distribution.cols(), ws.target_distribution.cols()) =
+          ws.target_distribution;
+    }
+    softmaxColumns<float>(ws.critic.probabilities, q);
+    expectedValues<float>(ws.critic.values, ws.critic.probabilities, support);
+    stats.q_mean = ws.critic.values.mean();
+    stats.critic_loss = categoricalCrossEntropy<float>(ws.grad_q, q, ws.critic_target_distribution);
+  } else {
+    stats.q_mean = q.mean();
+    stats.critic_loss = criticLoss<float>(ws.grad_q, q, ws.critic_targets);
+  }
   ws.critic_gradient.setZero(s.critic.network().numParameters());
   s.critic.backward(ws.critic_gradient, ws.critic, ws.grad_q);
   stats.critic_gradient_norm = clipByGlobalNorm(ws.critic_gradient, config_.max_gradient_norm);
@@ -327,6 +362,10 @@ MpoStatistics MpoLearner::update(const TransitionBatch& batch) {
   // One batch of target-critic values serves the TD targets and the E-step.
   evaluateTargetCritic(batch.next_observation);
   expectedSarsaTargets<float>(ws.targets, batch.reward, batch.discount, ws.q_samples);
+  if (s.target_critic.support().categorical()) {
+    categoricalProjection<float>(ws.target_distribution, ws.next_distribution, batch.reward, batch.discount,
+                                 s.target_critic.support());
+  }
   phase_times_.target_critic += lap(&phase);
 
   MpoStatistics stats;

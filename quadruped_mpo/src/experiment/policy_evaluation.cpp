@@ -228,7 +228,8 @@ PolicyEvaluation evaluatePolicy(const LoadedRun& run, const std::vector<std::uin
     GaussianPolicy<float>::Workspace mean_ws;
     policy.forward(mean_ws, visited);
     Critic<float>::Workspace critic_ws;
-    const Eigen::MatrixXf q = run.agent->learner().critic().forward(critic_ws, visited, mean_ws.mean);
+    // values(): a categorical critic's expected value, the scalar critic's own output.
+    const Eigen::MatrixXf q = run.agent->learner().critic().values(critic_ws, visited, mean_ws.mean);
     double sums[3] = {0, 0, 0};
     std::int64_t counts[3] = {0, 0, 0};
     for (Eigen::Index c = 0; c < visited.cols(); ++c) {

@@ -34,6 +34,13 @@ struct MpoConfig {
   // A LayerNorm in every hidden layer of the critic, as SimBa's and BRO's critics (not only the
   // first, as Acme's LayerNormMLP): what lets high update ratios work in the literature.
   bool critic_layer_norm = false;
+  // A categorical critic (Acme's DMPO; categorical_critic.h) with critic_atoms >= 2 atoms (Acme:
+  // 51) evenly spaced on [critic_value_min, critic_value_max]; 0 or 1: the scalar critic. Rewards
+  // per step are in [0, 1] and the discount 0.99, so every Q is in [0, 100]: the default support is
+  // that range exactly, no atom wasted on values no return has (mass beyond the ends is clipped to them).
+  int critic_atoms = 0;
+  float critic_value_min = 0.0f;
+  float critic_value_max = 100.0f;
   // Every network input observation s becomes clip((s - mean) / sqrt(var + 1e-4), -10, 10) with
   // the mean and variance of the observations in the replay (SimBa's RSNorm, symmetrised in the
   // mirrored conditions): observation_normalizer.h. The normaliser travels with checkpoints and

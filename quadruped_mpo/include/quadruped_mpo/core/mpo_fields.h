@@ -139,6 +139,18 @@ void forEachMpoField(Config& m, Visitor&& visit) {
   visit(FieldInfo{"critic_layer_norm", nullptr, "LayerNorm in every hidden layer of the critic, 0|1", FieldCheck::kAny,
                   false},
         m.critic_layer_norm);
+  visit(FieldInfo{"critic_atoms", nullptr,
+                  "atoms of a categorical critic (Acme's DMPO: 51), 0 or 1: the scalar critic", FieldCheck::kNonNegative,
+                  false},
+        m.critic_atoms);
+  visit(FieldInfo{"critic_value_min", nullptr,
+                  "the categorical critic's lowest atom; rewards are in [0, 1], so no Q is below 0", FieldCheck::kFinite,
+                  false},
+        m.critic_value_min);
+  visit(FieldInfo{"critic_value_max", nullptr,
+                  "the categorical critic's highest atom; 1 / (1 - discount 0.99) = 100 bounds every Q",
+                  FieldCheck::kFinite, false},
+        m.critic_value_max);
   visit(FieldInfo{"observation_normalization", nullptr,
                   "normalise every network input observation by the replay's running mean and variance, "
                   "(s - mean) / sqrt(var + 1e-4) clipped to [-10, 10] (SimBa's RSNorm), 0|1",

@@ -32,7 +32,9 @@ struct MpoStatistics {
   std::int64_t skipped_updates = 0;  // updates refused so far for a non-finite loss or gradient
   bool skipped = false;              // this update was refused: parameters, optimisers and duals kept
   bool reset = false;                // the last layers were reset after this step (MpoConfig::reset_period)
-  float critic_loss = 0;             // mean 0.5 (y - Q(s, a))^2 (over the augmented batch when on)
+  // mean 0.5 (y - Q(s, a))^2 (over the augmented batch when on); a categorical critic's
+  // (critic_atoms >= 2) cross-entropy -mean sum_k target_k log p_k(s, a) to the projected target.
+  float critic_loss = 0;
   float policy_loss = 0;             // -mean_j sum_i w_ij [log pi_mu + log pi_sigma]
   float kl_loss = 0;                 // sum_d alpha_d KL_d, mean and stddev parts together
   float kl_mean = 0;                 // KL(pi_target || pi_mu), mean over action dimensions
@@ -43,7 +45,7 @@ struct MpoStatistics {
   float penalty_temperature = 0;     // the action penalisation's eta
   float alpha_mean = 0;              // mean over dimensions
   float alpha_stddev = 0;            // mean over dimensions
-  float q_mean = 0;                  // mean online Q(s_t, a_t) over the critic batch
+  float q_mean = 0;                  // mean online Q(s_t, a_t) over the critic batch (categorical: expected)
   float mean_target = 0;             // mean TD target y
   float mean_policy_stddev = 0;      // mean online stddev at s'
   float critic_gradient_norm = 0;    // before clipping
@@ -142,6 +144,9 @@ class MpoLearner {
     Eigen::MatrixXf policy_states, noise, sampled_actions, q_samples, penalty_costs, penalty_weights;
     Eigen::MatrixXf weights, policy_actions, policy_weights, critic_observations, critic_actions;
     Eigen::MatrixXf grad_q, grad_mean, grad_stddev, target_mean, target_stddev;
+    // Categorical critic: the sampled actions' mean distribution at s' (atoms x B), its projected
+    // n-step target, and that target for the critic batch (repeated for the mirrored copies).
+    Eigen::MatrixXf next_distribution, target_distribution, critic_target_distribution;
     Eigen::VectorXf targets, critic_targets, policy_gradient, critic_gradient, dual_gradient;
     GaussianPolicy<float>::Workspace policy, act, mirror;
     MirrorLoss::Workspace<float> mirror_loss;
@@ -163,7 +168,8 @@ class MpoLearner {
   int threads() const;
   // The target policy's mean and stddev at ws_.policy_states, in chunks of states over threads.
   void evaluateTargetPolicy();
-  // Q_target(s'_j, a_ij) into ws_.q_samples (N x B), in chunks of states spread over threads.
+  // Q_target(s'_j, a_ij) into ws_.q_samples (N x B), in chunks of states spread over threads; a
+  // categorical critic's expected values, and the mean of the N distributions into ws_.next_distribution.
   void evaluateTargetCritic(const Eigen::MatrixXf& next_observation);
   std::string serialize() const;
   State deserialize(const std::string& bytes, const std::string& path) const;
