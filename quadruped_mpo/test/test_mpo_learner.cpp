@@ -127,23 +127,30 @@ TEST(MpoLearner, SameSeedSameNumbersOtherSeedOthers) {
 
 TEST(MpoLearner, TheThreadCountDoesNotChangeTheNumbers) {
   // The learner splits its work itself (chunks of states, critic beside policy), each product on
-  // one thread: one or two threads give the same bits.
+  // one thread: one or two threads give the same bits. The categorical critic too (critic_atoms),
+  // whose chunks also write the mixture distributions.
   const Bandit task = linearBandit();
-  MpoConfig config = smallConfig(task);
-  config.condition = Condition::kAugmented;
-  const MpoMirror mirror{quadruped_symmetry::SignedPermutation({1, 0, 2}, {1, 1, -1}),
-                         quadruped_symmetry::SignedPermutation({0, 1}, {1, -1})};
-  Eigen::VectorXf parameters[2];
-  for (int threads = 1; threads <= 2; ++threads) {
-    Eigen::setNbThreads(threads);
-    MpoLearner learner(config, mirror);
-    std::mt19937_64 data(17);
-    for (int step = 0; step < 5; ++step) learner.update(banditBatch(task, 96, data));
-    parameters[threads - 1].resize(learner.policyParameters().size() + learner.critic().network().numParameters());
-    parameters[threads - 1] << learner.policyParameters(), learner.critic().network().parameters();
+  for (const int atoms : {0, 51}) {
+    SCOPED_TRACE(atoms);
+    MpoConfig config = smallConfig(task);
+    config.condition = Condition::kAugmented;
+    config.critic_atoms = atoms;
+    config.critic_value_min = -10.0f;
+    config.critic_value_max = 10.0f;
+    const MpoMirror mirror{quadruped_symmetry::SignedPermutation({1, 0, 2}, {1, 1, -1}),
+                           quadruped_symmetry::SignedPermutation({0, 1}, {1, -1})};
+    Eigen::VectorXf parameters[2];
+    for (int threads = 1; threads <= 2; ++threads) {
+      Eigen::setNbThreads(threads);
+      MpoLearner learner(config, mirror);
+      std::mt19937_64 data(17);
+      for (int step = 0; step < 5; ++step) learner.update(banditBatch(task, 96, data));
+      parameters[threads - 1].resize(learner.policyParameters().size() + learner.critic().network().numParameters());
+      parameters[threads - 1] << learner.policyParameters(), learner.critic().network().parameters();
+    }
+    testing::singleThread();
+    EXPECT_TRUE(parameters[0] == parameters[1]);
   }
-  testing::singleThread();
-  EXPECT_TRUE(parameters[0] == parameters[1]);
 }
 
 TEST(MpoLearner, ActGivesTheMeanOrASample) {
