@@ -258,7 +258,8 @@ PolicyEvaluation evaluatePolicy(const LoadedRun& run, const std::vector<std::uin
   // The critic's values Q(s, mu(s)) by posture (checkpoints only: a policy file has none).
   if (run.agent) {
     Critic<float>::Workspace critic_ws;
-    const Eigen::MatrixXf q = run.agent->learner().critic().forward(critic_ws, visited, mean_ws.mean);
+    // values(): a categorical critic's expected value, the scalar critic's own output.
+    const Eigen::MatrixXf q = run.agent->learner().critic().values(critic_ws, visited, mean_ws.mean);
     double sums[3] = {0, 0, 0};
     for (Eigen::Index c = 0; c < visited.cols(); ++c) sums[postures[c]] += q(0, c);
     result.q_back = perPosture(sums, 1.0, 0);
