@@ -5,20 +5,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "quadruped_mpo/core/shape_check.h"
+
 namespace quadruped_mpo {
-
-namespace {
-
-// std::invalid_argument naming what has the wrong shape.
-void requireSize(const char* what, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows, Eigen::Index want_cols) {
-  if (rows != want_rows || cols != want_cols) {
-    throw std::invalid_argument(std::string("categorical critic: ") + what + " is " + std::to_string(rows) + "x" +
-                                std::to_string(cols) + ", expected " + std::to_string(want_rows) + "x" +
-                                std::to_string(want_cols));
-  }
-}
-
-}  // namespace
 
 template <typename S>
 VectorX<S> CategoricalSupport::atomValues() const {
@@ -36,7 +25,7 @@ void softmaxColumns(MatrixX<S>& probabilities, const ConstMatrixRef<S>& logits) 
 
 template <typename S>
 void expectedValues(MatrixX<S>& values, const ConstMatrixRef<S>& probabilities, const CategoricalSupport& support) {
-  requireSize("probabilities", probabilities.rows(), 1, support.atoms, 1);
+  requireShape("categorical critic: probabilities", probabilities.rows(), 1, support.atoms, 1);
   values.noalias() = support.atomValues<S>().transpose() * probabilities;
 }
 
@@ -45,9 +34,9 @@ void categoricalProjection(MatrixX<S>& projected, const ConstMatrixRef<S>& proba
                            const ConstVectorRef<S>& reward, const ConstVectorRef<S>& discount,
                            const CategoricalSupport& support) {
   const Eigen::Index atoms = support.atoms, batch = probabilities.cols();
-  requireSize("probabilities", probabilities.rows(), 1, atoms, 1);
-  requireSize("reward", reward.size(), 1, batch, 1);
-  requireSize("discount", discount.size(), 1, batch, 1);
+  requireShape("categorical critic: probabilities", probabilities.rows(), 1, atoms, 1);
+  requireShape("categorical critic: reward", reward.size(), 1, batch, 1);
+  requireShape("categorical critic: discount", discount.size(), 1, batch, 1);
   const S vmin = static_cast<S>(support.value_min), vmax = static_cast<S>(support.value_max);
   const S spacing = (vmax - vmin) / static_cast<S>(atoms - 1);
   const VectorX<S> z = support.atomValues<S>();
@@ -68,7 +57,7 @@ void categoricalProjection(MatrixX<S>& projected, const ConstMatrixRef<S>& proba
 
 template <typename S>
 S categoricalCrossEntropy(MatrixX<S>& grad_logits, const ConstMatrixRef<S>& logits, const ConstMatrixRef<S>& targets) {
-  requireSize("targets", targets.rows(), targets.cols(), logits.rows(), logits.cols());
+  requireShape("categorical critic: targets", targets.rows(), targets.cols(), logits.rows(), logits.cols());
   const S inv_batch = S(1) / static_cast<S>(logits.cols());
   grad_logits.resize(logits.rows(), logits.cols());
   S loss = 0;

@@ -19,6 +19,7 @@
 #include "quadruped_mpo/core/mpo_losses.h"
 #include "quadruped_mpo/core/network_reset.h"
 #include "quadruped_mpo/core/random_normal.h"
+#include "quadruped_mpo/core/shape_check.h"
 
 namespace quadruped_mpo {
 
@@ -71,11 +72,7 @@ void forEachChunk(int chunks, int team, const Body& body) {
 // Names the first non-finite entry of m, or its wrong shape.
 void requireFinite(const char* where, const char* what, const Eigen::Ref<const Eigen::MatrixXf>& m,
                    Eigen::Index rows, Eigen::Index cols) {
-  if (m.rows() != rows || m.cols() != cols) {
-    throw std::invalid_argument(std::string(where) + ": " + what + " is " + std::to_string(m.rows()) + "x" +
-                                std::to_string(m.cols()) + ", expected " + std::to_string(rows) + "x" +
-                                std::to_string(cols));
-  }
+  requireShape(std::string(where) + ": " + what, m.rows(), m.cols(), rows, cols);
   if (m.allFinite()) return;
   for (Eigen::Index c = 0; c < m.cols(); ++c) {
     for (Eigen::Index r = 0; r < m.rows(); ++r) {

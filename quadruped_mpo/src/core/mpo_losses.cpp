@@ -5,19 +5,11 @@
 #include <string>
 
 #include "quadruped_mpo/core/layers.h"
+#include "quadruped_mpo/core/shape_check.h"
 
 namespace quadruped_mpo {
 
 namespace {
-
-// Shapes that disagree are a programming error of the caller: say which.
-void requireShape(const char* what, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows,
-                  Eigen::Index want_cols) {
-  if (rows != want_rows || cols != want_cols) {
-    throw std::invalid_argument(std::string(what) + " is " + std::to_string(rows) + "x" + std::to_string(cols) +
-                                ", expected " + std::to_string(want_rows) + "x" + std::to_string(want_cols));
-  }
-}
 
 constexpr double kHalfLogTwoPi = 0.91893853320467274178;
 
