@@ -218,8 +218,7 @@ MpoLearner::State MpoLearner::deserialize(const std::string& bytes, const std::s
       if ((scale.array() <= 0.0f).any()) r.fail("observation scale holds entries <= 0");
       normalizer = ObservationNormalizer(std::move(shift), std::move(scale));
     }
-    for (auto* policy : {&s.policy, &s.target_policy}) policy->setObservationNormalizer(normalizer);
-    for (auto* critic : {&s.critic, &s.target_critic}) critic->setObservationNormalizer(normalizer);
+    setObservationNormalizer(s, normalizer);
   }
   if (!r.atEnd()) r.fail("bytes left after the last field");
   return s;

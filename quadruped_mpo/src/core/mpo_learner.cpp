@@ -127,12 +127,11 @@ void MpoLearner::setObservationMoments(const ObservationMoments& moments) {
                                 ", observation_dim " + std::to_string(config_.observation_dim));
   }
   const bool mirrored = config_.condition != Condition::kNormal && augmentation_.mirror();
-  setObservationNormalizer(ObservationNormalizer::fromMoments(
+  setObservationNormalizer(state_, ObservationNormalizer::fromMoments(
       mirrored ? moments.symmetrised(augmentation_.mirror()->observation) : moments));
 }
 
-void MpoLearner::setObservationNormalizer(const ObservationNormalizer& normalizer) {
-  State& s = state_;
+void MpoLearner::setObservationNormalizer(State& s, const ObservationNormalizer& normalizer) {
   s.policy.setObservationNormalizer(normalizer);
   s.target_policy.setObservationNormalizer(normalizer);
   s.critic.setObservationNormalizer(normalizer);

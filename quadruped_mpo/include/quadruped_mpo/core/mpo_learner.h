@@ -156,8 +156,8 @@ class MpoLearner {
   };
 
   void validateBatch(const TransitionBatch& batch) const;
-  // The same normaliser into all four networks of state_.
-  void setObservationNormalizer(const ObservationNormalizer& normalizer);
+  // The same normaliser into all four networks of s (the learner's state, or one being loaded).
+  static void setObservationNormalizer(State& s, const ObservationNormalizer& normalizer);
   // Policy evaluation: critic loss and clipped gradient into ws_ and stats.
   void fitCritic(const TransitionBatch& batch, MpoStatistics& stats);
   // E-step, M-step and dual gradients into ws_ and stats; false if a temperature loss is not finite.
