@@ -20,9 +20,7 @@ void ActingPolicy::refresh() {
   if (lockstep_) return;
   copy_.network().parameters() = learner_->policyParameters();
   // The normaliser the update used (observation_normalization; the identity otherwise).
-  if (!learner_->policy().observationNormalizer().isIdentity() || !copy_.observationNormalizer().isIdentity()) {
-    copy_.setObservationNormalizer(learner_->policy().observationNormalizer());
-  }
+  copy_.setObservationNormalizer(learner_->policy().observationNormalizer());
 }
 
 void ActingPolicy::reset() { copy_ = learner_->policy(); }

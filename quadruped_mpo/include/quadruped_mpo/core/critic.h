@@ -38,7 +38,7 @@ class Critic {
   int actionSize() const { return action_size_; }
   const CategoricalSupport& support() const { return support_; }
   // Rows of forward's output: support.atoms (logits) when categorical, else 1 (Q).
-  int outputs() const { return support_.categorical() ? support_.atoms : 1; }
+  int outputs() const { return network_.outputSize(); }
 
   // With a mirror, Q is the network symmetrised about it (equivariant_networks.h):
   // (q(s, a) + q(M_s s, M_a a)) / 2, at twice the cost. nullopt: the network's own q. A categorical
