@@ -183,6 +183,9 @@ if(CATKIN_ENABLE_TESTING)
   # The agent's schedule, evaluation episodes, determinism and checkpoints (tiny networks).
   catkin_add_gtest(test_agent test/test_agent.cpp)
   target_link_libraries(test_agent quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
+  # The action repeat: held actions, one transition per action, evaluation and checkpoints alike.
+  catkin_add_gtest(test_action_repeat test/test_action_repeat.cpp)
+  target_link_libraries(test_action_repeat quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
   # Agent's parts alone: the update and evaluation schedules, one actor's episode.
   catkin_add_gtest(test_agent_parts test/test_agent_parts.cpp)
   target_link_libraries(test_agent_parts quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})

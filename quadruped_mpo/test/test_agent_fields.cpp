@@ -45,7 +45,7 @@ TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
     EXPECT_EQ(text.find(line) != std::string::npos, info.listed_at_default) << info.name;
     EXPECT_NE(changed_text.find(line), std::string::npos) << info.name;
   });
-  EXPECT_EQ(fields, 50);  // 45 of MpoConfig, 5 of AgentConfig: a new field is added to the table
+  EXPECT_EQ(fields, 51);  // 45 of MpoConfig, 6 of AgentConfig: a new field is added to the table
 }
 
 // The text of the default config's learner fingerprint (checkpoints compare it line by line): a

@@ -214,6 +214,32 @@ TEST_F(PolicyFileTest, DamagedFilesAreRefusedNamingWhatIsWrong) {
   expectRefused(file, "11 action_names for 12 entries");
 }
 
+// action_repeat: written only when not 1, read back, taken by a loaded run, whose evaluation holds
+// each mean action for that many steps; a bad one is refused by name.
+TEST_F(PolicyFileTest, TheActionRepeatRoundTripsAndTheEvaluationHoldsIt) {
+  PolicyFile file = policyFileOf(loadRun(checkpoint()));
+  EXPECT_EQ(file.action_repeat, 1);
+  EXPECT_EQ(policyFileBytes(file).find("action_repeat"), std::string::npos);
+  const std::string plain_name = path("repeat1.qpol");
+  writePolicyFile(plain_name, file);
+  file.action_repeat = 3;
+  const std::string name = path("repeat3.qpol");
+  writePolicyFile(name, file);
+  EXPECT_EQ(readPolicyFile(name).action_repeat, 3);
+  const LoadedRun run = loadRun(name, std::nullopt, 60);
+  EXPECT_EQ(run.config.agent.action_repeat, 3);
+  // The same policy from the same start: holding its actions moves the robot elsewhere.
+  const PolicyEvaluation held = evaluatePolicy(run, {Agent::evaluationSeed(0)});
+  const PolicyEvaluation every = evaluatePolicy(loadRun(plain_name, std::nullopt, 60), {Agent::evaluationSeed(0)});
+  ASSERT_EQ(held.steps, 60);
+  ASSERT_EQ(every.steps, 60);
+  EXPECT_NE(held.returns[0], every.returns[0]);
+  // Out of range: refused with the key.
+  file.action_repeat = 0;
+  writePolicyFile(name, file);
+  expectRefused(name, "has action_repeat 0");
+}
+
 // observation_normalization: the normaliser's shift and scale round-trip to the bit and the
 // policy read back applies them; a file without them has no such keys; a bad one is refused.
 TEST_F(PolicyFileTest, TheObservationNormalizerRoundTripsAndIsApplied) {

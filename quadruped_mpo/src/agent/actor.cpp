@@ -30,8 +30,22 @@ double ActingPolicy::mirrorError(const Eigen::MatrixXf& states, const MpoMirror&
   return policyMirrorError(copy_, ws_, mirror, states);
 }
 
-Actor::Actor(ReplayBuffer* replay, const NStepConfig& n_step, int action_dim, float correlation)
-    : adder_(replay, n_step), noise_(action_dim, correlation), action_(Eigen::VectorXf::Zero(action_dim)) {}
+Actor::Actor(ReplayBuffer* replay, const NStepConfig& n_step, int action_dim, float correlation, int action_repeat)
+    : adder_(replay, n_step),
+      noise_(action_dim, correlation),
+      action_repeat_(action_repeat),
+      action_(Eigen::VectorXf::Zero(action_dim)) {}
+
+void Actor::restartHold() {
+  held_steps_ = 0;
+  held_reward_ = 0.0;
+  held_discount_ = 1.0;
+}
+
+void Actor::flushHold() {
+  if (!evaluation_ && held_steps_ > 0) adder_.add(action_, held_reward_, held_discount_, held_reached_, false, false);
+  restartHold();
+}
 
 void Actor::begin(bool evaluation, double start_upright) {
   evaluation_ = evaluation;
@@ -42,17 +56,29 @@ void Actor::begin(bool evaluation, double start_upright) {
   start_upright_ = start_upright;
   noise_.restart();
   visited_.clear();
+  restartHold();
 }
 
 void Actor::record(double reward, double discount, bool last, bool truncated) {
   ++steps_;
   return_sum_ += reward;
-  if (!evaluation_) adder_.add(action_, reward, discount, observation_, last, truncated);
+  // The held action's steps gather into one transition, as an action-repeat wrapper sums them.
+  ++held_steps_;
+  held_reward_ += reward;
+  held_discount_ *= discount;
+  if (held_steps_ < action_repeat_ && !last) {
+    if (!evaluation_) held_reached_ = observation_;
+    return;
+  }
+  if (!evaluation_) adder_.add(action_, held_reward_, held_discount_, observation_, last, truncated);
+  restartHold();
 }
 
 void Actor::recordForeign(double reward, bool last) {
   ++steps_;
   return_sum_ += reward;
+  // The held action's steps so far end with it: the next step chooses afresh.
+  flushHold();
   if (evaluation_) return;
   adder_.truncateEpisode();
   if (!last) adder_.observeFirst(observation_);
@@ -60,6 +86,7 @@ void Actor::recordForeign(double reward, bool last) {
 
 bool Actor::cut() {
   if (!running_) return false;
+  flushHold();
   if (!evaluation_) adder_.truncateEpisode();
   running_ = false;
   steps_ = 0;

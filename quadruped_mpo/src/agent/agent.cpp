@@ -53,7 +53,8 @@ Actor& Agent::actorLocked(int actor) {
   }
   while (static_cast<int>(actors_.size()) <= actor) {
     actors_.push_back(
-        std::make_unique<Actor>(&replay_, n_step_config_, config_.mpo.action_dim, config_.exploration_correlation));
+        std::make_unique<Actor>(&replay_, n_step_config_, config_.mpo.action_dim,
+                                                   config_.exploration_correlation, config_.action_repeat));
   }
   return *actors_[static_cast<std::size_t>(actor)];
 }
@@ -144,7 +145,8 @@ const Eigen::VectorXf& Agent::observeLocked(int index, const float* observation,
     return actor.action();
   }
   actor.keepState();
-  actor.act(acting_policy_);
+  // action_repeat: a new action only where the held one has run its steps.
+  if (actor.decisionDue()) actor.act(acting_policy_);
   return actor.action();
 }
 

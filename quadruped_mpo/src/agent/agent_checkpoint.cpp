@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -89,6 +90,7 @@ std::string agentCheckpointFingerprint(const AgentConfig& config) {
       << "evaluation_episodes=" << config.evaluation_episodes << '\n';
   // Named only when set (white noise is the default and lists nothing).
   if (config.exploration_correlation != 0.0f) out << "exploration_correlation=" << config.exploration_correlation << '\n';
+  if (config.action_repeat != 1) out << "action_repeat=" << config.action_repeat << '\n';
   return out.str();
 }
 
@@ -219,8 +221,11 @@ void Agent::load(const std::string& path) {
     fail("has an evaluation block of " + std::to_string(evaluation_block.episodes()) + " episodes where its counters say " +
          std::to_string(evaluations_in_block));
   }
-  // Every training step put one transition into the replay (all flushed between episodes).
-  if (c.environment_steps != replay.totalAdded() || ready_steps > c.environment_steps) {
+  // Every held action put one transition into the replay (all flushed between episodes): one per
+  // training step at action_repeat 1, one per at most action_repeat steps otherwise.
+  const std::int64_t added = replay.totalAdded();
+  if (added > c.environment_steps || added > std::numeric_limits<std::int64_t>::max() / config_.action_repeat ||
+      added * config_.action_repeat < c.environment_steps || ready_steps > c.environment_steps) {
     fail("has step counters (" + std::to_string(c.environment_steps) + " env steps, " + std::to_string(ready_steps) +
          " ready) that do not match its replay (" + std::to_string(replay.totalAdded()) + " transitions added)");
   }

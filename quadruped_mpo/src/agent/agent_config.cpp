@@ -36,6 +36,10 @@ void AgentConfig::validate() const {
             << " is invalid: must be in (0, " << kMaxLearnerStepsPerEnvStep << "]";
     throw std::invalid_argument(message.str());
   }
+  if (action_repeat > kMaxActionRepeat) {
+    throw std::invalid_argument("AgentConfig.action_repeat = " + std::to_string(action_repeat) +
+                                " is invalid: must be in [1, " + std::to_string(kMaxActionRepeat) + "]");
+  }
   if (upright_index < -1 || upright_index >= mpo.observation_dim) {
     throw std::invalid_argument("AgentConfig.upright_index = " + std::to_string(upright_index) +
                                 " is invalid: must be -1 (none) or an index of the observation (< " +

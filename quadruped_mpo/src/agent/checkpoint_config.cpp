@@ -75,20 +75,22 @@ AgentConfig checkpointConfig(const std::string& path, const AgentConfig& request
   std::size_t i = 0;
   forEachMpoField(config.mpo, [&](const FieldInfo& info, auto& field) { take(info, default_texts[i++], &field); });
 
-  // The agent's own: the evaluation schedule, the exploration noise (listed when not white), and the
-  // update ratio.
+  // The agent's own: the evaluation schedule, the exploration noise (listed when not white), the
+  // action repeat (listed when not 1) and the update ratio.
   take(FieldInfo{"evaluation_interval", nullptr, ""}, fieldText(defaults.evaluation_interval), &config.evaluation_interval);
   take(FieldInfo{"evaluation_episodes", nullptr, ""}, fieldText(defaults.evaluation_episodes), &config.evaluation_episodes);
-  {
-    const auto line = saved.find("exploration_correlation");
-    const float asked = config.exploration_correlation;
-    float value = defaults.exploration_correlation;
-    if (line != saved.end()) parseSaved("exploration_correlation", line->second, &value);
-    if (value != asked) {
-      changes.push_back("exploration_correlation=" + fieldText(value) + " (asked: " + fieldText(asked) + ")");
-      config.exploration_correlation = value;
-    }
-  }
+  // A field listed only when it is not at its default: its line, or the default without one.
+  auto takeListedWhenSet = [&](const char* name, auto default_value, auto* field) {
+    const auto line = saved.find(name);
+    const auto asked = *field;
+    auto value = default_value;
+    if (line != saved.end()) parseSaved(name, line->second, &value);
+    if (value == asked) return;
+    changes.push_back(std::string(name) + "=" + fieldText(value) + " (asked: " + fieldText(asked) + ")");
+    *field = value;
+  };
+  takeListedWhenSet("exploration_correlation", defaults.exploration_correlation, &config.exploration_correlation);
+  takeListedWhenSet("action_repeat", defaults.action_repeat, &config.action_repeat);
   {
     const auto line = saved.find("learner_steps_per_env_step");
     if (line == saved.end()) fail("its config listing has no learner_steps_per_env_step");

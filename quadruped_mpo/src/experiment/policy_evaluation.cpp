@@ -72,6 +72,7 @@ LoadedRun loadPolicyFile(const std::string& path, std::optional<quadruped_sim::T
   run.config.agent.mpo.action_dim = file.action_dim;
   run.config.agent.mpo.policy_layers = file.policy_layers;
   run.config.agent.mpo.observation_normalization = !file.observation_shift.empty();
+  run.config.agent.action_repeat = file.action_repeat;
   quadruped_sim::MoveEnv env(envConfig(run.config));
   run.mirror = quadruped_symmetry::deriveMoveMirror(env);
   if (file.observation_names != observationNames(env)) fail("its observation layout differs from the Move environment's");
@@ -157,6 +158,7 @@ PolicyFile policyFileOf(const LoadedRun& run) {
   file.condition = toString(mpo.condition);
   file.environment_steps = run.environment_steps;
   file.gradient_steps = run.gradient_steps;
+  file.action_repeat = run.config.agent.action_repeat;
   return file;
 }
 
@@ -181,12 +183,15 @@ PolicyEvaluation evaluatePolicy(const LoadedRun& run, const std::vector<std::uin
     quadruped_sim::TimeStep step = env.reset(seed);
     const double start_upright = upright >= 0 ? step.observation[upright] : nan;
     double episode_return = 0;
-    while (!step.last) {
+    for (int t = 0; !step.last; ++t) {
       const Eigen::VectorXf obs =
           Eigen::Map<const Eigen::VectorXd>(step.observation.data(), step.observation.size()).cast<float>();
       states.insert(states.end(), obs.data(), obs.data() + obs.size());
-      policy.forward(ws, obs);
-      for (int k = 0; k < quadruped_sim::MoveEnv::kActionSize; ++k) action[k] = ws.mean(k, 0);
+      // A new mean action every action_repeat steps, as the run trained and evaluated.
+      if (t % run.config.agent.action_repeat == 0) {
+        policy.forward(ws, obs);
+        for (int k = 0; k < quadruped_sim::MoveEnv::kActionSize; ++k) action[k] = ws.mean(k, 0);
+      }
       env.step(&step, action.data(), quadruped_sim::MoveEnv::kActionSize);
       episode_return += step.reward;
       // Torques of the step just taken, pair by pair.

@@ -10,6 +10,7 @@
 #include "quadruped_common/atomic_file.h"
 #include "quadruped_common/byte_codec.h"
 #include "quadruped_common/crc32.h"
+#include "quadruped_mpo/agent/agent_config.h"
 #include "quadruped_mpo/core/layers.h"
 #include "quadruped_mpo/core/mpo_fields.h"
 
@@ -75,6 +76,7 @@ std::string headerText(const PolicyFile& f) {
       << "observation_scale=" << joinNumbers(f.observation_scale) << "\n"
       << "observation_clip=" << fieldText(ObservationNormalizer::kClip) << "\n";
   }
+  if (f.action_repeat != 1) h << "action_repeat=" << f.action_repeat << "\n";
   return h.str();
 }
 
@@ -220,6 +222,18 @@ PolicyFile readPolicyFileBytes(const std::string& bytes, const std::string& name
     if (clip != ObservationNormalizer::kClip) {
       fail("has observation_clip " + value("observation_clip") + " where this reader clips at " +
            fieldText(ObservationNormalizer::kClip));
+    }
+  }
+
+  // The action repeat, optional (absent: 1).
+  if (h.count("action_repeat")) {
+    try {
+      parseField("action_repeat", value("action_repeat"), &f.action_repeat);
+    } catch (const std::invalid_argument& e) {
+      fail(std::string("has a bad header value: ") + e.what());
+    }
+    if (f.action_repeat < 1 || f.action_repeat > AgentConfig::kMaxActionRepeat) {
+      fail("has action_repeat " + value("action_repeat") + " (1 to " + std::to_string(AgentConfig::kMaxActionRepeat) + ")");
     }
   }
 

@@ -47,11 +47,15 @@ class ActingPolicy {
 // learner node's other sims are actors 1.. into the same replay.
 class Actor {
  public:
-  Actor(ReplayBuffer* replay, const NStepConfig& n_step, int action_dim, float correlation);
+  // action_repeat k >= 1: each action the actor chooses is applied for k environment steps (the
+  // control-suite agents' action repeat), and one transition spans them.
+  Actor(ReplayBuffer* replay, const NStepConfig& n_step, int action_dim, float correlation, int action_repeat = 1);
 
   // A first step: a new episode of the given kind at `observation` (cut() the running one first).
   void begin(bool evaluation, double start_upright);
-  // A step our last action reached: its transition into the replay (a training episode).
+  // A step our last action reached. Its reward and discount join the held action's; after the
+  // action's k-th step, or the episode's last, one transition goes into the replay (a training
+  // episode): the rewards summed, the discounts multiplied, the observation reached.
   void record(double reward, double discount, bool last, bool truncated);
   // A step another action reached: no transition; a training episode's n-step chain ends at the
   // step before (bootstrapping from it) and starts afresh here unless the episode is over.
@@ -61,6 +65,9 @@ class Actor {
   bool cut();
   // The episode reached its last step.
   void finish() { running_ = false; }
+  // Whether the step just observed needs a new action: the first of an episode, one after a
+  // foreign action, or one after the held action's k-th step. Otherwise action() holds.
+  bool decisionDue() const { return held_steps_ == 0; }
   // The next action at observation(), into action().
   void act(ActingPolicy& policy) { policy.act(observation_, &noise_, !evaluation_, &action_); }
   // An evaluation episode keeps the states it visits (the row's mirror error).
@@ -82,8 +89,20 @@ class Actor {
   Eigen::VectorXf& action() { return action_; }
 
  private:
+  // The next step chooses an action afresh (no steps held, no reward or discount gathered).
+  void restartHold();
+  // A hold cut before its k-th step (a foreign action, an interruption) still goes into the
+  // replay, as a shorter transition to the observation its last step reached.
+  void flushHold();
+
   NStepAdder adder_;
   ExplorationNoise noise_;  // its training episodes' exploration, restarted each episode
+  int action_repeat_ = 1;
+  // The held action so far: steps it was applied, their rewards' sum and their discounts' product.
+  int held_steps_ = 0;
+  double held_reward_ = 0.0;
+  double held_discount_ = 1.0;
+  Eigen::VectorXf held_reached_;  // the observation the held action's last step reached
   bool running_ = false;
   bool evaluation_ = false;
   int steps_ = 0;

@@ -11,6 +11,8 @@
 // An episode is a training episode (sampled actions, n-step transitions into the replay, gradient
 // steps in lockstep) or an evaluation episode (the mean action; nothing inserted, nothing learnt),
 // chosen by the agent at the first step (AgentConfig::evaluation_interval, evaluation_episodes).
+// With AgentConfig::action_repeat k, observe() returns the same action for k steps and the replay
+// gets one transition per action.
 #pragma once
 
 #include <Eigen/Core>
@@ -73,7 +75,8 @@ class Agent {
   const Eigen::VectorXf& observe(int actor, const float* observation, int size, const StepInfo& info);
 
   // Offline data (a recorded bag): the action the robot actually took after the last observe(),
-  // which the next step's transition stores instead of the one the agent chose. Only inside an
+  // which the next step's transition stores instead of the one the agent chose (with action_repeat
+  // k, the one set last before the transition's k-th step). Only inside an
   // episode (after a first or middle step, not after a last one); throws std::invalid_argument
   // for a wrong size or a non-finite entry and std::logic_error outside an episode; nothing
   // changes then.

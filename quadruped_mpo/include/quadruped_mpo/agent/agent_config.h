@@ -55,6 +55,15 @@ struct AgentConfig {
   // (0, 1) an AR(1) noise whose draws stay correlated for about 1 / (1 - c) steps.
   float exploration_correlation = 0.0f;
 
+  // Environment steps each chosen action is applied for (training and evaluation alike), one
+  // transition per action: its rewards summed, mpo.discount and mpo.n_step counted in actions.
+  // The control-suite agents of the published quadruped curves (TD-MPC2, MR.Q, DreamerV3, DrQ-v2,
+  // SimBa) all act with 2: the actuators low-pass their controls, so a held action moves them
+  // further, and the discount reaches twice as far in time. learner_steps_per_env_step stays per
+  // environment step. 1: an action per step (Acme's MPO).
+  int action_repeat = 1;
+  static constexpr int kMaxActionRepeat = 1000;
+
   // Throws std::invalid_argument naming the first bad field (mpo's included) and its value.
   void validate() const;
 };

@@ -29,6 +29,10 @@ void forEachAgentOwnField(Config& c, Visitor&& visit) {
   visit(FieldInfo{"exploration_correlation", nullptr,
                   "AR(1) correlation of the exploration noise, [0, 1) (0: white)", FieldCheck::kUnitOpen},
         c.exploration_correlation);
+  visit(FieldInfo{"action_repeat", nullptr,
+                  "env steps each action is held for, one transition per action (1: every step)",
+                  FieldCheck::kPositive},
+        c.action_repeat);
 }
 
 // Every field: mpo's, then the agent's own.

@@ -36,6 +36,9 @@ struct PolicyFile {
   // observation_normalization: the network's input is clip((s - observation_shift) *
   // observation_scale, -10, 10), inside the symmetrisation. Empty (the header keys absent): s.
   std::vector<float> observation_shift, observation_scale;
+  // Environment steps each mean action is held for (the run's action_repeat); the header key is
+  // written only when it is not 1, and its absence reads as 1.
+  int action_repeat = 1;
 
   // What the numbers are: one name per observation entry (block.source.kind.component) and per
   // action entry (the actuator), how an action reaches the actuators (canonical: [-1, 1] onto
