@@ -132,6 +132,7 @@ add_library(quadruped_mpo_agent
   src/agent/checkpoint_config.cpp
   src/agent/training_run.cpp
   src/agent/learner_thread.cpp
+  src/agent/update_pipeline.cpp
 )
 target_link_libraries(quadruped_mpo_agent PUBLIC quadruped_mpo_core PRIVATE ${YAML_CPP_LIBRARIES})
 target_include_directories(quadruped_mpo_agent PRIVATE ${YAML_CPP_INCLUDE_DIR})
@@ -186,6 +187,9 @@ if(CATKIN_ENABLE_TESTING)
   # The action repeat: held actions, one transition per action, evaluation and checkpoints alike.
   catkin_add_gtest(test_action_repeat test/test_action_repeat.cpp)
   target_link_libraries(test_action_repeat quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
+  # The pipelined schedule: its worker thread, lockstep's updates on it, determinism, checkpoints.
+  catkin_add_gtest(test_update_pipeline test/test_update_pipeline.cpp)
+  target_link_libraries(test_update_pipeline quadruped_mpo_experiment ${GTEST_MAIN_LIBRARIES})
   # Agent's parts alone: the update and evaluation schedules, one actor's episode.
   catkin_add_gtest(test_agent_parts test/test_agent_parts.cpp)
   target_link_libraries(test_agent_parts quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})

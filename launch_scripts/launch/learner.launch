@@ -8,7 +8,7 @@
        $(find quadruped_launch)/config/{default,paper}.yaml. The arguments win over the file. -->
   <arg name="seed" default="0" doc="learner and episode seeds"/>
   <arg name="condition" default="normal" doc="normal (MPO) | augmented (mirrored data, the paper's) | mirror_loss (a mirror penalty on the policy mean) | equivariant (a symmetrised policy and critic)"/>
-  <arg name="mode" default="lockstep" doc="lockstep (gradient steps between step and action) | free (a learner thread beside paced sims)"/>
+  <arg name="mode" default="lockstep" doc="lockstep (gradient steps between step and action) | pipelined (the same gradient steps on a worker, overlapping the sim's next steps) | free (a learner thread beside paced sims)"/>
   <arg name="sim_namespaces" default="root" doc="comma-separated namespaces of the sims; root: the root namespace's sim (e.g. root,sim1)"/>
   <arg name="max_environment_steps" default="0" doc="stop after the episode that reaches this many env steps; 0: until Ctrl-C"/>
   <arg name="output_dir" default="$(eval (optenv('ROS_HOME', '') or env('HOME') + '/.ros') + '/quadruped_train')" doc="checkpoint, learning curve, settings and done file; default: quadruped_train under ROS_HOME (~/.ros when unset)"/>

@@ -4,6 +4,9 @@
        (quadruped_mpo learner_node, the same Agent as the in-process runner train_move).
        mode:=lockstep  the sim waits for each action; the learner runs its gradient steps between
                        step and action (deterministic: same seed, same curve as train_move).
+       mode:=pipelined the sim waits for each action as in lockstep; the learner answers at once and
+                       runs the gradient steps due on a worker while the sim steps on (its policy one
+                       round of updates behind lockstep's; deterministic, its own curve).
        mode:=free      the sim runs paced at `pace` steps per second; a learner thread steps
                        continuously (the paper's data-limited regime).
        The default is a short run that ends on its own: after max_environment_steps the learner
@@ -19,7 +22,7 @@
   <arg name="task" default="walk" doc="walk | run"/>
   <arg name="seed" default="0" doc="learner and episode seeds (sim k: seed + k)"/>
   <arg name="condition" default="normal" doc="normal (MPO) | augmented (mirrored data, the paper's) | mirror_loss (a mirror penalty on the policy mean) | equivariant (a symmetrised policy and critic)"/>
-  <arg name="mode" default="lockstep" doc="lockstep (the sim waits for each action: deterministic) | free (paced sims, a learner thread)"/>
+  <arg name="mode" default="lockstep" doc="lockstep (the sim waits for each action: deterministic) | pipelined (lockstep, the updates overlapping the sim's steps: deterministic) | free (paced sims, a learner thread)"/>
   <arg name="pace" default="33.333" doc="free: sim steps per second (1000 per 30 s)"/>
   <arg name="rviz" default="false" doc="open rviz on the robot and its mirror image as they learn (implies visual)"/>
   <arg name="num_sims" default="1" doc="1 to 4 sims on this machine (more: remote_sims)"/>
@@ -51,7 +54,7 @@
        one raised in an arg's value would come wrapped in that tag's XML.) -->
   <group if="$(eval str(arg('num_sims')).isdigit() and 1 &lt;= int(arg('num_sims')) &lt;= 4 or (x for x in ()).throw(ValueError('num_sims:=%s is not supported: train.launch starts 1 to 4 sims on this machine (more: remote_sims)' % arg('num_sims'))))"/>
 
-  <arg name="sim_mode" value="$(eval 'lockstep' if arg('mode') == 'lockstep' else 'paced')"/>
+  <arg name="sim_mode" value="$(eval 'paced' if arg('mode') == 'free' else 'lockstep')"/>
   <!-- sim 0 is in the root namespace (drawn with its mirror image); sim1, sim2, sim3 beside it
        (root: the root namespace, as learner.launch's sim_namespaces has it) -->
   <arg name="sim_namespaces" value="$(eval ','.join(['root'] + ['sim%d' % i for i in range(1, int(arg('num_sims')))] + [s for s in str(arg('remote_sims')).split(',') if s and s != 'none']))"/>

@@ -79,6 +79,7 @@ std::string scheduleText(bool learning, const quadruped_mpo::AgentConfig& config
   if (config.schedule == quadruped_mpo::LearnerSchedule::kFreeRunning) return "gradient steps on a learner thread";
   std::ostringstream out;
   out << config.learner_steps_per_env_step << " gradient steps per env step";
+  if (config.schedule == quadruped_mpo::LearnerSchedule::kPipelined) out << ", on a worker beside the sim";
   return out.str();
 }
 

@@ -60,7 +60,7 @@ void forEachLearnerParam(Config& c, Visitor&& visit) {
   visit(ParamInfo{"preset", "default | paper: the agent's values that the other parameters change (presets.h)"},
         c.preset);
   visit(ParamInfo{"condition", "normal | augmented | mirror_loss | equivariant (MpoConfig::condition)"}, c.condition);
-  visit(ParamInfo{"mode", "lockstep (gradient steps before each answer) | free (on a learner thread)"}, c.mode);
+  visit(ParamInfo{"mode", "lockstep (gradient steps before each answer) | pipelined (the same steps on a worker, after the answer) | free (on a learner thread)"}, c.mode);
   visit(ParamInfo{"sim_namespaces", "the sims, one actor each ('' is the node's own namespace)", ParamCheck::kNotEmpty},
         c.sim_namespaces);
   visit(ParamInfo{"mirror_map_topic", "the symmetry node's map", ParamCheck::kNotEmpty}, c.mirror_map_topic);

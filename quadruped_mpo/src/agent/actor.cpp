@@ -2,8 +2,12 @@
 
 namespace quadruped_mpo {
 
-ActingPolicy::ActingPolicy(MpoLearner* learner, bool lockstep, std::mt19937_64 rng)
-    : learner_(learner), lockstep_(lockstep), copy_(learner->policy()), rng_(rng) {}
+ActingPolicy::ActingPolicy(MpoLearner* learner, LearnerSchedule schedule, std::mt19937_64 rng)
+    : learner_(learner),
+      lockstep_(schedule == LearnerSchedule::kLockstep),
+      stream_(schedule == LearnerSchedule::kPipelined ? &learner->actorRng() : &rng_),
+      copy_(learner->policy()),
+      rng_(rng) {}
 
 void ActingPolicy::act(const Eigen::VectorXf& observation, ExplorationNoise* noise, bool sample,
                        Eigen::VectorXf* action) {
@@ -13,7 +17,7 @@ void ActingPolicy::act(const Eigen::VectorXf& observation, ExplorationNoise* noi
   }
   copy_.forward(ws_, observation);
   *action = ws_.mean.col(0);
-  if (sample) *action += ws_.stddev.col(0).cwiseProduct(noise->next(rng_));
+  if (sample) *action += ws_.stddev.col(0).cwiseProduct(noise->next(*stream_));
 }
 
 void ActingPolicy::refresh() {

@@ -41,9 +41,10 @@ Agent::Agent(const AgentConfig& config, std::optional<MpoMirror> mirror)
       replay_rng_(quadruped_common::seededEngine(config_.mpo.seed, 3)),
       updates_(config_.learner_steps_per_env_step),
       evaluations_(config_.evaluation_interval, config_.evaluation_episodes),
-      acting_policy_(&learner_, config_.schedule == LearnerSchedule::kLockstep,
+      acting_policy_(&learner_, config_.schedule,
                      quadruped_common::seededEngine(config_.mpo.seed, 4)) {
   actorLocked(0);
+  if (config_.schedule == LearnerSchedule::kPipelined) pipeline_ = std::make_unique<UpdatePipeline>();
 }
 
 Actor& Agent::actorLocked(int actor) {
@@ -131,9 +132,16 @@ const Eigen::VectorXf& Agent::observeLocked(int index, const float* observation,
     } else {
       ++counters_.environment_steps;
       updates_.countStep(replay_.ready());
-      // Lockstep: the gradient steps due after this training step.
+      // Lockstep: the gradient steps due after this training step. Pipelined: the same steps,
+      // handed to the worker once the previous ones are published.
       if (config_.schedule == LearnerSchedule::kLockstep) {
         for (std::int64_t due = updates_.takeDue(); due > 0; --due) learnerStepLocked();
+      } else if (config_.schedule == LearnerSchedule::kPipelined) {
+        const std::int64_t due = updates_.takeDue();
+        if (due > 0) {
+          finishUpdatesLocked();
+          launchUpdatesLocked(due);
+        }
       }
     }
   }
@@ -156,6 +164,8 @@ void Agent::interruptEpisode() {
 }
 
 void Agent::interruptLocked(Actor& actor) {
+  if (!actor.running()) return;
+  finishUpdatesLocked();
   if (actor.cut()) ++counters_.interrupted_episodes;
 }
 
@@ -179,8 +189,9 @@ double Agent::uprightOf(const Eigen::VectorXf& observation) const {
 
 bool Agent::learnerStep() {
   std::lock_guard<std::mutex> learner_lock(learner_mutex_);
-  if (config_.schedule == LearnerSchedule::kLockstep) {
+  if (config_.schedule != LearnerSchedule::kFreeRunning) {
     std::lock_guard<std::mutex> lock(mutex_);
+    finishUpdatesLocked();
     return learnerStepLocked();
   }
   // Free-running: the batch under the state lock, the update outside it, its results under it again.
@@ -208,6 +219,32 @@ void Agent::setObservationMomentsLocked() {
   if (config_.mpo.observation_normalization) learner_.setObservationMoments(replay_.observationMoments());
 }
 
+void Agent::drainUpdates() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  finishUpdatesLocked();
+}
+
+void Agent::launchUpdatesLocked(std::int64_t due) {
+  // Every batch now, from the replay as it is at this step and in lockstep's order of draws.
+  if (static_cast<std::int64_t>(pipeline_batches_.size()) < due) pipeline_batches_.resize(static_cast<std::size_t>(due));
+  pipeline_stats_.resize(static_cast<std::size_t>(due));
+  for (std::int64_t i = 0; i < due; ++i) replay_.sample(&pipeline_batches_[static_cast<std::size_t>(i)], config_.mpo.batch_size, replay_rng_);
+  setObservationMomentsLocked();
+  // The worker touches only the learner and these batches; acting uses the acting copy meanwhile.
+  pipeline_->launch([this, due] {
+    for (std::int64_t i = 0; i < due; ++i) {
+      pipeline_stats_[static_cast<std::size_t>(i)] = learner_.update(pipeline_batches_[static_cast<std::size_t>(i)]);
+    }
+  });
+}
+
+void Agent::finishUpdatesLocked() {
+  if (!pipeline_ || !pipeline_->busy()) return;
+  pipeline_->wait();
+  for (const MpoStatistics& stats : pipeline_stats_) publishUpdate(stats);
+  pipeline_stats_.clear();
+}
+
 void Agent::publishUpdate(const MpoStatistics& stats) {
   statistics_.addUpdate(stats);
   learner_steps_ = learner_.steps();
@@ -216,6 +253,8 @@ void Agent::publishUpdate(const MpoStatistics& stats) {
 }
 
 void Agent::finishEpisode(Actor& actor) {
+  // The episode's row sees every update due during it.
+  finishUpdatesLocked();
   actor.finish();
   ++counters_.episodes;
   StatisticsRow row = countersRow();

@@ -152,6 +152,8 @@ void Agent::save(const std::string& path) const {
 void Agent::load(const std::string& path) {
   std::lock_guard<std::mutex> learner_lock(learner_mutex_);
   std::lock_guard<std::mutex> lock(mutex_);
+  // Nothing may still be updating the learner that the file replaces.
+  finishUpdatesLocked();
   const std::string bytes = quadruped_common::readWholeFile(path);
   auto fail = [&path](const std::string& what) { throw std::runtime_error("agent checkpoint '" + path + "' " + what); };
 
@@ -229,7 +231,7 @@ void Agent::load(const std::string& path) {
     fail("has step counters (" + std::to_string(c.environment_steps) + " env steps, " + std::to_string(ready_steps) +
          " ready) that do not match its replay (" + std::to_string(replay.totalAdded()) + " transitions added)");
   }
-  if (config_.schedule == LearnerSchedule::kLockstep) {
+  if (config_.schedule != LearnerSchedule::kFreeRunning) {
     const std::string wrong = updates_.check(ready_steps, scheduled_updates);
     if (!wrong.empty()) fail(wrong);
   }

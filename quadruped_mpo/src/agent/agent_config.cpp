@@ -11,11 +11,17 @@ namespace quadruped_mpo {
 LearnerSchedule parseLearnerSchedule(const std::string& name) {
   if (name == "lockstep") return LearnerSchedule::kLockstep;
   if (name == "free") return LearnerSchedule::kFreeRunning;
-  throw std::invalid_argument("learner schedule '" + name + "' is unknown: expected lockstep or free");
+  if (name == "pipelined") return LearnerSchedule::kPipelined;
+  throw std::invalid_argument("learner schedule '" + name + "' is unknown: expected lockstep, pipelined or free");
 }
 
 const char* toString(LearnerSchedule schedule) {
-  return schedule == LearnerSchedule::kLockstep ? "lockstep" : "free";
+  switch (schedule) {
+    case LearnerSchedule::kLockstep: return "lockstep";
+    case LearnerSchedule::kPipelined: return "pipelined";
+    case LearnerSchedule::kFreeRunning: return "free";
+  }
+  return "lockstep";
 }
 
 void AgentConfig::validate() const {

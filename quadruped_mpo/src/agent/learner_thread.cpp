@@ -2,12 +2,14 @@
 
 #include <chrono>
 #include <stdexcept>
+#include <string>
 
 namespace quadruped_mpo {
 
 LearnerThread::LearnerThread(Agent* agent) : agent_(agent) {
   if (agent_->config().schedule != LearnerSchedule::kFreeRunning) {
-    throw std::logic_error("LearnerThread: the agent's schedule is lockstep (observe() runs its updates)");
+    throw std::logic_error(std::string("LearnerThread: the agent's schedule is ") + toString(agent_->config().schedule) +
+                           " (observe() runs its updates)");
   }
   thread_ = std::thread([this] {
     while (!stop_) {

@@ -41,6 +41,10 @@ std::string runUsage() {
       << "                               clipped (raw) (" << quadruped_sim::toString(run.action_space) << ")\n"
       << "  --learning-rate X            Adam rate of policy and critic alike (sets both rates below)\n"
       << "  --threads T                  Eigen/OpenMP threads of the learner (" << arguments.threads << ")\n"
+      << "  --schedule S                 lockstep|pipelined: gradient steps between a step and its action, or\n"
+      << "                               on a worker thread while the next steps run (the acting policy one\n"
+      << "                               round of updates behind; deterministic too) ("
+      << toString(run.agent.schedule) << ")\n"
       << "  --matmul-precision P         float32|bfloat16: the networks' large matrix products\n"
       << "                               (" << productPrecisionName(arguments.matmul_precision)
       << "; bfloat16 needs oneDNN and a CPU with avx512_bf16)\n"
@@ -115,6 +119,17 @@ ExperimentArguments parseExperimentArguments(const std::vector<std::string>& arg
     }
     else if (arg == "--action-space") config.action_space = quadruped_sim::parseActionSpace(value.c_str());
     else if (arg == "--threads") parseField(arg, value, &parsed.threads);
+    else if (arg == "--schedule") {
+      try {
+        config.agent.schedule = parseLearnerSchedule(value);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("--schedule: " + std::string(e.what()));
+      }
+      if (config.agent.schedule == LearnerSchedule::kFreeRunning) {
+        throw std::invalid_argument("--schedule free needs a learner thread beside a paced sim (train.launch mode:=free); "
+                                    "in-process runs are lockstep or pipelined");
+      }
+    }
     else if (arg == "--samples-per-insert") {
       // The older way to give the update ratio (an arguments.txt of the runs under doc/ holds it):
       // samples_per_insert / batch_size gradient steps per env step, once the batch size is known.

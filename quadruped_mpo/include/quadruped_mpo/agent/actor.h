@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "quadruped_mpo/agent/agent_config.h"
 #include "quadruped_mpo/core/exploration_noise.h"
 #include "quadruped_mpo/core/gaussian_policy.h"
 #include "quadruped_mpo/core/mirror_augmentation.h"
@@ -17,18 +18,21 @@
 
 namespace quadruped_mpo {
 
-// The policy every actor acts with. In lockstep it is the learner's own (its acting stream, so a
-// seed reproduces a run); free-running, a copy of the learner's taken after each update with its
-// own sampling stream, so that acting never waits for an update (not reproducible, and not
-// checkpointed: free-running runs are not reproducible anyway).
+// The policy every actor acts with, by the agent's schedule:
+// - lockstep: the learner's own, with its acting stream (so a seed reproduces a run);
+// - pipelined: a copy of the learner's taken when the agent publishes updates, with the learner's
+//   acting stream (checkpointed, and never drawn from by an update, which may run meanwhile), so a
+//   seed and a resumed checkpoint reproduce a run too;
+// - free-running: the same copy with its own sampling stream, so that acting never waits for an
+//   update (not reproducible, and not checkpointed: free-running runs are not reproducible anyway).
 class ActingPolicy {
  public:
-  ActingPolicy(MpoLearner* learner, bool lockstep, std::mt19937_64 rng);
+  ActingPolicy(MpoLearner* learner, LearnerSchedule schedule, std::mt19937_64 rng);
 
   // The action at observation: sampled with noise's next draw (training) or the mean.
   void act(const Eigen::VectorXf& observation, ExplorationNoise* noise, bool sample, Eigen::VectorXf* action);
-  // Free-running: takes the learner's parameters (and observation normaliser) after an update.
-  // No-op in lockstep.
+  // A copy takes the learner's parameters (and observation normaliser) after an update. No-op in
+  // lockstep.
   void refresh();
   // After the learner was loaded: the copy starts from its policy again.
   void reset();
@@ -38,6 +42,7 @@ class ActingPolicy {
  private:
   MpoLearner* learner_;
   bool lockstep_;
+  std::mt19937_64* stream_;  // the copy's draws: the learner's acting stream or rng_
   GaussianPolicy<float> copy_;
   GaussianPolicy<float>::Workspace ws_;
   std::mt19937_64 rng_;

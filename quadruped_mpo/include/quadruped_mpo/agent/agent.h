@@ -33,6 +33,7 @@
 #include "quadruped_mpo/core/replay_buffer.h"
 #include "quadruped_mpo/agent/statistics_log.h"
 #include "quadruped_mpo/agent/training_statistics.h"
+#include "quadruped_mpo/agent/update_pipeline.h"
 #include "quadruped_mpo/agent/update_schedule.h"
 
 namespace quadruped_mpo {
@@ -88,8 +89,13 @@ class Agent {
   // and to publish the result; in between observe() acts with a snapshot of the policy taken after
   // the previous update (so acting never waits for an update). One learner thread at a time.
   // Returns false without stepping while the replay holds fewer than min_replay_size transitions.
-  // In lockstep it runs one more update under the state lock (tests).
+  // In lockstep and pipelined it runs one more update under the state lock (tests), the pipelined
+  // schedule's updates still out first.
   bool learnerStep();
+  // The pipelined schedule: waits for the updates on the worker and publishes them, so that
+  // learner() may be read. No-op in the other schedules and when none are out. Episode ends,
+  // interruptions, save() and load() do it themselves.
+  void drainUpdates();
 
   // Pops the oldest statistics row not yet taken (one per finished episode); false when none.
   bool popRow(StatisticsRow* row);
@@ -133,7 +139,7 @@ class Agent {
   std::int64_t foreignSteps() const;         // steps reached by an action not the agent's (StepInfo)
   std::int64_t replaySize() const;
   // The learner itself (e.g. to publish policy parameters); not locked: the caller must not use it
-  // while a learner thread runs.
+  // while a learner thread runs, nor in the pipelined schedule before drainUpdates().
   const MpoLearner& learner() const { return learner_; }
   // The replay (tests and tools compare contents); not locked, as learner().
   const ReplayBuffer& replay() const { return replay_; }
@@ -168,6 +174,10 @@ class Agent {
   // After an update, under the state lock: the statistics, the counters rows report and the
   // free actors' policy.
   void publishUpdate(const MpoStatistics& stats);
+  // The pipelined schedule: the due updates' batches sampled now and the updates handed to the
+  // worker; and the wait for them, publishing each (no-op when none are out).
+  void launchUpdatesLocked(std::int64_t due);
+  void finishUpdatesLocked();
   StatisticsRow countersRow() const;
 
   AgentConfig config_;
@@ -194,6 +204,12 @@ class Agent {
   // Lock order: learner_mutex_ (whole learnerStep, save, load) before mutex_ (all other state).
   mutable std::mutex learner_mutex_;
   mutable std::mutex mutex_;
+
+  // The pipelined schedule's batches and results of the updates out, and its worker (last, so that
+  // it is destroyed first: it waits for an update still running on the members above).
+  std::vector<TransitionBatch> pipeline_batches_;
+  std::vector<MpoStatistics> pipeline_stats_;
+  std::unique_ptr<UpdatePipeline> pipeline_;
 };
 
 }  // namespace quadruped_mpo

@@ -16,9 +16,17 @@ enum class LearnerSchedule {
   // The owner calls Agent::learnerStep() (a learner thread beside a paced sim): observe() only acts
   // and inserts. Not reproducible step for step (thread timing decides the interleaving).
   kFreeRunning,
+  // Lockstep's count of gradient steps, run on a worker thread while the environment steps on:
+  // at a step where updates are due, observe() samples their batches, hands them to the worker
+  // and returns at once with an action of the acting copy, which takes the learner's parameters
+  // when the agent next waits for the worker (the next step with updates due, or the episode's
+  // end). So the acting policy is one round of updates behind lockstep's, at fixed points of the
+  // step stream: the same seed and config give the same curve whatever the threads' timing (not
+  // lockstep's curve). Physics, acting and, through ROS, the messages overlap the update.
+  kPipelined,
 };
 
-// Parses "lockstep" or "free"; throws std::invalid_argument naming the bad value.
+// Parses "lockstep", "pipelined" or "free"; throws std::invalid_argument naming the bad value.
 LearnerSchedule parseLearnerSchedule(const std::string& name);
 const char* toString(LearnerSchedule schedule);
 

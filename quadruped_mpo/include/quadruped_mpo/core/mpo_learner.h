@@ -83,6 +83,9 @@ class MpoLearner {
   Eigen::VectorXf act(const Eigen::Ref<const Eigen::VectorXf>& observation, bool sample);
   // A sample mean + stddev * noise.next(acting stream): for white noise the same as act(., true).
   Eigen::VectorXf act(const Eigen::Ref<const Eigen::VectorXf>& observation, ExplorationNoise* noise);
+  // The acting stream act() draws from: part of the checkpoint, never drawn from by update(), so
+  // that a copy of the policy may act with it while an update runs on another thread.
+  std::mt19937_64& actorRng() { return state_.actor_rng; }
 
   // One gradient step on batch (any size >= 1). Throws std::invalid_argument naming the field
   // and entry for wrong sizes, non-finite values or a discount outside [0, 1]; nothing changes
