@@ -94,6 +94,8 @@ if(CATKIN_ENABLE_TESTING)
       endif()
     endforeach()
   endforeach()
+  # learner_lockstep's checks on the pipelined schedule, by the same test node.
+  add_rostest(test/learner_pipelined.test DEPENDENCIES test_learner_lockstep)
 endif()
 
 # ---------------------------------------------------------------------------------------------

@@ -169,15 +169,17 @@ inline std::string agentSettings(const std::string& settings_path) {
 inline quadruped_mpo::ExperimentConfig inProcessConfig(const ros::NodeHandle& pnh, const std::string& output_dir,
                                                        std::int64_t environment_steps) {
   quadruped_mpo::ExperimentConfig config;
-  std::string config_file, condition = "normal";
+  std::string config_file, condition = "normal", mode = "lockstep";
   int seed = 0, episode_steps = 1000;
   pnh.getParam("config", config_file);
   pnh.getParam("condition", condition);
+  pnh.getParam("mode", mode);
   pnh.getParam("seed", seed);
   pnh.getParam("episode_steps", episode_steps);
   if (!config_file.empty()) quadruped_mpo::applyConfigFile(config_file, &config.agent);
   config.agent.mpo.condition = quadruped_mpo::parseCondition(condition);
   config.agent.mpo.seed = static_cast<std::uint64_t>(seed);
+  config.agent.schedule = quadruped_mpo::parseLearnerSchedule(mode);
   config.episode_steps = episode_steps;
   config.environment_step_budget = environment_steps;
   config.output_dir = output_dir;

@@ -36,6 +36,13 @@ std::string condition() {
   return c;
 }
 
+// The .test's learner schedule (lockstep by default; learner_pipelined.test: pipelined).
+std::string mode() {
+  std::string m = "lockstep";
+  ros::NodeHandle("~").getParam("mode", m);
+  return m;
+}
+
 // Equal, or both NaN; relative tolerance for the CSV's 9 significant digits.
 void expectClose(double message, const std::string& csv, const std::string& what) {
   const double value = std::stod(csv);
@@ -57,6 +64,8 @@ TEST(LearnerLockstep, TrainsThroughTheGraphAndCheckpoints) {
   EXPECT_TRUE(fileExists(file("checkpoint.bin")));
   EXPECT_EQ(std::stoll(done.at("environment_steps")), kFirstBudget);
   EXPECT_EQ(done.at("interrupted_episodes"), "0");
+  // The run went on the .test's schedule (settings.yaml's run section names it).
+  EXPECT_NE(readText(file("settings.yaml")).find("  schedule: " + mode() + "\n"), std::string::npos);
 
   // A statistics row per episode: train, train, eval, train (evaluation_interval 2, 100 steps each).
   const auto rows = g_statistics->rows();
