@@ -111,12 +111,12 @@ class PolicyPlayer {
     if (msg.first) episode_return_ = 0;
     else episode_return_ += msg.reward;
     if (!msg.last) {
-      // A new mean action every action_repeat steps (the run's), the held one in between.
-      if (msg.first || ++held_ >= run_.config.agent.action_repeat) {
+      // A new mean action every action_repeat steps of the episode (the run's, as evaluate holds
+      // it), the held one in between.
+      if (msg.first || action_.size() == 0 || msg.step_index % run_.config.agent.action_repeat == 0) {
         const Eigen::VectorXf obs = Eigen::Map<const Eigen::VectorXf>(msg.observation.data(), msg.observation.size());
         run_.policy.forward(ws_, obs);
         action_ = ws_.mean.col(0);
-        held_ = 0;
       }
       sim().answer(msg, action_);
       return;
@@ -134,7 +134,6 @@ class PolicyPlayer {
 
   quadruped_mpo::LoadedRun run_;
   Eigen::VectorXf action_;  // the mean action sent, held for action_repeat steps
-  int held_ = 0;            // steps it was held so far
   // One sim (waitForSims takes a list); its channel exists before any of its steps can arrive.
   std::vector<std::unique_ptr<quadruped_mpo_node::SimChannel>> sims_;
   quadruped_mpo_node::SimChannel& sim() { return *sims_.front(); }

@@ -77,9 +77,10 @@ class PolicyFile:
                     self.observation_scale.shape != (self.observation_dim,):
                 raise fail("has an observation normaliser that is not of observation_dim entries")
         # The environment steps each mean action is held for (absent: 1).
-        self.action_repeat = int(h.get("action_repeat", "1"))
-        if self.action_repeat < 1:
-            raise fail("has action_repeat %d (at least 1)" % self.action_repeat)
+        text = h.get("action_repeat", "1")
+        if not text.isdigit() or not 1 <= int(text) <= 1000:
+            raise fail("has action_repeat %s (1 to 1000)" % text)
+        self.action_repeat = int(text)
         # Mlp's flat layout: W0 (column-major) b0 gain offset, then W b of every further layer.
         sizes = [self.observation_dim] + self.layers + [2 * self.action_dim]
         self.weights, self.biases, at = [], [], 0

@@ -117,21 +117,88 @@ TEST(ActionRepeat, EvaluationHoldsTheMeanForKStepsAndReturnsEveryStepsReward) {
   EXPECT_EQ(agent.evaluationSteps(), 7);
 }
 
+Eigen::VectorXf asFloat(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())).cast<float>();
+}
+
 TEST(ActionRepeat, AForeignActionEndsTheHoldAndTheNextStepChoosesAfresh) {
   Agent agent(repeatConfig(4));
   ToyEnv env(10);
   std::vector<double> obs = env.reset(0);
   const Eigen::VectorXf first = agent.observe(obs.data(), kObs, firstStep());
   StepInfo info;
+  // Step 1: reached by the held action.
   obs = env.step(first, &info);
+  const Eigen::VectorXf reached = asFloat(obs);
   EXPECT_EQ(agent.observe(obs.data(), kObs, info), first);  // held
+  // Step 2: reached by another action.
   obs = env.step(first, &info);
   info.foreign_action = true;
   const Eigen::VectorXf after = agent.observe(obs.data(), kObs, info);
   EXPECT_NE(after, first);  // chosen afresh at the step the foreign action reached
-  // The two held steps before it became one shorter transition; nothing spans the foreign step.
-  EXPECT_EQ(agent.replay().size(), 1);
+  // The one held step before it became a shorter transition to the observation it reached;
+  // nothing spans the foreign step.
+  ASSERT_EQ(agent.replay().size(), 1);
+  EXPECT_TRUE(agent.replay().at(0).next_observation == reached);
+  EXPECT_EQ(agent.replay().at(0).action, first);
   EXPECT_EQ(agent.foreignSteps(), 1);
+}
+
+TEST(ActionRepeat, AnEpisodeCutMidHoldKeepsTheHeldStepsAsAShorterTransition) {
+  Agent agent(repeatConfig(4));
+  ToyEnv env(10);
+  std::vector<double> obs = env.reset(0);
+  const Eigen::VectorXf first = agent.observe(obs.data(), kObs, firstStep());
+  StepInfo info;
+  double reward = 0;
+  for (int t = 0; t < 2; ++t) {
+    obs = env.step(first, &info);
+    reward += info.reward;
+    agent.observe(obs.data(), kObs, info);
+  }
+  const Eigen::VectorXf reached = asFloat(obs);
+  // A first step now: the sim restarted, the episode is cut two steps into its hold.
+  obs = env.reset(1);
+  const Eigen::VectorXf second = agent.observe(obs.data(), kObs, firstStep());
+  ASSERT_EQ(agent.replay().size(), 1);
+  EXPECT_TRUE(agent.replay().at(0).next_observation == reached);
+  EXPECT_FLOAT_EQ(agent.replay().at(0).reward, static_cast<float>(reward));
+  EXPECT_EQ(agent.interruptedEpisodes(), 1);
+  // The same for a shutdown's cut, one step into the next hold.
+  obs = env.step(second, &info);
+  agent.observe(obs.data(), kObs, info);
+  agent.interruptEpisode();
+  EXPECT_EQ(agent.replay().size(), 2);
+  EXPECT_TRUE(agent.replay().at(1).next_observation == asFloat(obs));
+}
+
+TEST(ActionRepeat, ATakenActionThatDiffersFromTheHeldOneEndsTheHold) {
+  Agent agent(repeatConfig(3));
+  ToyEnv env(9);
+  std::vector<double> obs = env.reset(0);
+  agent.observe(obs.data(), kObs, firstStep());
+  StepInfo info;
+  const Eigen::Vector2f a(0.3f, -0.2f), b(-0.5f, 0.1f);
+  // Steps 1 and 2 by a, then b from step 2 on: the hold of a ends after its one step.
+  agent.setTakenAction(a.data(), kAct);
+  obs = env.step(a, &info);
+  agent.observe(obs.data(), kObs, info);
+  const Eigen::VectorXf reached = asFloat(obs);
+  agent.setTakenAction(a.data(), kAct);  // the same action: the hold goes on
+  EXPECT_EQ(agent.replay().size(), 0);
+  agent.setTakenAction(b.data(), kAct);
+  ASSERT_EQ(agent.replay().size(), 1);
+  EXPECT_EQ(agent.replay().at(0).action, Eigen::VectorXf(a));
+  EXPECT_TRUE(agent.replay().at(0).next_observation == reached);
+  for (int t = 0; t < 3; ++t) {
+    agent.setTakenAction(b.data(), kAct);
+    obs = env.step(b, &info);
+    agent.observe(obs.data(), kObs, info);
+  }
+  // b's three steps, one transition.
+  ASSERT_EQ(agent.replay().size(), 2);
+  EXPECT_EQ(agent.replay().at(1).action, Eigen::VectorXf(b));
+  EXPECT_TRUE(agent.replay().at(1).observation == reached);
 }
 
 TEST(ActionRepeat, ACheckpointListsTheRepeatAndAResumeTakesIt) {

@@ -113,30 +113,36 @@ std::vector<StatisticsRow> runTaken(Agent& agent, ToyEnv& env, int episodes) {
 }
 
 TEST(PipelinedSchedule, RunsLockstepsGradientStepsOnTheSameTransitions) {
-  AgentConfig lockstep_config = pipelinedConfig();
-  lockstep_config.schedule = LearnerSchedule::kLockstep;
-  Agent lockstep(lockstep_config);
-  Agent pipelined(pipelinedConfig());
-  ToyEnv env_a(15), env_b(15);
-  const std::vector<StatisticsRow> a = runTaken(lockstep, env_a, 4);
-  const std::vector<StatisticsRow> b = runTaken(pipelined, env_b, 4);
-  // Episode ends publish every update due: the rows agree to the bit, losses and duals included.
-  ASSERT_EQ(a.size(), b.size());
-  auto same = [](double x, double y) { return (std::isnan(x) && std::isnan(y)) || x == y; };
-  for (size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a[i].gradient_step, b[i].gradient_step) << "row " << i;
-    EXPECT_TRUE(same(a[i].critic_loss, b[i].critic_loss)) << "row " << i;
-    EXPECT_TRUE(same(a[i].temperature, b[i].temperature)) << "row " << i;
+  for (bool normalise : {false, true}) {
+    SCOPED_TRACE(normalise ? "observation_normalization" : "default");
+    AgentConfig config = pipelinedConfig();
+    config.mpo.observation_normalization = normalise;
+    AgentConfig lockstep_config = config;
+    lockstep_config.schedule = LearnerSchedule::kLockstep;
+    Agent lockstep(lockstep_config);
+    Agent pipelined(config);
+    ToyEnv env_a(15), env_b(15);
+    const std::vector<StatisticsRow> a = runTaken(lockstep, env_a, 4);
+    const std::vector<StatisticsRow> b = runTaken(pipelined, env_b, 4);
+    // Episode ends publish every update due: the rows agree to the bit, losses and duals included.
+    ASSERT_EQ(a.size(), b.size());
+    auto same = [](double x, double y) { return (std::isnan(x) && std::isnan(y)) || x == y; };
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].gradient_step, b[i].gradient_step) << "row " << i;
+      EXPECT_TRUE(same(a[i].critic_loss, b[i].critic_loss)) << "row " << i;
+      EXPECT_TRUE(same(a[i].temperature, b[i].temperature)) << "row " << i;
+    }
+    EXPECT_FALSE(std::isnan(a.back().critic_loss));
+    EXPECT_GT(pipelined.gradientSteps(), 10);
+    pipelined.drainUpdates();
+    EXPECT_TRUE(lockstep.learner().policyParameters() == pipelined.learner().policyParameters());
   }
-  EXPECT_FALSE(std::isnan(a.back().critic_loss));
-  EXPECT_GT(pipelined.gradientSteps(), 10);
-  pipelined.drainUpdates();
-  EXPECT_TRUE(lockstep.learner().policyParameters() == pipelined.learner().policyParameters());
 }
 
 TEST(PipelinedSchedule, TheActingPolicyIsOneRoundOfUpdatesBehind) {
-  // Mid-episode, right after a step with an update due, the action is the acting copy's from
-  // before that update; lockstep's is from after it.
+  // Both agents sample from the learner's acting stream in the same order: their actions agree
+  // until the first step with an update due, where lockstep acts after the update and the
+  // pipelined agent before it (its copy takes the update at the next such step).
   AgentConfig config = pipelinedConfig();
   config.mpo.min_replay_size = 10;
   config.mpo.n_step = 1;
@@ -145,18 +151,25 @@ TEST(PipelinedSchedule, TheActingPolicyIsOneRoundOfUpdatesBehind) {
   Agent pipelined(config), lockstep(lockstep_config);
   ToyEnv env(40);
   std::vector<double> obs = env.reset(0);
-  pipelined.observe(obs.data(), kObs, firstStep());
-  lockstep.observe(obs.data(), kObs, firstStep());
+  EXPECT_EQ(pipelined.observe(obs.data(), kObs, firstStep()), lockstep.observe(obs.data(), kObs, firstStep()));
   StepInfo info;
   const Eigen::Vector2f taken(0.2f, -0.1f);
+  bool launched = false;
   while (pipelined.gradientSteps() < 3) {
     pipelined.setTakenAction(taken.data(), kAct);
     lockstep.setTakenAction(taken.data(), kAct);
     obs = env.step(taken, &info);
-    pipelined.observe(obs.data(), kObs, info);
-    lockstep.observe(obs.data(), kObs, info);
+    const Eigen::VectorXf p = pipelined.observe(obs.data(), kObs, info);
+    const Eigen::VectorXf l = lockstep.observe(obs.data(), kObs, info);
     ASSERT_FALSE(info.last);
+    if (!launched && lockstep.gradientSteps() == 0) {
+      EXPECT_EQ(p, l) << "before any update";
+    } else if (!launched) {
+      launched = true;
+      EXPECT_NE(p, l) << "the first step with an update due";
+    }
   }
+  EXPECT_TRUE(launched);
   // gradientSteps() counts published updates: one round behind lockstep's count.
   EXPECT_EQ(lockstep.gradientSteps(), pipelined.gradientSteps() + 1);
   pipelined.drainUpdates();

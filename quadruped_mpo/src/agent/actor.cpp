@@ -88,6 +88,11 @@ void Actor::recordForeign(double reward, bool last) {
   if (!last) adder_.observeFirst(observation_);
 }
 
+void Actor::takeAction(const Eigen::VectorXf& taken) {
+  if (held_steps_ > 0 && taken != action_) flushHold();
+  action_ = taken;
+}
+
 bool Actor::cut() {
   if (!running_) return false;
   flushHold();

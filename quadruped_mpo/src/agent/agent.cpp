@@ -1,6 +1,7 @@
 #include "quadruped_mpo/agent/agent.h"
 
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <stdexcept>
 
@@ -179,7 +180,7 @@ void Agent::setTakenAction(int index, const float* action, int size) {
   }
   const Eigen::Map<const Eigen::VectorXf> taken(action, size);
   requireFiniteVector(taken, config_.mpo.action_dim, "taken action");
-  actor.action() = taken;
+  actor.takeAction(taken);
 }
 
 double Agent::uprightOf(const Eigen::VectorXf& observation) const {
@@ -227,22 +228,31 @@ void Agent::drainUpdates() {
 void Agent::launchUpdatesLocked(std::int64_t due) {
   // Every batch now, from the replay as it is at this step and in lockstep's order of draws.
   if (static_cast<std::int64_t>(pipeline_batches_.size()) < due) pipeline_batches_.resize(static_cast<std::size_t>(due));
-  pipeline_stats_.resize(static_cast<std::size_t>(due));
+  pipeline_stats_.clear();
   for (std::int64_t i = 0; i < due; ++i) replay_.sample(&pipeline_batches_[static_cast<std::size_t>(i)], config_.mpo.batch_size, replay_rng_);
   setObservationMomentsLocked();
   // The worker touches only the learner and these batches; acting uses the acting copy meanwhile.
+  // Each update's statistics are kept as it ends, so that those before a failing one are published.
   pipeline_->launch([this, due] {
     for (std::int64_t i = 0; i < due; ++i) {
-      pipeline_stats_[static_cast<std::size_t>(i)] = learner_.update(pipeline_batches_[static_cast<std::size_t>(i)]);
+      pipeline_stats_.push_back(learner_.update(pipeline_batches_[static_cast<std::size_t>(i)]));
     }
   });
 }
 
 void Agent::finishUpdatesLocked() {
   if (!pipeline_ || !pipeline_->busy()) return;
-  pipeline_->wait();
+  // The updates that ended are published even when a later one threw, as lockstep publishes each
+  // before the next; then the failure goes on to the caller.
+  std::exception_ptr failure;
+  try {
+    pipeline_->wait();
+  } catch (...) {
+    failure = std::current_exception();
+  }
   for (const MpoStatistics& stats : pipeline_stats_) publishUpdate(stats);
   pipeline_stats_.clear();
+  if (failure) std::rethrow_exception(failure);
 }
 
 void Agent::publishUpdate(const MpoStatistics& stats) {

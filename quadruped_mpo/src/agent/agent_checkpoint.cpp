@@ -108,6 +108,10 @@ void Agent::save(const std::string& path) const {
   if (anyRunningLocked()) {
     throw std::logic_error("Agent::save('" + path + "'): an episode is running; save between episodes");
   }
+  // Updates are out only while an episode runs (each episode's end publishes them).
+  if (pipeline_ && pipeline_->busy()) {
+    throw std::logic_error("Agent::save('" + path + "'): pipelined updates are still running; drainUpdates() first");
+  }
   // The learner's own checkpoint, read back as bytes.
   const std::string scratch = learnerScratchPath(path);
   learner_.save(scratch);

@@ -92,6 +92,9 @@ class Actor {
   const Eigen::VectorXf& observation() const { return observation_; }
   // The action returned by the last act() (or one set from a bag).
   Eigen::VectorXf& action() { return action_; }
+  // A bag's action for the next step. One that differs from the held action ends the hold: its
+  // steps so far become a shorter transition, so that every transition holds one action.
+  void takeAction(const Eigen::VectorXf& taken);
 
  private:
   // The next step chooses an action afresh (no steps held, no reward or discount gathered).

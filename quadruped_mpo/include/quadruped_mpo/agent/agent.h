@@ -77,7 +77,8 @@ class Agent {
 
   // Offline data (a recorded bag): the action the robot actually took after the last observe(),
   // which the next step's transition stores instead of the one the agent chose (with action_repeat
-  // k, the one set last before the transition's k-th step). Only inside an
+  // k, a taken action that differs from the held one ends the hold there, as a shorter
+  // transition, so that each transition holds the one action its steps took). Only inside an
   // episode (after a first or middle step, not after a last one); throws std::invalid_argument
   // for a wrong size or a non-finite entry and std::logic_error outside an episode; nothing
   // changes then.
@@ -94,7 +95,9 @@ class Agent {
   bool learnerStep();
   // The pipelined schedule: waits for the updates on the worker and publishes them, so that
   // learner() may be read. No-op in the other schedules and when none are out. Episode ends,
-  // interruptions, save() and load() do it themselves.
+  // interruptions and load() do it themselves (save() runs between episodes, where none are out).
+  // Called mid-episode it is a publication point of its own: the acting copy takes the new
+  // parameters there, so the run from then on differs from one without the call.
   void drainUpdates();
 
   // Pops the oldest statistics row not yet taken (one per finished episode); false when none.
