@@ -113,7 +113,8 @@ class PolicyPlayer {
     if (!msg.last) {
       // A new mean action every action_repeat steps of the episode (the run's, as evaluate holds
       // it), the held one in between.
-      if (msg.first || action_.size() == 0 || msg.step_index % run_.config.agent.action_repeat == 0) {
+      // (A first step has step_index 0; an empty action_ is a player that joined mid-episode.)
+      if (action_.size() == 0 || msg.step_index % run_.config.agent.action_repeat == 0) {
         const Eigen::VectorXf obs = Eigen::Map<const Eigen::VectorXf>(msg.observation.data(), msg.observation.size());
         run_.policy.forward(ws_, obs);
         action_ = ws_.mean.col(0);

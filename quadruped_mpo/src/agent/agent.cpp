@@ -54,9 +54,8 @@ Actor& Agent::actorLocked(int actor) {
                                 std::to_string(kMaxActors) + ")");
   }
   while (static_cast<int>(actors_.size()) <= actor) {
-    actors_.push_back(
-        std::make_unique<Actor>(&replay_, n_step_config_, config_.mpo.action_dim,
-                                                   config_.exploration_correlation, config_.action_repeat));
+    actors_.push_back(std::make_unique<Actor>(&replay_, n_step_config_, config_.mpo.action_dim,
+                                              config_.exploration_correlation, config_.action_repeat));
   }
   return *actors_[static_cast<std::size_t>(actor)];
 }
@@ -167,7 +166,8 @@ void Agent::interruptEpisode() {
 void Agent::interruptLocked(Actor& actor) {
   if (!actor.running()) return;
   finishUpdatesLocked();
-  if (actor.cut()) ++counters_.interrupted_episodes;
+  actor.cut();
+  ++counters_.interrupted_episodes;
 }
 
 void Agent::setTakenAction(const float* action, int size) { setTakenAction(0, action, size); }
@@ -228,7 +228,6 @@ void Agent::drainUpdates() {
 void Agent::launchUpdatesLocked(std::int64_t due) {
   // Every batch now, from the replay as it is at this step and in lockstep's order of draws.
   if (static_cast<std::int64_t>(pipeline_batches_.size()) < due) pipeline_batches_.resize(static_cast<std::size_t>(due));
-  pipeline_stats_.clear();
   for (std::int64_t i = 0; i < due; ++i) replay_.sample(&pipeline_batches_[static_cast<std::size_t>(i)], config_.mpo.batch_size, replay_rng_);
   setObservationMomentsLocked();
   // The worker touches only the learner and these batches; acting uses the acting copy meanwhile.
@@ -241,6 +240,7 @@ void Agent::launchUpdatesLocked(std::int64_t due) {
 }
 
 void Agent::finishUpdatesLocked() {
+  // pipeline_stats_ is empty whenever no work is out: the launch after this wait fills it afresh.
   if (!pipeline_ || !pipeline_->busy()) return;
   // The updates that ended are published even when a later one threw, as lockstep publishes each
   // before the next; then the failure goes on to the caller.
