@@ -46,6 +46,7 @@ set(quadruped_mpo_core_sources
     src/core/mpo_learner.cpp
     src/core/learner_checkpoint.cpp
     src/core/replay_buffer.cpp
+    src/core/sum_tree.cpp
     src/core/n_step_adder.cpp
     src/core/product_precision.cpp
     )
@@ -187,6 +188,9 @@ if(CATKIN_ENABLE_TESTING)
   # The action repeat: held actions, one transition per action, evaluation and checkpoints alike.
   catkin_add_gtest(test_action_repeat test/test_action_repeat.cpp)
   target_link_libraries(test_action_repeat quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
+  # Prioritised replay: the sum tree, draws and weights, restored draws, the agent's priorities.
+  catkin_add_gtest(test_prioritized_replay test/test_prioritized_replay.cpp)
+  target_link_libraries(test_prioritized_replay quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
   # The pipelined schedule: its worker thread, lockstep's updates on it, determinism, checkpoints.
   catkin_add_gtest(test_update_pipeline test/test_update_pipeline.cpp)
   target_link_libraries(test_update_pipeline quadruped_mpo_experiment ${GTEST_MAIN_LIBRARIES})

@@ -30,6 +30,8 @@ TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
   changed.mpo.critic_value_min = -10.0f;
   changed.mpo.critic_value_max = 110.0f;
   changed.mpo.mirror_loss_weight = 0.5f;
+  changed.mpo.priority_exponent = 0.6f;
+  changed.mpo.importance_exponent = 1.0f;
   AgentConfig equivariant = changed;
   equivariant.mpo.condition = Condition::kEquivariant;
   const std::string changed_text = describe(changed) + describe(equivariant);
@@ -45,7 +47,7 @@ TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
     EXPECT_EQ(text.find(line) != std::string::npos, info.listed_at_default) << info.name;
     EXPECT_NE(changed_text.find(line), std::string::npos) << info.name;
   });
-  EXPECT_EQ(fields, 51);  // 45 of MpoConfig, 6 of AgentConfig: a new field is added to the table
+  EXPECT_EQ(fields, 53);  // 47 of MpoConfig, 6 of AgentConfig: a new field is added to the table
 }
 
 // The text of the default config's learner fingerprint (checkpoints compare it line by line): a

@@ -19,6 +19,8 @@ ReplayBufferConfig replayConfig(const MpoConfig& mpo) {
   config.chunk_size = std::min<int64_t>(config.chunk_size, mpo.replay_size);
   // observation_normalization: the learner normalises by the moments of what the replay holds.
   config.track_observation_moments = mpo.observation_normalization;
+  config.priority_exponent = mpo.priority_exponent;
+  config.importance_exponent = mpo.importance_exponent;
   return config;
 }
 
@@ -204,6 +206,7 @@ bool Agent::learnerStep() {
   }
   const MpoStatistics stats = learner_.update(batch_);
   std::lock_guard<std::mutex> lock(mutex_);
+  updatePrioritiesLocked();
   publishUpdate(stats);
   return true;
 }
@@ -212,8 +215,15 @@ bool Agent::learnerStepLocked() {
   if (!replay_.ready()) return false;
   replay_.sample(&batch_, config_.mpo.batch_size, replay_rng_);
   setObservationMomentsLocked();
-  publishUpdate(learner_.update(batch_));
+  const MpoStatistics stats = learner_.update(batch_);
+  updatePrioritiesLocked();
+  publishUpdate(stats);
   return true;
+}
+
+void Agent::updatePrioritiesLocked() {
+  // The batch's new priorities from the update's TD errors (ids evicted meanwhile are left out).
+  if (replay_.prioritized()) replay_.updatePriorities(batch_.id, learner_.tdErrors());
 }
 
 void Agent::setObservationMomentsLocked() {

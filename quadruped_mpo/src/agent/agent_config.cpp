@@ -46,6 +46,12 @@ void AgentConfig::validate() const {
     throw std::invalid_argument("AgentConfig.action_repeat = " + std::to_string(action_repeat) +
                                 " is invalid: must be in [1, " + std::to_string(kMaxActionRepeat) + "]");
   }
+  // The pipelined schedule draws a round's batches before its updates set their priorities.
+  if (mpo.priority_exponent > 0.0f && schedule == LearnerSchedule::kPipelined) {
+    throw std::invalid_argument("AgentConfig.mpo.priority_exponent = " + fieldText(mpo.priority_exponent) +
+                                " is invalid with the pipelined schedule (it draws a round's batches before the "
+                                "updates that set their priorities): use lockstep or free");
+  }
   if (upright_index < -1 || upright_index >= mpo.observation_dim) {
     throw std::invalid_argument("AgentConfig.upright_index = " + std::to_string(upright_index) +
                                 " is invalid: must be -1 (none) or an index of the observation (< " +

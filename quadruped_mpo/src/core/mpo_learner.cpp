@@ -165,6 +165,15 @@ void MpoLearner::validateBatch(const TransitionBatch& batch) const {
   requireFinite(where, "batch.reward", batch.reward, b, 1);
   requireFinite(where, "batch.discount", batch.discount, b, 1);
   requireFinite(where, "batch.next_observation", batch.next_observation, config_.observation_dim, b);
+  if (batch.weight.size() > 0) {
+    requireFinite(where, "batch.weight", batch.weight, b, 1);
+    for (Eigen::Index j = 0; j < b; ++j) {
+      if (!(batch.weight(j) > 0.0f)) {
+        throw std::invalid_argument(std::string(where) + ": batch.weight(" + std::to_string(j) + ") is " +
+                                    std::to_string(batch.weight(j)) + ", not > 0");
+      }
+    }
+  }
   for (Eigen::Index j = 0; j < b; ++j) {
     if (batch.discount(j) < 0.0f || batch.discount(j) > 1.0f) {
       throw std::invalid_argument(std::string(where) + ": batch.discount(" + std::to_string(j) + ") is " +
@@ -250,9 +259,16 @@ void MpoLearner::fitCritic(const TransitionBatch& batch, MpoStatistics& stats) {
     expectedValues<float>(ws.critic.values, ws.critic.probabilities, support);
     stats.q_mean = ws.critic.values.mean();
     stats.critic_loss = categoricalCrossEntropy<float>(ws.grad_q, q, ws.critic_target_distribution);
+    ws.td_errors = ws.targets - ws.critic.values.row(0).head(batch.size()).transpose();
   } else {
     stats.q_mean = q.mean();
     stats.critic_loss = criticLoss<float>(ws.grad_q, q, ws.critic_targets);
+    ws.td_errors = ws.targets - q.row(0).head(batch.size()).transpose();
+  }
+  // Prioritised draws: each column's gradient times its importance weight (the mirrored copies
+  // take their original's), so the expected gradient is the uniform replay's again.
+  if (batch.weight.size() > 0) {
+    for (Eigen::Index k = 0; k < ws.grad_q.cols(); ++k) ws.grad_q.col(k) *= batch.weight(k % batch.size());
   }
   ws.critic_gradient.setZero(s.critic.network().numParameters());
   s.critic.backward(ws.critic_gradient, ws.critic, ws.grad_q);

@@ -18,6 +18,8 @@ constexpr char kMagic[8] = {'Q', 'M', 'P', 'O', 'R', 'P', 'L', '1'};
 constexpr uint32_t kByteOrderMark = 0x01020304u;
 constexpr std::size_t kHeaderBytes = sizeof(kMagic) + sizeof(uint32_t) + 2 * sizeof(int32_t) + 2 * sizeof(int64_t);
 constexpr std::size_t kCrcBytes = sizeof(uint32_t);
+// Added to |TD error| before the exponent: no stored transition's chance falls to 0.
+constexpr double kPriorityOffset = 1e-3;
 
 // The codec's reader over a blob whose length was checked before reading (a short read is a bug).
 quadruped_common::ByteReader blobReader(const std::string& blob, std::size_t begin) {
@@ -58,6 +60,14 @@ void ReplayBufferConfig::validate() const {
   if (chunk_size < 1) {
     throw std::invalid_argument("ReplayBufferConfig.chunk_size must be >= 1, got " + std::to_string(chunk_size));
   }
+  if (!(std::isfinite(priority_exponent) && priority_exponent >= 0.0)) {
+    throw std::invalid_argument("ReplayBufferConfig.priority_exponent must be finite and >= 0, got " +
+                                std::to_string(priority_exponent));
+  }
+  if (!(std::isfinite(importance_exponent) && importance_exponent >= 0.0)) {
+    throw std::invalid_argument("ReplayBufferConfig.importance_exponent must be finite and >= 0, got " +
+                                std::to_string(importance_exponent));
+  }
 }
 
 ReplayBuffer::ReplayBuffer(int observation_size, int action_size, const ReplayBufferConfig& config)
@@ -74,6 +84,7 @@ ReplayBuffer::ReplayBuffer(int observation_size, int action_size, const ReplayBu
   const int64_t chunk_count = (config_.capacity + config_.chunk_size - 1) / config_.chunk_size;
   chunks_.resize(static_cast<std::size_t>(chunk_count));
   if (config_.track_observation_moments) moments_ = ObservationMoments(observation_size);
+  if (prioritized()) priorities_ = SumTree(config_.capacity);
 }
 
 void ReplayBuffer::add(const ConstVector& observation, const ConstVector& action, float reward, float discount,
@@ -101,6 +112,8 @@ void ReplayBuffer::add(const ConstVector& observation, const ConstVector& action
   c.reward[col] = reward;
   c.discount[col] = discount;
   c.next_observation.col(col) = next_observation;
+  // A new transition at the largest priority so far: it is replayed soon at least once.
+  if (prioritized()) priorities_.set(leafOf(total_added_), max_priority_);
   head_ = (head_ + 1) % config_.capacity;
   size_ = std::min(size_ + 1, config_.capacity);
   ++total_added_;
@@ -119,10 +132,19 @@ void ReplayBuffer::sample(TransitionBatch* batch, int batch_size, std::mt19937_6
   batch->reward.resize(batch_size);
   batch->discount.resize(batch_size);
   batch->next_observation.resize(observation_size_, batch_size);
+  batch->id.resize(static_cast<std::size_t>(batch_size));
+  if (prioritized()) {
+    batch->weight.resize(batch_size);
+  } else {
+    batch->weight.resize(0);
+  }
+  const int64_t oldest_id = total_added_ - size_;
   // Draw an age (0 the oldest), not a slot: a deserialized copy, whose ring starts elsewhere, then
   // samples the same transitions from the same seed, so a resumed run repeats the original.
   for (int j = 0; j < batch_size; ++j) {
-    const int64_t slot = slotOf(uniformIndex(rng, size_));
+    const int64_t age = prioritized() ? prioritizedAge(rng) : uniformIndex(rng, size_);
+    batch->id[static_cast<std::size_t>(j)] = oldest_id + age;
+    const int64_t slot = slotOf(age);
     const Chunk& c = chunk(slot);
     const int64_t col = column(slot);
     batch->observation.col(j) = c.observation.col(col);
@@ -131,6 +153,59 @@ void ReplayBuffer::sample(TransitionBatch* batch, int batch_size, std::mt19937_6
     batch->discount[j] = c.discount[col];
     batch->next_observation.col(j) = c.next_observation.col(col);
   }
+  // Importance weights (N P(j))^-beta, over the batch's largest: the rarest draw weighs 1.
+  if (prioritized()) {
+    const double total = priorities_.total();
+    double largest = 0.0;
+    for (int j = 0; j < batch_size; ++j) {
+      const double p = priorities_.leaf(leafOf(batch->id[static_cast<std::size_t>(j)])) / total;
+      const double w = std::pow(static_cast<double>(size_) * p, -config_.importance_exponent);
+      batch->weight[j] = static_cast<float>(w);
+      largest = std::max(largest, w);
+    }
+    batch->weight /= static_cast<float>(largest);
+  }
+}
+
+int64_t ReplayBuffer::prioritizedAge(std::mt19937_64& rng) const {
+  // 53 random bits as a double in [0, 1): portable, as uniformIndex. A roundoff past the last
+  // stored leaf ends at an empty one: draw again.
+  for (;;) {
+    const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    const int64_t leaf = priorities_.find(u * priorities_.total());
+    if (leaf >= 0) return ageOfLeaf(leaf);
+  }
+}
+
+int64_t ReplayBuffer::ageOfLeaf(int64_t leaf) const {
+  // The stored ids are [oldest, total_added_), at most capacity of them: one per leaf.
+  const int64_t oldest_id = total_added_ - size_;
+  return (leaf - leafOf(oldest_id) + config_.capacity) % config_.capacity;
+}
+
+void ReplayBuffer::updatePriorities(const std::vector<int64_t>& id, const Eigen::Ref<const Eigen::VectorXf>& td_error) {
+  if (!prioritized()) throw std::logic_error("ReplayBuffer::updatePriorities: the replay is uniform (priority_exponent 0)");
+  if (static_cast<Eigen::Index>(id.size()) != td_error.size()) {
+    throw std::invalid_argument("ReplayBuffer::updatePriorities: " + std::to_string(id.size()) + " ids for " +
+                                std::to_string(td_error.size()) + " TD errors");
+  }
+  const int64_t oldest_id = total_added_ - size_;
+  for (std::size_t j = 0; j < id.size(); ++j) {
+    const double error = td_error[static_cast<Eigen::Index>(j)];
+    if (id[j] < oldest_id || id[j] >= total_added_ || !std::isfinite(error)) continue;
+    const double p = std::pow(std::abs(error) + kPriorityOffset, config_.priority_exponent);
+    priorities_.set(leafOf(id[j]), p);
+    max_priority_ = std::max(max_priority_, p);
+  }
+}
+
+double ReplayBuffer::priorityAt(int64_t i) const {
+  if (!prioritized()) throw std::logic_error("ReplayBuffer::priorityAt: the replay is uniform (priority_exponent 0)");
+  if (i < 0 || i >= size_) {
+    throw std::out_of_range("ReplayBuffer::priorityAt: index " + std::to_string(i) + " outside [0, " +
+                            std::to_string(size_) + ")");
+  }
+  return priorities_.leaf(leafOf(total_added_ - size_ + i));
 }
 
 Transition ReplayBuffer::at(int64_t i) const {
@@ -161,11 +236,21 @@ void ReplayBuffer::clear() {
   size_ = 0;
   total_added_ = 0;
   if (config_.track_observation_moments) moments_.clear();
+  if (prioritized()) {
+    priorities_.clear();
+    max_priority_ = 1.0;
+  }
 }
 
 std::size_t ReplayBuffer::serializedSize() const {
   const std::size_t record_floats = 2 * static_cast<std::size_t>(observation_size_) + action_size_ + 2;
-  return kHeaderBytes + static_cast<std::size_t>(size_) * record_floats * sizeof(float) + momentsBytes() + kCrcBytes;
+  return kHeaderBytes + static_cast<std::size_t>(size_) * record_floats * sizeof(float) + momentsBytes() +
+         prioritiesBytes() + kCrcBytes;
+}
+
+std::size_t ReplayBuffer::prioritiesBytes() const {
+  if (!prioritized()) return 0;
+  return sizeof(double) + static_cast<std::size_t>(size_) * sizeof(double);
 }
 
 std::size_t ReplayBuffer::momentsBytes() const {
@@ -218,6 +303,17 @@ void ReplayBuffer::serializeTo(std::string* out) const {
     std::memcpy(p, moments_.sum.data(), observation_size_ * sizeof(double));
     p += observation_size_ * sizeof(double);
     std::memcpy(p, moments_.sum_squares.data(), observation_size_ * sizeof(double));
+    p += observation_size_ * sizeof(double);
+  }
+  // The largest priority, then each transition's, oldest first (prioritised only).
+  if (prioritized()) {
+    std::memcpy(p, &max_priority_, sizeof(double));
+    p += sizeof(double);
+    for (int64_t i = 0; i < size_; ++i) {
+      const double leaf = priorityAt(i);
+      std::memcpy(p, &leaf, sizeof(double));
+      p += sizeof(double);
+    }
   }
   const uint32_t crc = quadruped_common::crc32(out->data() + start, out->size() - start);
   out->append(reinterpret_cast<const char*>(&crc), sizeof(crc));
@@ -255,8 +351,10 @@ void ReplayBuffer::deserialize(const std::string& blob) {
                                 std::to_string(size) + " stored (corrupted)");
   }
   const std::size_t record_floats = 2 * static_cast<std::size_t>(observation_size_) + action_size_ + 2;
-  const std::size_t expected =
-      kHeaderBytes + static_cast<std::size_t>(size) * record_floats * sizeof(float) + momentsBytes() + kCrcBytes;
+  const std::size_t priorities_bytes =
+      prioritized() ? sizeof(double) + static_cast<std::size_t>(size) * sizeof(double) : 0;
+  const std::size_t expected = kHeaderBytes + static_cast<std::size_t>(size) * record_floats * sizeof(float) +
+                               momentsBytes() + priorities_bytes + kCrcBytes;
   if (blob.size() != expected) {
     throw std::invalid_argument(where + "blob of " + std::to_string(blob.size()) + " bytes, expected " +
                                 std::to_string(expected) + " for " + std::to_string(size) +
@@ -296,6 +394,22 @@ void ReplayBuffer::deserialize(const std::string& blob) {
                                   " observations for " + std::to_string(size) + " stored (corrupted)");
     }
   }
+  // Each priority at its id's leaf, as the original's tree holds them: the same draws follow.
+  if (prioritized()) {
+    fresh.max_priority_ = records.get<double>("largest priority");
+    if (!(std::isfinite(fresh.max_priority_) && fresh.max_priority_ > 0.0)) {
+      throw std::invalid_argument(where + "largest priority is " + std::to_string(fresh.max_priority_) +
+                                  ", not finite and > 0 (corrupted)");
+    }
+    for (int64_t i = 0; i < size; ++i) {
+      const double leaf = records.get<double>("priorities");
+      if (!(std::isfinite(leaf) && leaf > 0.0)) {
+        throw std::invalid_argument(where + "priority of record " + std::to_string(i) + " is " + std::to_string(leaf) +
+                                    ", not finite and > 0 (corrupted)");
+      }
+      fresh.priorities_.set(fresh.leafOf(total_added - size + i), leaf);
+    }
+  }
   fresh.head_ = size % config_.capacity;
   fresh.size_ = size;
   fresh.total_added_ = total_added;
@@ -304,6 +418,8 @@ void ReplayBuffer::deserialize(const std::string& blob) {
   size_ = fresh.size_;
   total_added_ = fresh.total_added_;
   moments_ = std::move(fresh.moments_);
+  std::swap(priorities_, fresh.priorities_);
+  max_priority_ = fresh.max_priority_;
 }
 
 int64_t ReplayBuffer::slotOf(int64_t i) const {

@@ -174,6 +174,8 @@ class Agent {
   bool learnerStepLocked();
   // observation_normalization: the learner's normaliser from the replay's moments, before an update.
   void setObservationMomentsLocked();
+  // Prioritised replay: the last batch's priorities from the learner's TD errors, after its update.
+  void updatePrioritiesLocked();
   // After an update, under the state lock: the statistics, the counters rows report and the
   // free actors' policy.
   void publishUpdate(const MpoStatistics& stats);

@@ -92,6 +92,11 @@ struct MpoConfig {
   int n_step = 5;
   int replay_size = 1000000;
   int min_replay_size = 1000;
+  // Prioritised replay (replay_buffer.h; Schaul et al. 2016): draws in proportion to
+  // (|TD error| + 1e-3)^priority_exponent, the critic's gradient weighted by
+  // (N P(i))^-importance_exponent over the batch's largest. 0: uniform replay.
+  float priority_exponent = 0.0f;
+  float importance_exponent = 0.4f;
   // Not a setting, and not read by the learner: the fingerprint of every checkpoint lists it
   // (describe()), so it stays, at the value those checkpoints hold. The update ratio is
   // AgentConfig::learner_steps_per_env_step.

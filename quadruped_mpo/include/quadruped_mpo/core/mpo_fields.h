@@ -156,6 +156,16 @@ void forEachMpoField(Config& m, Visitor&& visit) {
                   "(s - mean) / sqrt(var + 1e-4) clipped to [-10, 10] (SimBa's RSNorm), 0|1",
                   FieldCheck::kAny, false},
         m.observation_normalization);
+  visit(FieldInfo{"priority_exponent", nullptr,
+                  "prioritised replay: draws in proportion to (|TD error| + 1e-3)^this (Schaul et al.: 0.6); "
+                  "0: uniform",
+                  FieldCheck::kNonNegative, false},
+        m.priority_exponent);
+  visit(FieldInfo{"importance_exponent", nullptr,
+                  "prioritised replay: the critic's gradient weighted by (N P(i))^-this over the batch's largest "
+                  "(Schaul et al.: 0.4 rising to 1); 0: unweighted",
+                  FieldCheck::kNonNegative, false},
+        m.importance_exponent);
 }
 
 // A field's value as describe() and the command line write it (floats with 9 significant digits,

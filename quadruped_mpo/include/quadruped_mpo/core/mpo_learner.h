@@ -34,6 +34,7 @@ struct MpoStatistics {
   bool reset = false;                // the last layers were reset after this step (MpoConfig::reset_period)
   // mean 0.5 (y - Q(s, a))^2 (over the augmented batch when on); a categorical critic's
   // (critic_atoms >= 2) cross-entropy -mean sum_k target_k log p_k(s, a) to the projected target.
+  // Unweighted: a prioritised batch's importance weights scale the gradient only.
   float critic_loss = 0;
   float policy_loss = 0;             // -mean_j sum_i w_ij [log pi_mu + log pi_sigma]
   float kl_loss = 0;                 // sum_d alpha_d KL_d, mean and stddev parts together
@@ -89,8 +90,13 @@ class MpoLearner {
 
   // One gradient step on batch (any size >= 1). Throws std::invalid_argument naming the field
   // and entry for wrong sizes, non-finite values or a discount outside [0, 1]; nothing changes
-  // then. A non-finite loss or gradient skips the step (see MpoStatistics::skipped).
+  // then. A non-finite loss or gradient skips the step (see MpoStatistics::skipped). A batch with
+  // weights (prioritised replay) scales each column's critic gradient by its weight (> 0).
   MpoStatistics update(const TransitionBatch& batch);
+  // The last update's TD errors y_j - Q(s_j, a_j) of the batch's own columns (not the mirrored
+  // copies), before its step; a categorical critic's in expected values. The priorities of a
+  // prioritised replay.
+  const Eigen::VectorXf& tdErrors() const { return ws_.td_errors; }
 
   // observation_normalization: the normaliser of all four networks (online and target policy and
   // critic) from the moments of the replay's observations, set before every update. In a mirrored
@@ -150,7 +156,7 @@ class MpoLearner {
     // Categorical critic: the sampled actions' mean distribution at s' (atoms x B), its projected
     // n-step target, and that target for the critic batch (repeated for the mirrored copies).
     Eigen::MatrixXf next_distribution, target_distribution, critic_target_distribution;
-    Eigen::VectorXf targets, critic_targets, policy_gradient, critic_gradient, dual_gradient;
+    Eigen::VectorXf targets, critic_targets, policy_gradient, critic_gradient, dual_gradient, td_errors;
     GaussianPolicy<float>::Workspace policy, act, mirror;
     MirrorLoss::Workspace<float> mirror_loss;
     Critic<float>::Workspace critic;

@@ -1,4 +1,6 @@
-// Uniform FIFO replay of n-step transitions in float32, sampled with replacement into a TransitionBatch.
+// FIFO replay of n-step transitions in float32, sampled with replacement into a TransitionBatch:
+// uniformly, or in proportion to priorities from the learner's TD errors (prioritised replay,
+// Schaul et al. 2016) with importance weights.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,6 +11,7 @@
 #include <vector>
 
 #include "quadruped_mpo/core/observation_normalizer.h"
+#include "quadruped_mpo/core/sum_tree.h"
 #include "quadruped_mpo/core/transition_batch.h"
 
 namespace quadruped_mpo {
@@ -21,6 +24,13 @@ struct ReplayBufferConfig {
   int64_t chunk_size = 16384;
   // Keep the running moments of the stored observations (observation_normalization); off: no cost.
   bool track_observation_moments = false;
+  // Prioritised replay: 0 samples uniformly. Above 0, transition i is drawn with probability
+  // p_i / sum p, p_i = (|TD error_i| + 1e-3)^priority_exponent (Schaul et al.'s alpha; theirs 0.6),
+  // a new one at the largest p so far, and the batch carries importance weights
+  // (N P(i))^-importance_exponent over their batch maximum (their beta). Costs a sum tree of
+  // 16 bytes per slot of capacity (16 MB at 1e6), allocated up front.
+  double priority_exponent = 0.0;
+  double importance_exponent = 0.4;
 
   // Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;
@@ -57,7 +67,18 @@ class ReplayBuffer {
   // empty, std::invalid_argument for batch_size < 1. Draws come from rng's raw 64-bit output (not
   // std::uniform_int_distribution), so a seed gives the same batch with every standard library, and
   // pick ages (not ring slots), so a deserialize()d copy gives the same batch as its original.
+  // Prioritised: the draws are in proportion to the priorities instead, and batch->weight holds
+  // the importance weights (empty when uniform). batch->id holds each column's id either way.
   void sample(TransitionBatch* batch, int batch_size, std::mt19937_64& rng) const;
+
+  // Prioritised replay: the priority of each transition id[j] still stored from its TD error
+  // |td_error[j]| (a later entry of the same id wins); ids evicted since their batch was drawn and
+  // non-finite errors are left out. Throws std::logic_error when the replay is uniform,
+  // std::invalid_argument when the sizes differ.
+  void updatePriorities(const std::vector<int64_t>& id, const Eigen::Ref<const Eigen::VectorXf>& td_error);
+  bool prioritized() const { return config_.priority_exponent > 0.0; }
+  // The sampling weight p^alpha of the i-th oldest transition (prioritised replay; tests).
+  double priorityAt(int64_t i) const;
 
   // The i-th stored transition, 0 the oldest; throws std::out_of_range.
   Transition at(int64_t i) const;
@@ -114,6 +135,15 @@ class ReplayBuffer {
   Chunk& writableChunk(int64_t slot);
   const Chunk& chunk(int64_t slot) const { return chunks_[static_cast<size_t>(slot / config_.chunk_size)]; }
   int64_t column(int64_t slot) const { return slot % config_.chunk_size; }
+  // The sum tree's leaf of a transition id: id modulo capacity, so that where the ring's storage
+  // starts (a deserialized copy's starts at 0) does not change the tree or its draws.
+  int64_t leafOf(int64_t id) const { return id % config_.capacity; }
+  // The age (0 the oldest) of the transition at a leaf.
+  int64_t ageOfLeaf(int64_t leaf) const;
+  // Bytes of the priorities in a blob: 0 unless prioritised.
+  std::size_t prioritiesBytes() const;
+  // The prioritised draw of one age, by mass uniform in [0, total).
+  int64_t prioritizedAge(std::mt19937_64& rng) const;
   // Uniform index in [0, n) from the raw generator output, by rejection (unbiased, portable).
   static int64_t uniformIndex(std::mt19937_64& rng, int64_t n);
 
@@ -125,6 +155,8 @@ class ReplayBuffer {
   int64_t size_ = 0;
   int64_t total_added_ = 0;
   ObservationMoments moments_;
+  SumTree priorities_;          // prioritised: p^alpha of every stored transition at leafOf(id)
+  double max_priority_ = 1.0;   // the largest p^alpha set so far: a new transition's
 };
 
 }  // namespace quadruped_mpo
