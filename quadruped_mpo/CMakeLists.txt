@@ -77,6 +77,15 @@ endif()
 add_executable(bench_mpo_step bench/bench_mpo_step.cpp)
 target_link_libraries(bench_mpo_step quadruped_mpo_core)
 install(TARGETS bench_mpo_step RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# The GEMM ceiling of one step: its products alone, through Eigen, oneDNN's and OpenBLAS's sgemm.
+add_executable(bench_gemm_ceiling bench/bench_gemm_ceiling.cpp)
+target_link_libraries(bench_gemm_ceiling quadruped_mpo_core ${CMAKE_DL_LIBS})
+if(DNNL_INCLUDE_DIR AND DNNL_LIBRARY)
+  target_include_directories(bench_gemm_ceiling PRIVATE ${DNNL_INCLUDE_DIR})
+  target_link_libraries(bench_gemm_ceiling ${DNNL_LIBRARY})
+  target_compile_definitions(bench_gemm_ceiling PRIVATE QUADRUPED_HAVE_ONEDNN)
+endif()
+install(TARGETS bench_gemm_ceiling RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Replay throughput at the reference sizes: adds, sampled batches, checkpoint blobs (a program, not a test).
 add_executable(bench_replay_buffer bench/bench_replay_buffer.cpp)

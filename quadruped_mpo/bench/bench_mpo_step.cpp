@@ -128,7 +128,7 @@ std::string usage() {
          "  --batch B,...             batch sizes (256,512)\n"
          "  --threads T,...           thread counts (1,2)\n"
          "  --mode M,...              normal,augmented,mirror_loss,equivariant (all four)\n"
-         "  --precision P,...         float32,bfloat16 (float32)\n"
+         "  --precision P,...         float32,float32_onednn,bfloat16 (float32)\n"
          "  --steps N                 timed steps per row, after 3 warm-up steps (30)\n"
          "  --gemm-peak               Eigen's float GEMM on one thread, 2048^3, best of 5 (GFLOP/s), and exit\n"
          "  --help                    this text\n";
@@ -215,9 +215,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "--precision: %s\n", e.what());
       return 2;
     }
-    const std::string why = quadruped_mpo::bf16Unavailable();
-    if (precision_list.back() == quadruped_mpo::ProductPrecision::kBfloat16 && !why.empty()) {
-      std::fprintf(stderr, "--precision bfloat16: %s\n", why.c_str());
+    const quadruped_mpo::ProductPrecision asked = precision_list.back();
+    const std::string why = asked == quadruped_mpo::ProductPrecision::kBfloat16        ? quadruped_mpo::bf16Unavailable()
+                            : asked == quadruped_mpo::ProductPrecision::kFloat32OneDnn ? quadruped_mpo::oneDnnUnavailable()
+                                                                                        : std::string();
+    if (!why.empty()) {
+      std::fprintf(stderr, "--precision %s: %s\n", precision.c_str(), why.c_str());
       return 2;
     }
   }

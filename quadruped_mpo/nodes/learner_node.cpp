@@ -85,7 +85,7 @@ class LearnerNode {
     try {
       quadruped_mpo::setProductPrecision(quadruped_mpo::parseProductPrecision(config_.matmul_precision));
     } catch (const std::runtime_error& e) {
-      throw std::invalid_argument("parameter ~matmul_precision = bfloat16: " + std::string(e.what()));
+      throw std::invalid_argument("parameter ~matmul_precision = " + config_.matmul_precision + ": " + std::string(e.what()));
     }
     statistics_pub_ = nh_.advertise<quadruped_msgs::LearnerStatistics>("statistics", 100);
     // One channel per sim: its step topic (subscribed first: a paced sim steps on while it

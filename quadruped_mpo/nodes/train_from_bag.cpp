@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
   try {
     quadruped_mpo::setProductPrecision(parsed.experiment.matmul_precision);
   } catch (const std::runtime_error& e) {
-    std::cerr << "train_from_bag: --matmul-precision bfloat16: " << e.what() << "\n";
+    std::cerr << "train_from_bag: --matmul-precision " << quadruped_mpo::productPrecisionName(parsed.experiment.matmul_precision) << ": " << e.what() << "\n";
     return 2;
   }
   try {

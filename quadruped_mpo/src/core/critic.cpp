@@ -2,12 +2,26 @@
 
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "quadruped_mpo/core/equivariant_networks.h"
+#include "quadruped_mpo/core/product_precision.h"
 
 namespace quadruped_mpo {
 
 namespace {
+
+// out += a * b through oneDNN when float32_onednn is set (product_precision.h): the first layer's
+// two parts of the sampled forward. Not bfloat16's: that precision leaves them in float32.
+template <typename S>
+bool oneDnnFloatProduct(MatrixX<S>& out, const ConstMatrixRef<S>& a, const ConstMatrixRef<S>& b) {
+  if constexpr (std::is_same_v<S, float>) {
+    return oneDnnProduct(out, a, false, b, false, true);
+  } else {
+    (void)out, (void)a, (void)b;
+    return false;
+  }
+}
 
 // Both inputs must describe the same states (std::invalid_argument otherwise).
 void requireShapes(const char* what, Eigen::Index obs_rows, Eigen::Index act_rows, int obs_size, int act_size,
@@ -112,10 +126,14 @@ const MatrixX<S>& Critic<S>::networkForwardSampled(Workspace& ws, const ConstMat
   ws.observation_part.resize(w0.rows(), observations.cols());
   ws.observation_part.colwise() = network_.bias(network_.parameters(), 0);
   if (normalizer_.isIdentity()) {
-    ws.observation_part.noalias() += w0.leftCols(observation_size_) * observations;
+    if (!oneDnnFloatProduct<S>(ws.observation_part, w0.leftCols(observation_size_), observations)) {
+      ws.observation_part.noalias() += w0.leftCols(observation_size_) * observations;
+    }
   } else {
     normalizer_.apply<S>(observations, ws.normalized);
-    ws.observation_part.noalias() += w0.leftCols(observation_size_) * ws.normalized;
+    if (!oneDnnFloatProduct<S>(ws.observation_part, w0.leftCols(observation_size_), ws.normalized)) {
+      ws.observation_part.noalias() += w0.leftCols(observation_size_) * ws.normalized;
+    }
   }
   ws.input.resize(action_size_, actions.cols());
   ws.input = actions.array().max(S(-1)).min(S(1));
@@ -125,7 +143,7 @@ const MatrixX<S>& Critic<S>::networkForwardSampled(Workspace& ws, const ConstMat
   for (Eigen::Index j = 0; j < observations.cols(); ++j) {
     pre.middleCols(j * samples_per_state, samples_per_state).colwise() = ws.observation_part.col(j);
   }
-  pre.noalias() += w0.rightCols(action_size_) * ws.input;
+  if (!oneDnnFloatProduct<S>(pre, w0.rightCols(action_size_), ws.input)) pre.noalias() += w0.rightCols(action_size_) * ws.input;
   return network_.forwardFromFirstPreactivation(ws.net);
 }
 

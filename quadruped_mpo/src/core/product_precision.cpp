@@ -7,6 +7,7 @@
 #include <tuple>
 
 #ifdef QUADRUPED_HAVE_ONEDNN
+#include <oneapi/dnnl/dnnl.h>
 #include <oneapi/dnnl/dnnl.hpp>
 #endif
 #ifdef _OPENMP
@@ -18,6 +19,7 @@ namespace quadruped_mpo {
 namespace {
 
 std::atomic<ProductPrecision> g_precision{ProductPrecision::kFloat32};
+std::atomic<std::int64_t> g_onednn_products{0};
 
 #ifdef QUADRUPED_HAVE_ONEDNN
 
@@ -113,6 +115,20 @@ class TeamGuard {
   int saved_ = 1;
 };
 
+// The sizes m, n, k of out (m x n) = op(a) (m x k) * op(b) (k x n); std::invalid_argument naming
+// `where` when the operands do not fit together or into out.
+std::tuple<Eigen::Index, Eigen::Index, Eigen::Index> productShape(const char* where, const MatrixRef<float>& out,
+                                                                  const ConstMatrixRef<float>& a, bool transpose_a,
+                                                                  const ConstMatrixRef<float>& b, bool transpose_b) {
+  const Eigen::Index m = transpose_a ? a.cols() : a.rows();
+  const Eigen::Index k = transpose_a ? a.rows() : a.cols();
+  const Eigen::Index n = transpose_b ? b.rows() : b.cols();
+  if (out.rows() != m || out.cols() != n || (transpose_b ? b.cols() : b.rows()) != k) {
+    throw std::invalid_argument(std::string(where) + ": shapes do not match");
+  }
+  return {m, n, k};
+}
+
 #endif  // QUADRUPED_HAVE_ONEDNN
 
 }  // namespace
@@ -120,11 +136,25 @@ class TeamGuard {
 ProductPrecision parseProductPrecision(const std::string& text) {
   if (text == "float32") return ProductPrecision::kFloat32;
   if (text == "bfloat16") return ProductPrecision::kBfloat16;
-  throw std::invalid_argument("matrix product precision '" + text + "' is not float32 or bfloat16");
+  if (text == "float32_onednn") return ProductPrecision::kFloat32OneDnn;
+  throw std::invalid_argument("matrix product precision '" + text + "' is not float32, float32_onednn or bfloat16");
 }
 
 const char* productPrecisionName(ProductPrecision precision) {
-  return precision == ProductPrecision::kBfloat16 ? "bfloat16" : "float32";
+  switch (precision) {
+    case ProductPrecision::kFloat32: return "float32";
+    case ProductPrecision::kBfloat16: return "bfloat16";
+    case ProductPrecision::kFloat32OneDnn: return "float32_onednn";
+  }
+  return "float32";
+}
+
+std::string oneDnnUnavailable() {
+#ifndef QUADRUPED_HAVE_ONEDNN
+  return "float32_onednn products need oneDNN (Debian: libdnnl-dev), which this build was made without";
+#else
+  return "";
+#endif
 }
 
 std::string bf16Unavailable() {
@@ -140,10 +170,10 @@ std::string bf16Unavailable() {
 }
 
 void setProductPrecision(ProductPrecision precision) {
-  if (precision == ProductPrecision::kBfloat16) {
-    const std::string why = bf16Unavailable();
-    if (!why.empty()) throw std::runtime_error(why);
-  }
+  const std::string why = precision == ProductPrecision::kBfloat16        ? bf16Unavailable()
+                          : precision == ProductPrecision::kFloat32OneDnn ? oneDnnUnavailable()
+                                                                           : std::string();
+  if (!why.empty()) throw std::runtime_error(why);
   g_precision = precision;
 }
 
@@ -155,15 +185,10 @@ bool bf16Product(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool tran
   (void)out, (void)a, (void)transpose_a, (void)b, (void)transpose_b, (void)accumulate;
   return false;
 #else
-  const Eigen::Index m = transpose_a ? a.cols() : a.rows();
-  const Eigen::Index k = transpose_a ? a.rows() : a.cols();
-  const Eigen::Index n = transpose_b ? b.rows() : b.cols();
+  const auto [m, n, k] = productShape("bf16Product", out, a, transpose_a, b, transpose_b);
   // Float32 for small products, views with gaps between columns, or a precision switched off.
   if (g_precision != ProductPrecision::kBfloat16) return false;
   if (std::min({m, n, k}) < kMinBf16ProductSide || out.outerStride() != out.rows()) return false;
-  if (out.rows() != m || out.cols() != n || (transpose_b ? b.cols() : b.rows()) != k) {
-    throw std::invalid_argument("bf16Product: shapes do not match");
-  }
   const int team = teamSize();
   Bf16Context& ctx = context();
   // The kernel of this shape, built on first use with the team oneDNN will run on.
@@ -187,6 +212,33 @@ bool bf16Product(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool tran
                                      {DNNL_ARG_WEIGHTS, kernel.weights_bf16},
                                      {DNNL_ARG_DST, dst}});
   ctx.stream.wait();
+  return true;
+#endif
+}
+
+std::int64_t oneDnnProductCount() { return g_onednn_products.load(std::memory_order_relaxed); }
+
+bool oneDnnProduct(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool transpose_a,
+                   const ConstMatrixRef<float>& b, bool transpose_b, bool accumulate) {
+#ifndef QUADRUPED_HAVE_ONEDNN
+  (void)out, (void)a, (void)transpose_a, (void)b, (void)transpose_b, (void)accumulate;
+  return false;
+#else
+  const auto [m, n, k] = productShape("oneDnnProduct", out, a, transpose_a, b, transpose_b);
+  if (g_precision != ProductPrecision::kFloat32OneDnn) return false;
+  if (std::min(m, n) < kMinOneDnnOutputSide) return false;
+  // One thread always: the learner spreads its chunks over the cores itself, and a fixed team
+  // keeps the kernel's summation order, so the results, whatever Eigen::nbThreads() is.
+  const TeamGuard guard(1);
+  // oneDNN's sgemm is row-major: the column-major out (m x n) is a row-major out^T (n x m) =
+  // op(b)^T op(a)^T, each operand's column-major storage read as its row-major transpose.
+  const dnnl_status_t status =
+      dnnl_sgemm(transpose_b ? 'T' : 'N', transpose_a ? 'T' : 'N', n, m, k, 1.0f, b.data(), b.outerStride(), a.data(),
+                 a.outerStride(), accumulate ? 1.0f : 0.0f, out.data(), out.outerStride());
+  if (status != dnnl_success) {
+    throw std::runtime_error("oneDnnProduct: dnnl_sgemm failed with status " + std::to_string(status));
+  }
+  g_onednn_products.fetch_add(1, std::memory_order_relaxed);
   return true;
 #endif
 }

@@ -15,7 +15,8 @@ constexpr double kLayerNormEpsilon = 1e-5;
 
 // out = weight * in + bias (bias added to every column). The bias is written first and the
 // product accumulated onto it: one pass less than adding it after, and no zeroing of out. Each
-// product goes to bfloat16 when that precision is set (product_precision.h), else to Eigen.
+// product goes to oneDNN (bfloat16 or float32) when that precision is set (product_precision.h),
+// else to Eigen.
 template <typename S>
 void linearForward(MatrixX<S>& out, const ConstMatrixRef<S>& weight, const ConstVectorRef<S>& bias,
                    const ConstMatrixRef<S>& in) {

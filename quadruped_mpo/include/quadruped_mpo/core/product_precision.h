@@ -1,21 +1,27 @@
-// The precision of the networks' large matrix products: float32 (Eigen's, the default) or
-// bfloat16 (inputs rounded to bfloat16, products accumulated in float32: the avx512_bf16
+// How the networks' matrix products run: float32 through Eigen (the default), float32 through
+// oneDNN's sgemm (float32_onednn: other kernels, 1.5x Eigen's speed on one Zen 5 core at the
+// default sizes, bench_gemm_ceiling; results equal to roundoff, not to the bit), or bfloat16
+// (inputs rounded to bfloat16, products accumulated in float32: the avx512_bf16
 // dot-product instructions, through oneDNN's matmul). A process-wide setting, as
 // Eigen::setNbThreads is: train_move --matmul-precision, the learner node's matmul_precision,
 // bench_mpo_step --precision. Only the linear layers' products with every side at least
 // kMinBf16ProductSide go to bfloat16; everything else (LayerNorm, activations, losses, Adam,
-// the acting policy's single columns) stays float32.
+// the acting policy's single columns) stays float32. float32_onednn takes every product whose
+// output has at least kMinOneDnnOutputSide rows and columns (oneDNN's call costs more than
+// Eigen's whole product below that: a critic's one output row).
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "quadruped_mpo/core/eigen_types.h"
 
 namespace quadruped_mpo {
 
-enum class ProductPrecision { kFloat32, kBfloat16 };
+enum class ProductPrecision { kFloat32, kBfloat16, kFloat32OneDnn };
 
-// "float32" | "bfloat16"; anything else throws std::invalid_argument naming the value.
+// "float32" | "float32_onednn" | "bfloat16"; anything else throws std::invalid_argument naming
+// the value.
 ProductPrecision parseProductPrecision(const std::string& text);
 const char* productPrecisionName(ProductPrecision precision);
 
@@ -23,14 +29,19 @@ const char* productPrecisionName(ProductPrecision precision);
 // without avx512_bf16 (oneDNN would emulate it, slower than float32).
 std::string bf16Unavailable();
 
-// Sets the process-wide precision; bfloat16 where bf16Unavailable() is not empty throws
-// std::runtime_error with that reason (the setting is left as it was).
+// Why float32 products through oneDNN cannot run here ("" when they can): a build without it.
+std::string oneDnnUnavailable();
+
+// Sets the process-wide precision; bfloat16 where bf16Unavailable() is not empty, or
+// float32_onednn where oneDnnUnavailable() is not, throws std::runtime_error with that reason
+// (the setting is left as it was).
 void setProductPrecision(ProductPrecision precision);
 ProductPrecision productPrecision();
 
 // Products smaller than this on any side stay float32: oneDNN's per-call cost and the
 // conversions outweigh the gain there.
 constexpr Eigen::Index kMinBf16ProductSide = 32;
+constexpr Eigen::Index kMinOneDnnOutputSide = 8;
 
 // out (+)= op(a) * op(b) in bfloat16 (op: transpose when the flag is set; accumulate: add to out,
 // else overwrite it), on the calling thread's OpenMP team size outside parallel regions and one
@@ -38,6 +49,15 @@ constexpr Eigen::Index kMinBf16ProductSide = 32;
 // small or out is not contiguous: the caller then does it in float32.
 bool bf16Product(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool transpose_a,
                  const ConstMatrixRef<float>& b, bool transpose_b, bool accumulate);
+
+// out (+)= op(a) * op(b) in float32 through oneDNN's sgemm, on one thread (inside the learner's
+// chunks as outside: the results do not depend on the thread count). Returns false, touching
+// nothing, when the precision is not float32_onednn or out is smaller than kMinOneDnnOutputSide
+// on a side.
+bool oneDnnProduct(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool transpose_a,
+                   const ConstMatrixRef<float>& b, bool transpose_b, bool accumulate);
+// Products oneDnnProduct has run in this process (tests and benchmarks see which path ran).
+std::int64_t oneDnnProductCount();
 
 // The layers' entry point: the double instantiation (finite-difference tests) is never bfloat16.
 template <typename S>
@@ -47,8 +67,12 @@ bool reducedPrecisionProduct(MatrixRef<S>, const ConstMatrixRef<S>&, bool, const
 template <>
 inline bool reducedPrecisionProduct<float>(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool transpose_a,
                                            const ConstMatrixRef<float>& b, bool transpose_b, bool accumulate) {
-  return productPrecision() == ProductPrecision::kBfloat16 &&
-         bf16Product(out, a, transpose_a, b, transpose_b, accumulate);
+  switch (productPrecision()) {
+    case ProductPrecision::kFloat32: return false;
+    case ProductPrecision::kBfloat16: return bf16Product(out, a, transpose_a, b, transpose_b, accumulate);
+    case ProductPrecision::kFloat32OneDnn: return oneDnnProduct(out, a, transpose_a, b, transpose_b, accumulate);
+  }
+  return false;
 }
 
 }  // namespace quadruped_mpo
