@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include <dlfcn.h>
+#include <malloc.h>
 
 #include <algorithm>
 #include <chrono>
@@ -174,6 +175,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n%s", e.what(), usage().c_str());
     return 2;
   }
+  // Eigen's GEMM packs its operands into buffers it allocates on each call; above 128 KB (the
+  // wide critics' products) a cold process's malloc maps and trims them each time, page-faulting
+  // them anew, 3.5x the product's time at 512 x 160 x 512. A learner's heap, warm after its first
+  // steps, keeps them (the same environment variables change nothing in bench_mpo_step), so the
+  // heap is kept here too.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   // One thread for every kernel: Eigen's own setting, oneDNN's OpenMP team, OpenBLAS's pool.
   Eigen::setNbThreads(1);
 #ifdef _OPENMP
@@ -195,8 +203,14 @@ int main(int argc, char** argv) {
   std::printf("%-38s %5s %5s %5s %3s %3s %5s %9s %9s %9s %9s\n", "product", "m", "n", "k", "tA", "tB", "count",
               "MFLOP", "Eigen us", "oneDNN us", "OpenBLAS", "best");
 
+  // Each kernel's peak first: one 2048^3 product, the figure the step's shares are taken of.
+  std::vector<Product> products{{"peak: 2048^3 (not a step's)", 2048, 2048, 2048, false, false, 1}};
+  const std::vector<Product> step = stepProducts(config);
+  products.insert(products.end(), step.begin(), step.end());
   double flop = 0, eigen_total = 0, best_total = 0, dnnl_total = 0, openblas_total = 0;
-  for (const Product& p : stepProducts(config)) {
+  for (std::size_t index = 0; index < products.size(); ++index) {
+    const Product& p = products[index];
+    const bool peak = index == 0;
     // Column-major operands as the layers hold them: op(a) is m x k, op(b) is k x n.
     const Eigen::MatrixXf a = p.transpose_a ? Eigen::MatrixXf::Random(p.k, p.m) : Eigen::MatrixXf::Random(p.m, p.k);
     const Eigen::MatrixXf b = p.transpose_b ? Eigen::MatrixXf::Random(p.n, p.k) : Eigen::MatrixXf::Random(p.k, p.n);
@@ -229,6 +243,12 @@ int main(int argc, char** argv) {
     double best = eigen;
     if (dnnl > 0) best = std::min(best, dnnl);
     if (blas > 0) best = std::min(best, blas);
+    if (peak) {
+      std::printf("%-38s %5d %5d %5d %3s %3s %5s %9s %9.1f %9.1f %9.1f  GFLOP/s\n", p.what.c_str(), p.m, p.n, p.k, "", "",
+                  "", "", p.flop() / eigen / 1e9, dnnl > 0 ? p.flop() / dnnl / 1e9 : 0.0,
+                  blas > 0 ? p.flop() / blas / 1e9 : 0.0);
+      continue;
+    }
     flop += p.flop();
     eigen_total += eigen * p.count;
     dnnl_total += dnnl * p.count;

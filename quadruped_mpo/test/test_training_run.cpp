@@ -137,7 +137,8 @@ TEST(TrainingRun, AFreshRunWritesItsFilesAndOneDoneMarker) {
                              {"environment_step_budget", "100"},
                              {"gradient_step_budget", "0"},
                              {"checkpoint_every_steps", "30"},
-                             {"schedule", "lockstep"}};
+                             {"schedule", "lockstep"},
+                             {"matmul_precision", "float32"}};
   EXPECT_EQ(runSettingsOf(settings, RunFiles::kSettings), expected);
   // The done marker: the common keys, then the driver's.
   const auto done = keyValues(dir + "/" + RunFiles::kDone);

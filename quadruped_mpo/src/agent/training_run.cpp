@@ -1,5 +1,7 @@
 #include "quadruped_mpo/agent/training_run.h"
 
+#include "quadruped_mpo/core/product_precision.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -148,12 +150,14 @@ bool TrainingRun::open() {
 }
 
 std::string TrainingRun::settingsText() const {
-  // The driver's settings, then the shell's own and the schedule, which every driver has.
+  // The driver's settings, then the shell's own, the schedule and the process's matrix products
+  // (product_precision.h), which every driver has.
   RunSettings run = config_.settings;
   run.insert(run.end(), {{"environment_step_budget", std::to_string(config_.environment_step_budget)},
                          {"gradient_step_budget", std::to_string(config_.gradient_step_budget)},
                          {"checkpoint_every_steps", std::to_string(config_.checkpoint_every_steps)},
-                         {"schedule", toString(agent_->config().schedule)}});
+                         {"schedule", toString(agent_->config().schedule)},
+                         {"matmul_precision", productPrecisionName(productPrecision())}});
   return quadruped_mpo::settingsText(agent_->config(), run);
 }
 
