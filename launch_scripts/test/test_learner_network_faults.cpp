@@ -329,8 +329,11 @@ TEST_F(NetworkFaults, CtrlCWhileTheRemoteSimIsOutOfReachStillSavesAndExits) {
   if (HasFatalFailure()) return;
   midEpisode();
   ASSERT_TRUE(shell("ip -n " + ns_b_ + " link set " + veth_b_ + " down")) << readText(dir_ + "/shell.log");
-  // simb given up, its reset running or failing: then Ctrl-C on host A.
-  sleepSeconds(2 * kAnswerTimeout + 2.0);
+  // simb given up (the learner says its episode ended as interrupted: two answer timeouts, later
+  // on a loaded machine), its reset running or failing: then Ctrl-C on host A.
+  const double deadline = wallNow() + 2 * kAnswerTimeout + 30.0;
+  while (!learnerSaid("ends there as interrupted") && wallNow() < deadline) sleepSeconds(0.2);
+  sleepSeconds(2.0);
   processes_[train_].stop();
   ASSERT_TRUE(shell("ip -n " + ns_b_ + " link set " + veth_b_ + " up")) << readText(dir_ + "/shell.log");
   const std::map<std::string, std::string> done = readKeyValues(out_ + "/done");
