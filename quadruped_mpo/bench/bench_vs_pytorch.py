@@ -5,7 +5,7 @@ PyTorch's (shared/bench/torch_mpo_step.py), interleaved, with every thread pool 
     bench_vs_pytorch.py [--runs 10] [--batches 256,512] [--steps 20] [--cpus 0,1]
                         [--bench devel/lib/quadruped_mpo/bench_mpo_step]
                         [--torch-script ../shared/bench/torch_mpo_step.py] [--markdown FILE]
-                        [--bfloat16] [--no-torch]
+                        [--bfloat16] [--no-torch] [--precision float32|float32_onednn]
 
 What it measures, each figure as min / median / max over --runs runs:
 - one thread, per batch size: bench_mpo_step (normal) and the PyTorch step, alternately (run r of
@@ -22,7 +22,9 @@ What it measures, each figure as min / median / max over --runs runs:
   their rates over one process's alone);
 - with --bfloat16: bench_mpo_step --precision bfloat16 against float32, interleaved, on 1 and 2
   threads (the avx512_bf16 products of product_precision.h; needs such a CPU);
-- --no-torch leaves out PyTorch and the two-thread table (the bfloat16 table alone, quickly).
+- --no-torch leaves out PyTorch and the two-thread table (the bfloat16 table alone, quickly);
+- --precision float32_onednn: the project's step (against PyTorch and on two threads) with its
+  float32 products through oneDNN's sgemm, and its peak oneDNN's (bench_gemm_ceiling's 2048^3 row).
 The machine should be otherwise idle: the script cannot tell a busy machine from a slow one, but it
 prints the load average before and after.
 """
@@ -135,6 +137,8 @@ def main():
     parser.add_argument("--markdown", help="also write the table to this file")
     parser.add_argument("--bfloat16", action="store_true", help="also bfloat16 products against float32")
     parser.add_argument("--no-torch", action="store_true", help="no PyTorch rows and no two-thread table")
+    parser.add_argument("--precision", default="float32", choices=("float32", "float32_onednn"),
+                        help="the project's float32 products: Eigen's (float32) or oneDNN's sgemm")
     parser.add_argument("--policy-layers", help="policy hidden sizes A,B,... (default: the default preset's, from "
                         "bench_mpo_step --help)")
     parser.add_argument("--critic-layers", help="critic hidden sizes (default: the default preset's)")
@@ -160,7 +164,7 @@ def main():
     policy, critic = tuple(split_sizes(sizes["policy_layers"])), tuple(split_sizes(sizes["critic_layers"]))
     samples = int(sizes["num_samples"])
     gflop = lambda b: step_gflop(b, samples=samples, policy=policy, critic=critic)
-    ours = lambda b, t, p="float32": [args.bench, "--mode", "normal", "--batch", str(b), "--threads", str(t),
+    ours = lambda b, t, p=args.precision: [args.bench, "--mode", "normal", "--batch", str(b), "--threads", str(t),
                                       "--steps", str(args.steps), "--precision", p,
                                       "--policy-layers", sizes["policy_layers"], "--critic-layers", sizes["critic_layers"],
                                       "--num-samples", str(samples)]
@@ -177,6 +181,15 @@ def main():
         blas_peak = openblas_sgemm_peak(cpus[0])
     eigen_peak = float(re.search(r"([0-9.]+) GFLOP/s", run([args.bench, "--gemm-peak"], cpus[0])).group(1))
     peak = eigen_peak if args.no_torch else max(blas_peak, eigen_peak)
+    onednn_peak = None
+    if args.precision == "float32_onednn":
+        # bench_gemm_ceiling's first row: each kernel's 2048^3 rate, oneDNN's second.
+        ceiling = os.path.join(os.path.dirname(args.bench), "bench_gemm_ceiling")
+        found = re.search(r"peak: 2048\^3.*?([0-9.]+)\s+([0-9.]+)\s+([0-9.]+)\s+GFLOP/s", run([ceiling], cpus[0]))
+        if not found:
+            sys.exit("bench_vs_pytorch: no peak row in the output of %s" % ceiling)
+        onednn_peak = float(found.group(2))
+        peak = max(peak, onednn_peak)
 
     rows, two, low = [], [], []
     for b in batches if args.bfloat16 else []:
@@ -213,7 +226,8 @@ def main():
               (b, fmt(one), fmt(both), fmt(pair_sum)), flush=True)
 
     flags = " ".join(f for f, on in (("--bfloat16", args.bfloat16), ("--no-torch", args.no_torch),
-                                      ("--reference", args.reference)) if on)
+                                      ("--reference", args.reference),
+                                      ("--precision float32_onednn", args.precision == "float32_onednn")) if on)
     lines = [
         "Measured %s by `quadruped_mpo/bench/bench_vs_pytorch.py --runs %d --steps %d%s` (load average %.2f before, "
         "%.2f after). Networks: policy %s, critic %s, N %d, normal MPO; "
@@ -223,12 +237,13 @@ def main():
                                         sizes["policy_layers"], sizes["critic_layers"], samples, args.runs),
         "",
     ]
+    onednn_text = ", oneDNN %.1f GFLOP/s" % onednn_peak if onednn_peak is not None else ""
     if args.no_torch:
-        lines += ["One core's sgemm peak: Eigen %.1f GFLOP/s." % eigen_peak]
+        lines += ["One core's sgemm peak: Eigen %.1f GFLOP/s%s." % (eigen_peak, onednn_text)]
     else:
         lines += [
-            "OpenBLAS kernel (PyTorch's BLAS): %s. One core's sgemm peak: OpenBLAS %.1f GFLOP/s, Eigen %.1f GFLOP/s." %
-            (kernel, blas_peak, eigen_peak),
+            "OpenBLAS kernel (PyTorch's BLAS): %s. One core's sgemm peak: OpenBLAS %.1f GFLOP/s, Eigen %.1f GFLOP/s%s." %
+            (kernel, blas_peak, eigen_peak, onednn_text),
             "",
             "| batch | project, steps/s | PyTorch, steps/s | ratio to PyTorch's median | ratio to PyTorch's best | "
             "GFLOP per step | project GFLOP/s (median) | share of the sgemm peak |",
