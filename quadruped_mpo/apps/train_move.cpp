@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   try {
     quadruped_mpo::setProductPrecision(parsed.matmul_precision);
   } catch (const std::runtime_error& e) {
-    std::cerr << "train_move: --matmul-precision bfloat16: " << e.what() << "\n";
+    std::cerr << "train_move: --matmul-precision " << quadruped_mpo::productPrecisionName(parsed.matmul_precision) << ": " << e.what() << "\n";
     return 2;
   }
   try {

@@ -120,13 +120,19 @@ TEST(PrioritizedReplay, NewTransitionsTakeTheLargestPriorityAndEvictedIdsAreSkip
   EXPECT_THROW(replay.updatePriorities({4, 5}, Eigen::VectorXf::Zero(1)), std::invalid_argument);
   ReplayBuffer uniform = numberedReplay(4, 2, 0.0);
   EXPECT_THROW(uniform.updatePriorities({0}, Eigen::VectorXf::Zero(1)), std::logic_error);
-  ReplayBufferConfig bad;
-  bad.priority_exponent = -1;
-  try {
-    bad.validate();
-    ADD_FAILURE() << "accepted a negative priority_exponent";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("priority_exponent"), std::string::npos) << e.what();
+  // Exponents outside [0, 1] are refused by name (above 1 the priorities could overflow the sum).
+  for (double value : {-1.0, 1.5, static_cast<double>(NAN)}) {
+    ReplayBufferConfig bad;
+    bad.priority_exponent = value;
+    try {
+      bad.validate();
+      ADD_FAILURE() << "accepted priority_exponent " << value;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("priority_exponent must be in [0, 1]"), std::string::npos) << e.what();
+    }
+    bad.priority_exponent = 0.6;
+    bad.importance_exponent = value;
+    EXPECT_THROW(bad.validate(), std::invalid_argument) << "importance_exponent " << value;
   }
 }
 
@@ -195,6 +201,24 @@ TEST(PrioritizedReplay, TheLearnersTdErrorsAreTheTargetsMinusTheCriticBeforeItsS
   // Discount 0: the target is the reward.
   ASSERT_EQ(learner.tdErrors().size(), 16);
   EXPECT_TRUE(learner.tdErrors().isApprox(batch.reward - before, 1e-5f));
+}
+
+TEST(PrioritizedReplay, ACategoricalCriticsTdErrorsAreAgainstTheTargetClippedToItsSupport) {
+  testing::singleThread();
+  const testing::Bandit task = testing::linearBandit();
+  MpoConfig config = testing::smallConfig(task);
+  config.critic_atoms = 11;
+  config.critic_value_min = -1.0f;
+  config.critic_value_max = 100.0f;
+  MpoLearner learner(config);
+  std::mt19937_64 data(4);
+  const TransitionBatch batch = testing::banditBatch(task, 16, data);  // rewards -||a - f(s)||^2, some below -1
+  ASSERT_LT(batch.reward.minCoeff(), -1.0f);
+  Critic<float>::Workspace ws;
+  const Eigen::VectorXf before = learner.critic().values(ws, batch.observation, batch.action).row(0).transpose();
+  learner.update(batch);
+  // Discount 0: the target is the reward, clipped to [-1, 100] as the projection clips it.
+  EXPECT_TRUE(learner.tdErrors().isApprox(batch.reward.cwiseMax(-1.0f) - before, 1e-5f));
 }
 
 TEST(PrioritizedReplay, WeightsScaleTheCriticStepAndUnitWeightsChangeNothing) {

@@ -6,6 +6,7 @@
 // elsewhere those tests are skipped, saying why, and the refusal is tested instead.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "quadruped_mpo/experiment/experiment_arguments.h"
@@ -240,6 +241,16 @@ TEST_F(OneDnnProducts, EveryTransposeAndAccumulationAgreesWithEigenToRoundoff) {
       }
     }
   }
+}
+
+// Without accumulation the output's old contents are never read (a freshly resized gradient
+// buffer may hold anything, NaN included).
+TEST_F(OneDnnProducts, AnOverwrittenOutputsOldNansDoNotReachTheProduct) {
+  const Mf a = randomFloat(32, 24, 1), b = randomFloat(24, 40, 2);
+  Mf out = Mf::Constant(32, 40, std::numeric_limits<float>::quiet_NaN());
+  ASSERT_TRUE(oneDnnProduct(out, a, false, b, false, false));
+  EXPECT_TRUE(out.allFinite());
+  EXPECT_LT(relativeError(out, a * b), 1e-6);
 }
 
 TEST_F(OneDnnProducts, OutputsWithASideUnderEightStayWithEigen) {

@@ -259,14 +259,17 @@ void MpoLearner::fitCritic(const TransitionBatch& batch, MpoStatistics& stats) {
     expectedValues<float>(ws.critic.values, ws.critic.probabilities, support);
     stats.q_mean = ws.critic.values.mean();
     stats.critic_loss = categoricalCrossEntropy<float>(ws.grad_q, q, ws.critic_target_distribution);
-    ws.td_errors = ws.targets - ws.critic.values.row(0).head(batch.size()).transpose();
+    // Against the target clipped to the support, as the projection the critic learns clips it.
+    ws.td_errors = ws.targets.cwiseMax(static_cast<float>(support.value_min)).cwiseMin(static_cast<float>(support.value_max)) -
+                   ws.critic.values.row(0).head(batch.size()).transpose();
   } else {
     stats.q_mean = q.mean();
     stats.critic_loss = criticLoss<float>(ws.grad_q, q, ws.critic_targets);
     ws.td_errors = ws.targets - q.row(0).head(batch.size()).transpose();
   }
   // Prioritised draws: each column's gradient times its importance weight (the mirrored copies
-  // take their original's), so the expected gradient is the uniform replay's again.
+  // take their original's): the critic's correction for the skewed draws, full at
+  // importance_exponent 1 up to the batch's scale; the policy and dual steps see the skewed states.
   if (batch.weight.size() > 0) {
     for (Eigen::Index k = 0; k < ws.grad_q.cols(); ++k) ws.grad_q.col(k) *= batch.weight(k % batch.size());
   }

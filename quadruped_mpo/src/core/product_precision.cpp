@@ -153,6 +153,12 @@ std::string oneDnnUnavailable() {
 #ifndef QUADRUPED_HAVE_ONEDNN
   return "float32_onednn products need oneDNN (Debian: libdnnl-dev), which this build was made without";
 #else
+  // One thread per product is held through OpenMP (TeamGuard): a oneDNN on another CPU runtime
+  // (TBB, a thread pool) would spread each product over every core.
+  if (dnnl_version()->cpu_runtime != DNNL_RUNTIME_OMP) {
+    return "float32_onednn products need a oneDNN built on OpenMP (its thread count is held at one per "
+           "product); this one uses another CPU runtime";
+  }
   return "";
 #endif
 }

@@ -60,12 +60,14 @@ void ReplayBufferConfig::validate() const {
   if (chunk_size < 1) {
     throw std::invalid_argument("ReplayBufferConfig.chunk_size must be >= 1, got " + std::to_string(chunk_size));
   }
-  if (!(std::isfinite(priority_exponent) && priority_exponent >= 0.0)) {
-    throw std::invalid_argument("ReplayBufferConfig.priority_exponent must be finite and >= 0, got " +
+  // Both in [0, 1] (Schaul et al.'s ranges): every priority then lies in [1e-3, 3.5e38], so
+  // their sum over 2^34 slots stays finite and every stored transition can be drawn.
+  if (!(priority_exponent >= 0.0 && priority_exponent <= 1.0)) {
+    throw std::invalid_argument("ReplayBufferConfig.priority_exponent must be in [0, 1], got " +
                                 std::to_string(priority_exponent));
   }
-  if (!(std::isfinite(importance_exponent) && importance_exponent >= 0.0)) {
-    throw std::invalid_argument("ReplayBufferConfig.importance_exponent must be finite and >= 0, got " +
+  if (!(importance_exponent >= 0.0 && importance_exponent <= 1.0)) {
+    throw std::invalid_argument("ReplayBufferConfig.importance_exponent must be in [0, 1], got " +
                                 std::to_string(importance_exponent));
   }
 }
@@ -156,14 +158,16 @@ void ReplayBuffer::sample(TransitionBatch* batch, int batch_size, std::mt19937_6
   // Importance weights (N P(j))^-beta, over the batch's largest: the rarest draw weighs 1.
   if (prioritized()) {
     const double total = priorities_.total();
+    // In double, divided before the cast: no ratio of priorities overflows a float on the way.
+    std::vector<double>& weights = weight_scratch_;
+    weights.resize(static_cast<std::size_t>(batch_size));
     double largest = 0.0;
     for (int j = 0; j < batch_size; ++j) {
       const double p = priorities_.leaf(leafOf(batch->id[static_cast<std::size_t>(j)])) / total;
-      const double w = std::pow(static_cast<double>(size_) * p, -config_.importance_exponent);
-      batch->weight[j] = static_cast<float>(w);
-      largest = std::max(largest, w);
+      weights[static_cast<std::size_t>(j)] = std::pow(static_cast<double>(size_) * p, -config_.importance_exponent);
+      largest = std::max(largest, weights[static_cast<std::size_t>(j)]);
     }
-    batch->weight /= static_cast<float>(largest);
+    for (int j = 0; j < batch_size; ++j) batch->weight[j] = static_cast<float>(weights[static_cast<std::size_t>(j)] / largest);
   }
 }
 

@@ -158,13 +158,13 @@ void forEachMpoField(Config& m, Visitor&& visit) {
         m.observation_normalization);
   visit(FieldInfo{"priority_exponent", nullptr,
                   "prioritised replay: draws in proportion to (|TD error| + 1e-3)^this (Schaul et al.: 0.6); "
-                  "0: uniform",
-                  FieldCheck::kNonNegative, false},
+                  "0: uniform, at most 1",
+                  FieldCheck::kUnitClosed, false},
         m.priority_exponent);
   visit(FieldInfo{"importance_exponent", nullptr,
                   "prioritised replay: the critic's gradient weighted by (N P(i))^-this over the batch's largest "
-                  "(Schaul et al.: 0.4 rising to 1); 0: unweighted",
-                  FieldCheck::kNonNegative, false},
+                  "(Schaul et al.: 0.4 rising to 1); 0: unweighted, 1: the full correction",
+                  FieldCheck::kUnitClosed, false},
         m.importance_exponent);
 }
 

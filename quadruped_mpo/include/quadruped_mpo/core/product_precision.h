@@ -29,7 +29,9 @@ const char* productPrecisionName(ProductPrecision precision);
 // without avx512_bf16 (oneDNN would emulate it, slower than float32).
 std::string bf16Unavailable();
 
-// Why float32 products through oneDNN cannot run here ("" when they can): a build without it.
+// Why float32 products through oneDNN cannot run here ("" when they can): a build without it, or
+// a oneDNN on a CPU runtime other than OpenMP. Its kernels depend on the CPU's instruction set, as
+// Eigen's do: a run is deterministic on one CPU, not across CPUs.
 std::string oneDnnUnavailable();
 
 // Sets the process-wide precision; bfloat16 where bf16Unavailable() is not empty, or
@@ -53,7 +55,7 @@ bool bf16Product(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool tran
 // out (+)= op(a) * op(b) in float32 through oneDNN's sgemm, on one thread (inside the learner's
 // chunks as outside: the results do not depend on the thread count). Returns false, touching
 // nothing, when the precision is not float32_onednn or out is smaller than kMinOneDnnOutputSide
-// on a side.
+// on a side; throws std::invalid_argument (as bf16Product) when the shapes do not fit together.
 bool oneDnnProduct(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool transpose_a,
                    const ConstMatrixRef<float>& b, bool transpose_b, bool accumulate);
 // Products oneDnnProduct has run in this process (tests and benchmarks see which path ran).

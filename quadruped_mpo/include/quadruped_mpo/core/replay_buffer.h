@@ -24,11 +24,12 @@ struct ReplayBufferConfig {
   int64_t chunk_size = 16384;
   // Keep the running moments of the stored observations (observation_normalization); off: no cost.
   bool track_observation_moments = false;
-  // Prioritised replay: 0 samples uniformly. Above 0, transition i is drawn with probability
-  // p_i / sum p, p_i = (|TD error_i| + 1e-3)^priority_exponent (Schaul et al.'s alpha; theirs 0.6),
-  // a new one at the largest p so far, and the batch carries importance weights
-  // (N P(i))^-importance_exponent over their batch maximum (their beta). Costs a sum tree of
-  // 16 bytes per slot of capacity (16 MB at 1e6), allocated up front.
+  // Prioritised replay: 0 samples uniformly. Above 0 (at most 1), transition i is drawn with
+  // probability p_i / sum p, p_i = (|TD error_i| + 1e-3)^priority_exponent (Schaul et al.'s
+  // alpha; theirs 0.6), a new one at the largest p so far (1 before any larger), and the batch
+  // carries importance weights (N P(i))^-importance_exponent over their batch maximum (their
+  // beta, in [0, 1]). Costs a sum tree of 16 bytes per slot of the capacity rounded up to a power
+  // of two (16 MB at 1e6, 32 MB just above 2^20), allocated up front.
   double priority_exponent = 0.0;
   double importance_exponent = 0.4;
 
@@ -156,7 +157,8 @@ class ReplayBuffer {
   int64_t total_added_ = 0;
   ObservationMoments moments_;
   SumTree priorities_;          // prioritised: p^alpha of every stored transition at leafOf(id)
-  double max_priority_ = 1.0;   // the largest p^alpha set so far: a new transition's
+  double max_priority_ = 1.0;   // the largest p^alpha set so far, from 1: a new transition's
+  mutable std::vector<double> weight_scratch_;  // sample()'s importance weights before scaling
 };
 
 }  // namespace quadruped_mpo
