@@ -215,10 +215,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "--precision: %s\n", e.what());
       return 2;
     }
-    const quadruped_mpo::ProductPrecision asked = precision_list.back();
-    const std::string why = asked == quadruped_mpo::ProductPrecision::kBfloat16        ? quadruped_mpo::bf16Unavailable()
-                            : asked == quadruped_mpo::ProductPrecision::kFloat32OneDnn ? quadruped_mpo::oneDnnUnavailable()
-                                                                                        : std::string();
+    const std::string why = quadruped_mpo::precisionUnavailable(precision_list.back());
     if (!why.empty()) {
       std::fprintf(stderr, "--precision %s: %s\n", precision.c_str(), why.c_str());
       return 2;

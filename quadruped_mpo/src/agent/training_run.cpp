@@ -1,7 +1,5 @@
 #include "quadruped_mpo/agent/training_run.h"
 
-#include "quadruped_mpo/core/product_precision.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +13,7 @@
 
 #include "quadruped_common/atomic_file.h"
 #include "quadruped_common/csv_writer.h"
+#include "quadruped_mpo/core/product_precision.h"
 
 namespace quadruped_mpo {
 

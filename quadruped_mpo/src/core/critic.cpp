@@ -125,15 +125,10 @@ const MatrixX<S>& Critic<S>::networkForwardSampled(Workspace& ws, const ConstMat
   // into each of its samples' columns, the second accumulated onto it.
   ws.observation_part.resize(w0.rows(), observations.cols());
   ws.observation_part.colwise() = network_.bias(network_.parameters(), 0);
-  if (normalizer_.isIdentity()) {
-    if (!oneDnnFloatProduct<S>(ws.observation_part, w0.leftCols(observation_size_), observations)) {
-      ws.observation_part.noalias() += w0.leftCols(observation_size_) * observations;
-    }
-  } else {
-    normalizer_.apply<S>(observations, ws.normalized);
-    if (!oneDnnFloatProduct<S>(ws.observation_part, w0.leftCols(observation_size_), ws.normalized)) {
-      ws.observation_part.noalias() += w0.leftCols(observation_size_) * ws.normalized;
-    }
+  if (!normalizer_.isIdentity()) normalizer_.apply<S>(observations, ws.normalized);
+  const ConstMatrixRef<S> states = normalizer_.isIdentity() ? observations : ConstMatrixRef<S>(ws.normalized);
+  if (!oneDnnFloatProduct<S>(ws.observation_part, w0.leftCols(observation_size_), states)) {
+    ws.observation_part.noalias() += w0.leftCols(observation_size_) * states;
   }
   ws.input.resize(action_size_, actions.cols());
   ws.input = actions.array().max(S(-1)).min(S(1));

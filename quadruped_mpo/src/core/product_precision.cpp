@@ -175,10 +175,17 @@ std::string bf16Unavailable() {
 #endif
 }
 
+std::string precisionUnavailable(ProductPrecision precision) {
+  switch (precision) {
+    case ProductPrecision::kFloat32: return "";
+    case ProductPrecision::kBfloat16: return bf16Unavailable();
+    case ProductPrecision::kFloat32OneDnn: return oneDnnUnavailable();
+  }
+  return "";
+}
+
 void setProductPrecision(ProductPrecision precision) {
-  const std::string why = precision == ProductPrecision::kBfloat16        ? bf16Unavailable()
-                          : precision == ProductPrecision::kFloat32OneDnn ? oneDnnUnavailable()
-                                                                           : std::string();
+  const std::string why = precisionUnavailable(precision);
   if (!why.empty()) throw std::runtime_error(why);
   g_precision = precision;
 }

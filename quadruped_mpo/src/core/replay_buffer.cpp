@@ -249,12 +249,12 @@ void ReplayBuffer::clear() {
 std::size_t ReplayBuffer::serializedSize() const {
   const std::size_t record_floats = 2 * static_cast<std::size_t>(observation_size_) + action_size_ + 2;
   return kHeaderBytes + static_cast<std::size_t>(size_) * record_floats * sizeof(float) + momentsBytes() +
-         prioritiesBytes() + kCrcBytes;
+         prioritiesBytes(size_) + kCrcBytes;
 }
 
-std::size_t ReplayBuffer::prioritiesBytes() const {
+std::size_t ReplayBuffer::prioritiesBytes(int64_t transitions) const {
   if (!prioritized()) return 0;
-  return sizeof(double) + static_cast<std::size_t>(size_) * sizeof(double);
+  return sizeof(double) + static_cast<std::size_t>(transitions) * sizeof(double);
 }
 
 std::size_t ReplayBuffer::momentsBytes() const {
@@ -355,10 +355,8 @@ void ReplayBuffer::deserialize(const std::string& blob) {
                                 std::to_string(size) + " stored (corrupted)");
   }
   const std::size_t record_floats = 2 * static_cast<std::size_t>(observation_size_) + action_size_ + 2;
-  const std::size_t priorities_bytes =
-      prioritized() ? sizeof(double) + static_cast<std::size_t>(size) * sizeof(double) : 0;
   const std::size_t expected = kHeaderBytes + static_cast<std::size_t>(size) * record_floats * sizeof(float) +
-                               momentsBytes() + priorities_bytes + kCrcBytes;
+                               momentsBytes() + prioritiesBytes(size) + kCrcBytes;
   if (blob.size() != expected) {
     throw std::invalid_argument(where + "blob of " + std::to_string(blob.size()) + " bytes, expected " +
                                 std::to_string(expected) + " for " + std::to_string(size) +

@@ -34,9 +34,12 @@ std::string bf16Unavailable();
 // Eigen's do: a run is deterministic on one CPU, not across CPUs.
 std::string oneDnnUnavailable();
 
-// Sets the process-wide precision; bfloat16 where bf16Unavailable() is not empty, or
-// float32_onednn where oneDnnUnavailable() is not, throws std::runtime_error with that reason
-// (the setting is left as it was).
+// Why precision cannot run here: bf16Unavailable() for bfloat16, oneDnnUnavailable() for
+// float32_onednn, "" for float32 (Eigen's, always there).
+std::string precisionUnavailable(ProductPrecision precision);
+
+// Sets the process-wide precision; where precisionUnavailable() is not empty, throws
+// std::runtime_error with that reason (the setting is left as it was).
 void setProductPrecision(ProductPrecision precision);
 ProductPrecision productPrecision();
 

@@ -141,8 +141,8 @@ class ReplayBuffer {
   int64_t leafOf(int64_t id) const { return id % config_.capacity; }
   // The age (0 the oldest) of the transition at a leaf.
   int64_t ageOfLeaf(int64_t leaf) const;
-  // Bytes of the priorities in a blob: 0 unless prioritised.
-  std::size_t prioritiesBytes() const;
+  // Bytes of the priorities of `transitions` in a blob: 0 unless prioritised.
+  std::size_t prioritiesBytes(int64_t transitions) const;
   // The prioritised draw of one age, by mass uniform in [0, total).
   int64_t prioritizedAge(std::mt19937_64& rng) const;
   // Uniform index in [0, n) from the raw generator output, by rejection (unbiased, portable).
