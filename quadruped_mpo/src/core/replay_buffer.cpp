@@ -246,10 +246,12 @@ void ReplayBuffer::clear() {
   }
 }
 
-std::size_t ReplayBuffer::serializedSize() const {
+std::size_t ReplayBuffer::serializedSize() const { return blobBytes(size_); }
+
+std::size_t ReplayBuffer::blobBytes(int64_t transitions) const {
   const std::size_t record_floats = 2 * static_cast<std::size_t>(observation_size_) + action_size_ + 2;
-  return kHeaderBytes + static_cast<std::size_t>(size_) * record_floats * sizeof(float) + momentsBytes() +
-         prioritiesBytes(size_) + kCrcBytes;
+  return kHeaderBytes + static_cast<std::size_t>(transitions) * record_floats * sizeof(float) + momentsBytes() +
+         prioritiesBytes(transitions) + kCrcBytes;
 }
 
 std::size_t ReplayBuffer::prioritiesBytes(int64_t transitions) const {
@@ -354,9 +356,7 @@ void ReplayBuffer::deserialize(const std::string& blob) {
     throw std::invalid_argument(where + "blob counts " + std::to_string(total_added) + " added for " +
                                 std::to_string(size) + " stored (corrupted)");
   }
-  const std::size_t record_floats = 2 * static_cast<std::size_t>(observation_size_) + action_size_ + 2;
-  const std::size_t expected = kHeaderBytes + static_cast<std::size_t>(size) * record_floats * sizeof(float) +
-                               momentsBytes() + prioritiesBytes(size) + kCrcBytes;
+  const std::size_t expected = blobBytes(size);
   if (blob.size() != expected) {
     throw std::invalid_argument(where + "blob of " + std::to_string(blob.size()) + " bytes, expected " +
                                 std::to_string(expected) + " for " + std::to_string(size) +

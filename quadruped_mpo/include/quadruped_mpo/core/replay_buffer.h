@@ -141,7 +141,9 @@ class ReplayBuffer {
   int64_t leafOf(int64_t id) const { return id % config_.capacity; }
   // The age (0 the oldest) of the transition at a leaf.
   int64_t ageOfLeaf(int64_t leaf) const;
-  // Bytes of the priorities of `transitions` in a blob: 0 unless prioritised.
+  // Bytes of a blob of `transitions` (serializedSize() for this buffer's own), and of its
+  // priorities: 0 unless prioritised.
+  std::size_t blobBytes(int64_t transitions) const;
   std::size_t prioritiesBytes(int64_t transitions) const;
   // The prioritised draw of one age, by mass uniform in [0, total).
   int64_t prioritizedAge(std::mt19937_64& rng) const;
