@@ -10,6 +10,3 @@ epsilon_mean: 2.5e-3
 divide_epsilon_mean_by_action_dim: false
 target_update_period: 250
 learner_steps_per_env_step: 0.125
-epsilon: 0.1
-epsilon_stddev: 1.0e-6
-observation_normalization: false

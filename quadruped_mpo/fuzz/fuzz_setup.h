@@ -29,9 +29,6 @@ inline AgentConfig fuzzAgentConfig() {
   c.mpo.divide_epsilon_mean_by_action_dim = true;
   c.mpo.policy_learning_rate = c.mpo.critic_learning_rate = 1e-4f;
   c.mpo.samples_per_insert = 32.0f;
-  c.mpo.epsilon = 0.1f;
-  c.mpo.epsilon_stddev = 1e-6f;
-  c.mpo.observation_normalization = false;
   c.mpo.observation_dim = 4;
   c.mpo.action_dim = 2;
   c.mpo.policy_layers = {8};

@@ -43,11 +43,8 @@ TEST(AgentFields, NamesAndFlagsAreUniqueAndEveryFieldIsDescribed) {
     if (info.alias != nullptr) EXPECT_TRUE(flags.insert(info.alias).second) << info.alias;
     // ("name=" is no other name's tail: the match is the field's own line.)
     const std::string line = std::string(info.name) + "=";
-    // A field added after checkpoints were written is listed only away from the value they ran
-    // with (their fingerprints): at the defaults, only observation_normalization, on since.
-    EXPECT_EQ(text.find(line) != std::string::npos,
-              info.listed_at_default || std::string(info.name) == "observation_normalization")
-        << info.name;
+    // A field added after checkpoints were written is listed only when set (their fingerprints).
+    EXPECT_EQ(text.find(line) != std::string::npos, info.listed_at_default) << info.name;
     EXPECT_NE(changed_text.find(line), std::string::npos) << info.name;
   });
   EXPECT_EQ(fields, 53);  // 47 of MpoConfig, 6 of AgentConfig: a new field is added to the table
@@ -59,22 +56,20 @@ TEST(AgentFields, TheDefaultDescriptionIsStable) {
   EXPECT_EQ(describe(MpoConfig()),
             "observation_dim=78\naction_dim=12\npolicy_layers=64,64\ncritic_layers=128,128\ninit_scale=0.333000004\n"
             "output_init_scale=9.99999975e-05\ninit_stddev=0.699999988\nmin_stddev=9.99999997e-07\nnum_samples=20\n"
-            "epsilon=0.300000012\nepsilon_mean=0.00999999978\ndivide_epsilon_mean_by_action_dim=0\n"
+            "epsilon=0.100000001\nepsilon_mean=0.00999999978\ndivide_epsilon_mean_by_action_dim=0\n"
             "epsilon_stddev=9.99999997e-07\naction_penalization=1\nepsilon_penalty=0.00100000005\n"
             "init_log_temperature=10\ninit_log_alpha_mean=10\ninit_log_alpha_stddev=1000\ndual_floor=-18\n"
             "policy_learning_rate=0.000300000014\ncritic_learning_rate=0.000300000014\ndual_learning_rate=0.00999999978\n"
             "adam_beta1=0.899999976\nadam_beta2=0.999000013\nadam_epsilon=9.99999994e-09\nmax_gradient_norm=40\n"
             "target_update_period=100\nbatch_size=256\ndiscount=0.99000001\nn_step=5\nreplay_size=1000000\n"
-            "min_replay_size=1000\nsamples_per_insert=128\nseed=0\naugmentation=0\nobservation_normalization=1\n");
+            "min_replay_size=1000\nsamples_per_insert=128\nseed=0\naugmentation=0\n");
   // The fields of the conditions beyond the paper follow when set, in the table's order.
-  MpoConfig plain;
-  plain.observation_normalization = false;
-  const std::string head = describe(plain);
-  MpoConfig mirror_loss = plain;
+  const std::string head = describe(MpoConfig());
+  MpoConfig mirror_loss;
   mirror_loss.condition = Condition::kMirrorLoss;
   mirror_loss.mirror_loss_weight = 0.25f;
   EXPECT_EQ(describe(mirror_loss), head + "mirror_loss=1\nmirror_loss_weight=0.25\n");
-  MpoConfig equivariant = plain;
+  MpoConfig equivariant;
   equivariant.condition = Condition::kEquivariant;
   EXPECT_EQ(describe(equivariant), head + "equivariant=1\n");
 }

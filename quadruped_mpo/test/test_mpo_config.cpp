@@ -23,11 +23,6 @@ TEST(MpoConfig, DefaultsAreTheChosenOnesAndThePaperPresetTheReference) {
   EXPECT_FLOAT_EQ(d.policy_learning_rate, 3e-4f);
   EXPECT_FLOAT_EQ(d.critic_learning_rate, 3e-4f);
   EXPECT_EQ(d.target_update_period, 100);
-  // The levers' pick (doc/learning.md): the E-step bound 0.3 with observation normalisation, the
-  // stddev bound the paper's.
-  EXPECT_FLOAT_EQ(d.epsilon, 0.3f);
-  EXPECT_FLOAT_EQ(d.epsilon_stddev, 1e-6f);
-  EXPECT_TRUE(d.observation_normalization);
   EXPECT_DOUBLE_EQ(presetConfig("default").learner_steps_per_env_step, 0.5);  // one gradient step per 2 env steps
   // The paper's MPO: Acme's control-suite defaults with the paper's target period.
   const MpoConfig c = presetConfig("paper").mpo;
@@ -48,7 +43,6 @@ TEST(MpoConfig, DefaultsAreTheChosenOnesAndThePaperPresetTheReference) {
   EXPECT_FLOAT_EQ(c.dual_learning_rate, 1e-2f);
   EXPECT_FLOAT_EQ(c.max_gradient_norm, 40.0f);
   EXPECT_EQ(c.target_update_period, 250);
-  EXPECT_FALSE(c.observation_normalization);
   EXPECT_EQ(c.batch_size, 256);
   EXPECT_EQ(c.n_step, 5);
   EXPECT_FLOAT_EQ(c.discount, 0.99f);

@@ -89,7 +89,6 @@ TEST(MpoLearner, StatisticsReportTheConstraints) {
   testing::singleThread();
   const Bandit task = linearBandit();
   MpoConfig config = smallConfig(task);
-  config.epsilon = 0.1f;  // the paper's bound, which 1500 steps of the temperature's dual reach within 0.05
   MpoLearner learner(config);
   std::mt19937_64 data(12);
   MpoStatistics first = learner.update(banditBatch(task, 64, data)), stats;

@@ -43,7 +43,7 @@ class PolicyFileTest : public ::testing::Test {
     const std::vector<std::string> arguments{
         "--task", "walk", "--seed", "4", "--env-steps", "600", "--episode-steps", "50", "--min-replay-size", "100",
         "--policy-layers", "16,16", "--critic-layers", "16", "--num-samples", "4", "--batch-size", "16", "--samples-per-insert", "4",
-        "--evaluation-interval", "0", "--observation-normalization", "0", "--output-dir", *dir_ + "/run", "--quiet"};
+        "--evaluation-interval", "0", "--output-dir", *dir_ + "/run", "--quiet"};
     const ExperimentArguments parsed = parseExperimentArguments(arguments);
     std::ostringstream progress;
     runExperiment(parsed.config, progress);

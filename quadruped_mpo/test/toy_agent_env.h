@@ -32,8 +32,6 @@ inline AgentConfig tinyConfig() {
   c.evaluation_interval = 2;
   c.evaluation_episodes = 1;
   c.upright_index = 3;  // ToyEnv's last entry (0.05 * episode id) stands in for torso_upright
-  // The plain networks (the committed fixtures were written so); the normaliser's tests set it.
-  c.mpo.observation_normalization = false;
   return c;
 }
 

@@ -47,8 +47,8 @@ AgentConfig checkpointConfig(const std::string& path, const AgentConfig& request
   const AgentConfig defaults;
   std::vector<std::string> changes;
 
-  // The value the file gives a field: its line, or its unlistedValues() value where the listing
-  // leaves it out. Shape fields must equal the request's; the others are taken.
+  // The value the file gives a field: its line, or the default where the listing leaves a field
+  // out at its default. Shape fields must equal the request's; the others are taken.
   // A saved value parsed into a field; a bad one is the file's fault, named as such.
   auto parseSaved = [&](const char* name, const std::string& text, auto* field) {
     try {
@@ -71,7 +71,7 @@ AgentConfig checkpointConfig(const std::string& path, const AgentConfig& request
     changes.push_back(std::string(info.name) + "=" + value + " (asked: " + asked + ")");
   };
   std::vector<std::string> default_texts;
-  forEachMpoField(unlistedValues(), [&](const FieldInfo&, const auto& field) { default_texts.push_back(fieldText(field)); });
+  forEachMpoField(defaults.mpo, [&](const FieldInfo&, const auto& field) { default_texts.push_back(fieldText(field)); });
   std::size_t i = 0;
   forEachMpoField(config.mpo, [&](const FieldInfo& info, auto& field) { take(info, default_texts[i++], &field); });
 
@@ -113,9 +113,7 @@ AgentConfig checkpointConfig(const std::string& path, const AgentConfig& request
 AgentConfig checkpointConfig(const std::string& path) {
   // The shapes from the file first, so that nothing is checked against a request.
   const std::map<std::string, std::string> saved = fingerprintValues(readAgentCheckpointFingerprint(path), path);
-  // A shape field the listing leaves out has its unlistedValues() value.
   AgentConfig shapes;
-  shapes.mpo = unlistedValues();
   forEachMpoField(shapes.mpo, [&](const FieldInfo& info, auto& field) {
     const auto line = saved.find(info.name);
     if (!isShapeField(info.name) || line == saved.end()) return;

@@ -84,29 +84,21 @@ float MpoConfig::epsilonMeanPerDimension() const {
   return divide_epsilon_mean_by_action_dim ? epsilon_mean / static_cast<float>(action_dim) : epsilon_mean;
 }
 
-const MpoConfig& unlistedValues() {
-  static const MpoConfig values = [] {
-    MpoConfig c;
-    c.observation_normalization = false;
-    return c;
-  }();
-  return values;
-}
-
 std::string describe(const MpoConfig& c) {
-  // One "name=value" line per field, in the table's order (checkpoint fingerprints compare it),
-  // but for the fields left out at their unlistedValues(), so that checkpoints written before those
-  // fields existed still match a config that keeps them there.
-  static const std::vector<std::string> unlisted = [] {
+  // One "name=value" line per field, in the table's order (checkpoint fingerprints compare it). A
+  // field added after checkpoints were written is listed only away from its default, so that their
+  // fingerprints still match a config that leaves it there.
+  static const std::vector<std::string> defaults = [] {
     std::vector<std::string> texts;
-    forEachMpoField(unlistedValues(), [&texts](const FieldInfo&, const auto& field) { texts.push_back(fieldText(field)); });
+    const MpoConfig defaults_config;
+    forEachMpoField(defaults_config, [&texts](const FieldInfo&, const auto& field) { texts.push_back(fieldText(field)); });
     return texts;
   }();
   std::string text;
   std::size_t i = 0;
   forEachMpoField(c, [&](const FieldInfo& info, const auto& field) {
     const std::string value = fieldText(field);
-    if (info.listed_at_default || value != unlisted[i]) text += std::string(info.name) + "=" + value + "\n";
+    if (info.listed_at_default || value != defaults[i]) text += std::string(info.name) + "=" + value + "\n";
     ++i;
   });
   return text;

@@ -117,11 +117,8 @@ LoadedRun loadRun(const std::string& checkpoint_path, std::optional<quadruped_si
   if (episode_steps) run.config.episode_steps = *episode_steps;
   quadruped_sim::MoveEnv env(envConfig(run.config));
   run.mirror = quadruped_symmetry::deriveMoveMirror(env);
-  // The settings the checkpoint was made with, whatever today's defaults are, its shapes included
-  // (an older run's options leave out what was a default then); the upright index is not in it.
-  const int upright_index = run.config.agent.upright_index;
-  run.config.agent = checkpointConfig(checkpoint_path);
-  run.config.agent.upright_index = upright_index;
+  // The settings the checkpoint was made with, whatever today's defaults are.
+  run.config.agent = checkpointConfig(checkpoint_path, run.config.agent);
   run.agent = std::make_unique<Agent>(run.config.agent, MpoMirror{run.mirror.observation, run.mirror.action});
   run.agent->load(checkpoint_path);
   run.policy = run.agent->learner().policy();

@@ -44,9 +44,8 @@ struct MpoConfig {
   // Every network input observation s becomes clip((s - mean) / sqrt(var + 1e-4), -10, 10) with
   // the mean and variance of the observations in the replay (SimBa's RSNorm, symmetrised in the
   // mirrored conditions): observation_normalizer.h. The normaliser travels with checkpoints and
-  // exported policies. On by default with the E-step bound 0.3 (doc/learning.md, "The E-step
-  // bound 0.3 with observation normalisation at the stddev bound 1e-6, to 1M").
-  bool observation_normalization = true;
+  // exported policies.
+  bool observation_normalization = false;
   // Hidden weights: uniform variance scaling, variance init_scale / fan_out (Acme's LayerNormMLP).
   float init_scale = 0.333f;
   // Output weights: uniform variance scaling, variance output_init_scale / fan_in (Acme's heads).
@@ -57,7 +56,7 @@ struct MpoConfig {
 
   // E-step and M-step.
   int num_samples = 20;            // N actions per state from the target policy
-  float epsilon = 0.3f;            // E-step KL bound (the paper's 0.1: the preset "paper")
+  float epsilon = 0.1f;            // E-step KL bound
   // M-step mean KL bound of each action dimension (Acme's control-suite JAX baseline's 1e-2; its
   // agent default is 2.5e-3, the preset "paper").
   float epsilon_mean = 1e-2f;
@@ -120,10 +119,5 @@ struct MpoConfig {
 
 // A text listing of every field, one "name=value" per line (logs, checkpoint fingerprints).
 std::string describe(const MpoConfig& config);
-
-// The values a listing leaves out: a field added after checkpoints were written
-// (FieldInfo::listed_at_default false) is listed only away from the value those checkpoints ran
-// with, which is its default but for observation_normalization, off until it became the default.
-const MpoConfig& unlistedValues();
 
 }  // namespace quadruped_mpo
