@@ -20,6 +20,9 @@ the same command again after an interruption skips the finished runs (train_move
 for a run whose done marker meets the budget) and continues the others from their last checkpoint.
 Each run is deterministic for its seed. At the end plot_study.py draws the figures and the summary
 (--no-plot to skip). Exit status 0 when every run finished, 1 otherwise, 2 for bad arguments.
+Stopped by SIGTERM, SIGHUP or SIGINT, the local backend stops its running train_move processes
+first (they go on from their last checkpoint when the command is run again) and exits with
+128 + the signal's number.
 With --backend slurm and no --wait: 0 once the array is submitted (draw the figures with
 plot_study.py OUTPUT_DIR when it has ended).
 """
@@ -30,8 +33,10 @@ import json
 import os
 import shlex
 import shutil
+import signal
 import subprocess
 import sys
+import threading
 import time
 
 # The study presets: launch_scripts/config/study/NAME.yaml (grid, run budget, agent settings).
@@ -234,6 +239,13 @@ def command(args, train_move, task, condition, batch, seed, run_dir):
     return cmd + args.extra.split()
 
 
+# The local backend's running train_move processes, so that a signal that stops this script
+# stops them too (a train_move left behind would go on writing into a grid nobody watches).
+_children = set()
+_children_lock = threading.Lock()
+_stopping = threading.Event()
+
+
 def run_one(cmd, run_dir):
     """Runs one train_move; its output goes to run_dir/train.log as it comes (appended across
     resumes: `tail -f` it to watch a run). Returns the exit status, this invocation's output and
@@ -246,7 +258,15 @@ def run_one(cmd, run_dir):
         log.write("$ %s\n" % " ".join(cmd))
         log.flush()
         offset = log.tell()
-        rc = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, check=False).returncode
+        # Started and registered under the lock, so that stop_children sees every process.
+        with _children_lock:
+            if _stopping.is_set():
+                return 128 + signal.SIGTERM, "", 0.0
+            proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env)
+            _children.add(proc)
+        rc = proc.wait()
+        with _children_lock:
+            _children.discard(proc)
     with open(path) as log:
         log.seek(offset)
         output = log.read()
@@ -411,8 +431,26 @@ def submit_slurm(args, grid, commands):
     return failed
 
 
+def stop_children(signum, frame):
+    """The local backend's signal handler: stops every running train_move (SIGTERM, then waits
+    for it), says so, and exits with 128 + signum."""
+    _stopping.set()
+    with _children_lock:
+        procs = list(_children)
+    for proc in procs:
+        proc.terminate()
+    for proc in procs:
+        proc.wait()
+    print("run_study: stopped by signal %d; %d running train_move process%s stopped; the same command resumes "
+          "the grid from the runs' last checkpoints" % (signum, len(procs), "" if len(procs) == 1 else "es"),
+          flush=True)
+    os._exit(128 + signum)
+
+
 def run_local(args, grid, commands):
     """Runs the grid here, --jobs at a time. Returns the number of failed runs."""
+    for signum in (signal.SIGTERM, signal.SIGHUP, signal.SIGINT):
+        signal.signal(signum, stop_children)
     print("run_study: %d runs (%s preset), %d at a time, in %s" % (len(grid), args.preset, args.jobs, args.output_dir),
           flush=True)
     failed = 0

@@ -7,9 +7,16 @@
 
 #include <algorithm>
 
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <chrono>
+#include <thread>
 
 #include <cmath>
 #include <cstdio>
@@ -436,6 +443,83 @@ TEST_F(StudyEndToEnd, TrainMoveRefusesBadArgumentsNamingThem) {
   for (const char* episodes : {"ten", "3x"}) {
     EXPECT_EQ(run(shellQuote(kGaitSymmetry) + " --run-dir " + shellQuote(dir_) + " --episodes " + episodes, log), 2);
     EXPECT_NE(quadruped_common::readWholeFile(log).find("--episodes"), std::string::npos)
+        << quadruped_common::readWholeFile(log);
+  }
+}
+
+// A file's text, "" when it is not there.
+std::string textIfThere(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The pids the fake train_moves wrote, a line each, into dir/list.
+std::vector<pid_t> pidsIn(const std::string& dir) {
+  std::vector<pid_t> pids;
+  std::istringstream names(textIfThere(dir + "/list"));
+  for (std::string name; std::getline(names, name);) {
+    if (!name.empty()) pids.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return pids;
+}
+
+// Whether pid is a live process (a zombie counts as ended).
+bool alive(pid_t pid) {
+  if (::kill(pid, 0) != 0) return errno != ESRCH;
+  const std::string stat = textIfThere("/proc/" + std::to_string(pid) + "/stat");
+  const auto close = stat.rfind(')');
+  if (stat.empty()) return false;
+  return close == std::string::npos || close + 2 >= stat.size() || stat[close + 2] != 'Z';
+}
+
+TEST_F(StudyEndToEnd, ASignalThatStopsRunStudyStopsTheRunsItStarted) {
+  // A stand-in for train_move that says its pid and sleeps: what is tested is run_study's handling
+  // of its children, not training.
+  const std::string pids = dir_ + "/pids";
+  ASSERT_EQ(::mkdir(pids.c_str(), 0755), 0);
+  const std::string fake = dir_ + "/fake_train_move";
+  {
+    std::ofstream out(fake);
+    out << "#!/bin/sh\necho $$ >> " << shellQuote(pids + "/list") << "\nexec sleep 300\n";
+  }
+  ASSERT_EQ(::chmod(fake.c_str(), 0755), 0);
+  for (int signum : {SIGTERM, SIGHUP}) {
+    ::unlink((pids + "/list").c_str());
+    const std::string log = dir_ + "/study_" + std::to_string(signum) + ".log";
+    // run_study on two runs at once (walk, batch 256, both conditions, seed 0), in the background.
+    const pid_t study = ::fork();
+    ASSERT_GE(study, 0);
+    if (study == 0) {
+      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+      const std::string output = dir_ + "/study_" + std::to_string(signum);
+      ::execl(kPython.c_str(), kPython.c_str(), kRunStudy.c_str(), "--preset", "small", "--jobs", "2", "--tasks", "walk",
+              "--batches", "256", "--seeds", "0", "--no-plot", "--output-dir", output.c_str(), "--train-move",
+              fake.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    // Both runs started (30 s at most), then the signal.
+    for (int i = 0; i < 300 && pidsIn(pids).size() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const std::vector<pid_t> runs = pidsIn(pids);
+    ASSERT_EQ(runs.size(), 2u) << quadruped_common::readWholeFile(log);
+    for (pid_t pid : runs) EXPECT_TRUE(alive(pid)) << pid;
+    ASSERT_EQ(::kill(study, signum), 0);
+    int status = 0;
+    ASSERT_EQ(::waitpid(study, &status, 0), study);
+    // Neither run is left behind (any that is, is killed here), and run_study exits 128 + the
+    // signal, saying so.
+    for (pid_t pid : runs) {
+      EXPECT_FALSE(alive(pid)) << "train_move " << pid << " outlived run_study (signal " << signum << ")";
+      if (alive(pid)) ::kill(pid, SIGKILL);
+    }
+    ASSERT_TRUE(WIFEXITED(status)) << "run_study died of the signal: " << quadruped_common::readWholeFile(log);
+    EXPECT_EQ(WEXITSTATUS(status), 128 + signum);
+    EXPECT_NE(quadruped_common::readWholeFile(log).find("stopped by signal " + std::to_string(signum) +
+                                                         "; 2 running train_move processes stopped"),
+              std::string::npos)
         << quadruped_common::readWholeFile(log);
   }
 }
