@@ -469,8 +469,8 @@ std::vector<pid_t> pidsIn(const std::string& dir) {
 bool alive(pid_t pid) {
   if (::kill(pid, 0) != 0) return errno != ESRCH;
   const std::string stat = textIfThere("/proc/" + std::to_string(pid) + "/stat");
-  const auto close = stat.rfind(')');
   if (stat.empty()) return false;
+  const auto close = stat.rfind(')');
   return close == std::string::npos || close + 2 >= stat.size() || stat[close + 2] != 'Z';
 }
 
