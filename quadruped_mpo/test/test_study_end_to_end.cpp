@@ -30,8 +30,11 @@
 
 #include "quadruped_common/atomic_file.h"
 #include "quadruped_mpo/agent/training_statistics.h"
+#include "study_test_helpers.h"
 
 namespace {
+
+using namespace quadruped_mpo_study_test;
 
 const std::string kTrainMove = QUADRUPED_MPO_TRAIN_MOVE;
 const std::string kGaitSymmetry = QUADRUPED_MPO_GAIT_SYMMETRY;
@@ -41,23 +44,6 @@ const std::string kGaitStudy = QUADRUPED_MPO_SCRIPTS "/gait_study.py";
 const std::string kPairedStudy = QUADRUPED_MPO_SCRIPTS "/paired_study.py";
 const std::string kRightingAnalysis = QUADRUPED_MPO_SCRIPTS "/righting_analysis.py";
 const std::string kPython = QUADRUPED_MPO_PYTHON;
-
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-// Runs a command, its output into log; returns the exit status.
-int run(const std::string& command, const std::string& log) {
-  const int status = std::system(("MPLBACKEND=Agg " + command + " > " + shellQuote(log) + " 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-bool exists(const std::string& path) {
-  struct stat info;
-  return ::stat(path.c_str(), &info) == 0;
-}
 
 std::int64_t sizeOf(const std::string& path) {
   struct stat info;
@@ -69,13 +55,6 @@ std::int64_t mtimeOf(const std::string& path) {
   struct stat info;
   if (::stat(path.c_str(), &info) != 0) return -1;
   return static_cast<std::int64_t>(info.st_mtim.tv_sec) * 1000000000 + info.st_mtim.tv_nsec;
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
 }
 
 // A CSV line without its gradient_steps_per_second field (wall-clock, not reproducible).
@@ -447,18 +426,10 @@ TEST_F(StudyEndToEnd, TrainMoveRefusesBadArgumentsNamingThem) {
   }
 }
 
-// A file's text, "" when it is not there.
-std::string textIfThere(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // The pids the fake train_moves wrote, a line each, into dir/list.
 std::vector<pid_t> pidsIn(const std::string& dir) {
   std::vector<pid_t> pids;
-  std::istringstream names(textIfThere(dir + "/list"));
+  std::istringstream names(readFile(dir + "/list"));
   for (std::string name; std::getline(names, name);) {
     if (!name.empty()) pids.push_back(static_cast<pid_t>(std::stol(name)));
   }
@@ -468,7 +439,7 @@ std::vector<pid_t> pidsIn(const std::string& dir) {
 // Whether pid is a live process (a zombie counts as ended).
 bool alive(pid_t pid) {
   if (::kill(pid, 0) != 0) return errno != ESRCH;
-  const std::string stat = textIfThere("/proc/" + std::to_string(pid) + "/stat");
+  const std::string stat = readFile("/proc/" + std::to_string(pid) + "/stat");
   if (stat.empty()) return false;
   const auto close = stat.rfind(')');
   return close == std::string::npos || close + 2 >= stat.size() || stat[close + 2] != 'Z';

@@ -31,47 +31,20 @@
 #include <thread>
 #include <vector>
 
+#include "study_test_helpers.h"
+
 namespace {
+
+using namespace quadruped_mpo_study_test;
 
 const std::string kTrainMove = QUADRUPED_MPO_TRAIN_MOVE;
 const std::string kRunStudy = QUADRUPED_MPO_SCRIPTS "/run_study.py";
 const std::string kPlotStudy = QUADRUPED_MPO_SCRIPTS "/plot_study.py";
 const std::string kPython = QUADRUPED_MPO_PYTHON;
 
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 void writeFile(const std::string& path, const std::string& text) {
   std::ofstream out(path);
   out << text;
-}
-
-bool exists(const std::string& path) {
-  struct stat info;
-  return ::stat(path.c_str(), &info) == 0;
-}
-
-// Runs a command, its output into log; returns the exit status.
-int run(const std::string& command, const std::string& log) {
-  const int status = std::system(("MPLBACKEND=Agg " + command + " > " + shellQuote(log) + " 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
 }
 
 std::vector<std::string> fields(const std::string& line) {
