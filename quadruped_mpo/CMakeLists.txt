@@ -238,10 +238,11 @@ if(CATKIN_ENABLE_TESTING)
   # The small study end to end through the programs (grid, CSVs, figures, resume); about 30 s.
   catkin_add_gtest(test_study_end_to_end test/test_study_end_to_end.cpp TIMEOUT 300)
   target_link_libraries(test_study_end_to_end quadruped_mpo_agent ${GTEST_MAIN_LIBRARIES})
-  add_dependencies(test_study_end_to_end train_move gait_symmetry)
+  add_dependencies(test_study_end_to_end train_move gait_symmetry export_policy)
   target_compile_definitions(test_study_end_to_end PRIVATE
     QUADRUPED_MPO_TRAIN_MOVE="$<TARGET_FILE:train_move>"
     QUADRUPED_MPO_GAIT_SYMMETRY="$<TARGET_FILE:gait_symmetry>"
+    QUADRUPED_MPO_EXPORT_POLICY="$<TARGET_FILE:export_policy>"
     QUADRUPED_MPO_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
     QUADRUPED_MPO_PYTHON="${PYTHON_EXECUTABLE}")
 endif()

@@ -1,5 +1,6 @@
 // How symmetric the gait of a trained policy is: loads a run's checkpoint (with the config of its
-// settings.yaml; runs of train_move, the learner node and train_from_bag alike), runs
+// settings.yaml; runs of train_move, the learner node and train_from_bag alike), or its policy.bin
+// (export_policy) where no checkpoint is kept, as in the study runs committed under doc/; runs
 // episodes with the mean policy and prints the policy mirror error and the two torque symmetry
 // indices (policy_evaluation.h says what they measure).
 //   rosrun quadruped_mpo gait_symmetry --run-dir DIR [--episodes N] [--seed S]
@@ -9,7 +10,9 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -17,6 +20,14 @@
 #include "quadruped_common/seeds.h"
 #include "quadruped_mpo/core/mpo_fields.h"
 #include "quadruped_mpo/experiment/policy_evaluation.h"
+#include "quadruped_mpo/experiment/run_settings.h"
+
+namespace {
+
+// The policy file export_policy writes into a run directory (the study's harvest names it so).
+constexpr const char* kPolicyFile = "policy.bin";
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::string run_dir;
@@ -55,15 +66,35 @@ int main(int argc, char** argv) {
 
   try {
     Eigen::setNbThreads(1);
-    const quadruped_mpo::LoadedRun run = quadruped_mpo::loadRun(run_dir + "/" + quadruped_mpo::RunFiles::kCheckpoint);
+    // The run's checkpoint, or the policy file exported from it when only that is kept.
+    const std::string checkpoint = run_dir + "/" + quadruped_mpo::RunFiles::kCheckpoint;
+    const std::string policy_file = run_dir + "/" + kPolicyFile;
+    const bool from_checkpoint = std::filesystem::exists(checkpoint);
+    if (!from_checkpoint && !std::filesystem::exists(policy_file)) {
+      throw std::runtime_error("run directory '" + run_dir + "' holds neither " + quadruped_mpo::RunFiles::kCheckpoint +
+                               " nor " + kPolicyFile);
+    }
+    // A policy file's episode length, batch and seed come from the run's settings.yaml when it is kept
+    // beside the file (the file holds the task, the condition and the policy itself).
+    std::optional<quadruped_mpo::ExperimentConfig> settings;
+    if (!from_checkpoint && std::filesystem::exists(run_dir + "/" + quadruped_mpo::RunFiles::kSettings)) {
+      settings = quadruped_mpo::readRunSettings(run_dir);
+    }
+    const quadruped_mpo::LoadedRun run =
+        from_checkpoint ? quadruped_mpo::loadRun(checkpoint)
+                        : quadruped_mpo::loadRun(policy_file, std::nullopt,
+                                                 settings ? std::optional<int>(settings->episode_steps) : std::nullopt);
     std::vector<std::uint64_t> seeds;
     for (int e = 0; e < episodes; ++e) seeds.push_back(quadruped_common::episodeSeed(seed, static_cast<std::uint64_t>(e)));
     const quadruped_mpo::PolicyEvaluation result = quadruped_mpo::evaluatePolicy(run, seeds);
     const quadruped_mpo::ExperimentConfig& config = run.config;
-    std::printf("run: %s (%s, %s, batch %d, seed %llu), %lld gradient steps\n", run_dir.c_str(),
-                quadruped_sim::toString(config.task), quadruped_mpo::toString(config.agent.mpo.condition),
-                config.agent.mpo.batch_size, static_cast<unsigned long long>(config.agent.mpo.seed),
-                static_cast<long long>(run.gradient_steps));
+    // The run line: batch and seed from the checkpoint or the settings; a bare policy file has neither.
+    const quadruped_mpo::MpoConfig* mpo = from_checkpoint ? &config.agent.mpo : settings ? &settings->agent.mpo : nullptr;
+    std::printf("run: %s (%s, %s", run_dir.c_str(), quadruped_sim::toString(config.task),
+                quadruped_mpo::toString(config.agent.mpo.condition));
+    if (mpo) std::printf(", batch %d, seed %llu", mpo->batch_size, static_cast<unsigned long long>(mpo->seed));
+    if (from_checkpoint) std::printf("), %lld gradient steps\n", static_cast<long long>(run.gradient_steps));
+    else std::printf("), from %s\n", kPolicyFile);
     std::printf("episodes: %d x %d steps, returns:", episodes, config.episode_steps);
     for (double r : result.returns) std::printf(" %.1f", r);
     std::printf("\npolicy_mirror_error: %.6f\n", result.policy_mirror_error);

@@ -98,7 +98,7 @@ def main(argv):
         sys.exit("gait_study: no finished runs in %s" % args.study_dir)
 
     lines = ["# Gait symmetry of the final policies", "",
-             "gait_symmetry on each run's final checkpoint: %d evaluation episodes of the mean policy "
+             "gait_symmetry on each run's final policy (its checkpoint, or its policy.bin): %d evaluation episodes of the mean policy "
              "from the same start states for every run. Mirror error = E||mu(M s) - M mu(s)|| over the "
              "visited states; SI inst. = instantaneous left/right torque symmetry index, SI Robinson = "
              "phase-free one (both in [0, 2], 0 symmetric); mean ± standard deviation over seeds." % args.episodes,

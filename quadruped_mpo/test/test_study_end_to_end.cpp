@@ -1,7 +1,8 @@
 // The in-process study end to end, through its executables: run_study.py's small preset runs the
 // whole grid (train_move per run, MuJoCo, tiny networks), writes CSVs of the expected shape, the
 // figures and the summary; an interrupted run resumes from its checkpoint to the same curve while
-// the finished runs are left untouched; plot_study.py draws a single run's curve.
+// the finished runs are left untouched; plot_study.py draws a single run's curve; gait_symmetry
+// measures a run from its checkpoint or, where only that is kept, its exported policy file.
 // Paths of the programs come from the build (compile definitions).
 #include <gtest/gtest.h>
 
@@ -38,6 +39,7 @@ using namespace quadruped_mpo_study_test;
 
 const std::string kTrainMove = QUADRUPED_MPO_TRAIN_MOVE;
 const std::string kGaitSymmetry = QUADRUPED_MPO_GAIT_SYMMETRY;
+const std::string kExportPolicy = QUADRUPED_MPO_EXPORT_POLICY;
 const std::string kRunStudy = QUADRUPED_MPO_SCRIPTS "/run_study.py";
 const std::string kPlotStudy = QUADRUPED_MPO_SCRIPTS "/plot_study.py";
 const std::string kGaitStudy = QUADRUPED_MPO_SCRIPTS "/gait_study.py";
@@ -223,6 +225,31 @@ TEST_F(StudyEndToEnd, TheSmallGridRunsPlotsAndResumesWithoutRedoingFinishedRuns)
     EXPECT_LE(value, 2.0) << key;
   }
   EXPECT_NE(gait.find("pairs: 8"), std::string::npos) << gait;
+
+  // The same gait from the run's exported policy file and settings alone (what a committed study
+  // run keeps): the same episode length from settings.yaml and the same figures.
+  const std::string kept = dir_ + "/policy_only";
+  ASSERT_EQ(::mkdir(kept.c_str(), 0755), 0);
+  std::ofstream(kept + "/settings.yaml") << quadruped_common::readWholeFile(victim + "/settings.yaml");
+  ASSERT_EQ(run(shellQuote(kExportPolicy) + " --checkpoint " + shellQuote(victim + "/checkpoint.bin") + " --output " +
+                    shellQuote(kept + "/policy.bin"),
+                dir_ + "/export.log"),
+            0)
+      << quadruped_common::readWholeFile(dir_ + "/export.log");
+  ASSERT_EQ(run(shellQuote(kGaitSymmetry) + " --episodes 1 --run-dir " + shellQuote(kept), dir_ + "/gait_kept.log"), 0)
+      << quadruped_common::readWholeFile(dir_ + "/gait_kept.log");
+  const std::string gait_kept = quadruped_common::readWholeFile(dir_ + "/gait_kept.log");
+  EXPECT_NE(gait_kept.find("from policy.bin"), std::string::npos) << gait_kept;
+  EXPECT_EQ(gait_kept.substr(gait_kept.find("episodes: ")), gait.substr(gait.find("episodes: ")));
+  EXPECT_NE(gait_kept.find("batch 256"), std::string::npos) << gait_kept;
+
+  // A directory with neither a checkpoint nor a policy file is refused, naming both.
+  const std::string bare = dir_ + "/bare_run";
+  ASSERT_EQ(::mkdir(bare.c_str(), 0755), 0);
+  EXPECT_EQ(run(shellQuote(kGaitSymmetry) + " --run-dir " + shellQuote(bare), dir_ + "/gait_bare.log"), 1);
+  EXPECT_NE(quadruped_common::readWholeFile(dir_ + "/gait_bare.log").find("neither checkpoint.bin nor policy.bin"),
+            std::string::npos)
+      << quadruped_common::readWholeFile(dir_ + "/gait_bare.log");
 
   // The gait of every final policy of the grid, one table row per task, batch and condition.
   ASSERT_EQ(run(kPython + " " + shellQuote(kGaitStudy) + " " + shellQuote(study) + " --episodes 1 --gait-symmetry " +
