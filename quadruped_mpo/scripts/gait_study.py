@@ -7,6 +7,8 @@ run_study.py directory, summarised per task, batch and condition.
 Writes STUDY_DIR/gait_symmetry.md (mean and standard deviation over seeds of the policy mirror
 error, the two torque symmetry indices and the evaluation returns; per-run values below) and
 STUDY_DIR/<run>/gait_symmetry.txt (gait_symmetry's own output, kept so a rerun skips the run).
+A finished run with none of the three (no gait_symmetry.txt, checkpoint.bin or policy.bin: a
+committed run whose checkpoint was not kept) is listed under the table as not measured.
 """
 
 import argparse
@@ -49,6 +51,11 @@ def parse(text):
     return values
 
 
+def measurable(run_dir):
+    """Whether the run has a gait output or a policy to measure."""
+    return any(os.path.exists(os.path.join(run_dir, f)) for f in ("gait_symmetry.txt", "checkpoint.bin", "policy.bin"))
+
+
 def measure(tool, run_dir, episodes):
     out_path = os.path.join(run_dir, "gait_symmetry.txt")
     if os.path.exists(out_path):
@@ -84,10 +91,15 @@ def main(argv):
 
     # Every finished run (a done marker), grouped by task, batch and condition.
     groups = {}
+    unmeasured = []
     for name in sorted(os.listdir(args.study_dir)):
         match = RUN_NAME.match(name)
         run_dir = os.path.join(args.study_dir, name)
         if not match or not os.path.exists(os.path.join(run_dir, "done")):
+            continue
+        if not measurable(run_dir):
+            unmeasured.append(name)
+            print("gait_study: %s: not measured (no gait_symmetry.txt, checkpoint.bin or policy.bin)" % name)
             continue
         task, condition, batch, seed = match.group(1), match.group(2), int(match.group(3)), int(match.group(4))
         values = measure(tool, run_dir, args.episodes)
@@ -112,6 +124,9 @@ def main(argv):
             task, batch, condition, len(runs), spread([v[METRICS[0]] for _, v in runs]),
             spread([v[METRICS[1]] for _, v in runs]), spread([v[METRICS[2]] for _, v in runs]),
             statistics.mean(returns), statistics.stdev(returns) if len(returns) > 1 else 0.0, best))
+    if unmeasured:
+        lines += ["", "Not measured (finished, but neither a checkpoint nor a policy file is kept): %s." %
+                  ", ".join(unmeasured)]
     out = os.path.join(args.study_dir, "gait_symmetry.md")
     with open(out, "w") as f:
         f.write("\n".join(lines) + "\n")

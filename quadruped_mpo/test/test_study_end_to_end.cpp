@@ -266,6 +266,20 @@ TEST_F(StudyEndToEnd, TheSmallGridRunsPlotsAndResumesWithoutRedoingFinishedRuns)
     }
   }
   EXPECT_EQ(rows, 8);
+
+  // A finished run with no policy kept is named as not measured; the table is the same.
+  const std::string lost = study + "/walk_normal_b256_s9";
+  ASSERT_EQ(::mkdir(lost.c_str(), 0755), 0);
+  std::ofstream(lost + "/done") << "done\n";
+  ASSERT_EQ(run(kPython + " " + shellQuote(kGaitStudy) + " " + shellQuote(study) + " --episodes 1 --gait-symmetry " +
+                    shellQuote(kGaitSymmetry),
+                dir_ + "/gait_study_lost.log"),
+            0)
+      << quadruped_common::readWholeFile(dir_ + "/gait_study_lost.log");
+  const std::string with_lost = quadruped_common::readWholeFile(study + "/gait_symmetry.md");
+  EXPECT_NE(with_lost.find("Not measured"), std::string::npos) << with_lost;
+  EXPECT_NE(with_lost.find("walk_normal_b256_s9"), std::string::npos) << with_lost;
+  EXPECT_NE(with_lost.find("| walk | 256 | normal | 2 |"), std::string::npos) << with_lost;
 }
 
 // paired_study.py on curves whose answer is known: normal returns 100 for every seed, augmented
