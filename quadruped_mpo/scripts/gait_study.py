@@ -58,13 +58,18 @@ def measurable(run_dir):
 
 def measure(tool, run_dir, episodes):
     out_path = os.path.join(run_dir, "gait_symmetry.txt")
+    has_policy = any(os.path.exists(os.path.join(run_dir, f)) for f in ("checkpoint.bin", "policy.bin"))
     if os.path.exists(out_path):
         with open(out_path) as f:
             text = f.read()
         try:
-            return parse(text)
+            values = parse(text)
+            # An output of another episode count is measured again where the policy is kept.
+            if len(values["returns"]) == episodes or not has_policy:
+                return values
         except ValueError:
-            pass  # an earlier, broken try: measure again
+            if not has_policy:
+                raise ValueError("%s is malformed and the run keeps no policy to measure again" % out_path)
     result = subprocess.run([tool, "--run-dir", run_dir, "--episodes", str(episodes)],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
     if result.returncode != 0:
@@ -73,6 +78,13 @@ def measure(tool, run_dir, episodes):
     with open(out_path, "w") as f:
         f.write(result.stdout)
     return values
+
+
+def episode_counts(groups):
+    """The runs' episode counts as the table's header says them: "10", or "3 or 10" when kept
+    outputs of runs without a policy differ."""
+    counts = sorted({len(v["returns"]) for runs in groups.values() for _, v in runs})
+    return " or ".join(str(c) for c in counts)
 
 
 def spread(values):
@@ -110,10 +122,10 @@ def main(argv):
         sys.exit("gait_study: no finished runs in %s" % args.study_dir)
 
     lines = ["# Gait symmetry of the final policies", "",
-             "gait_symmetry on each run's final policy (its checkpoint, or its policy.bin): %d evaluation episodes of the mean policy "
+             "gait_symmetry on each run's final policy (its checkpoint, or its policy.bin): %s evaluation episodes of the mean policy "
              "from the same start states for every run. Mirror error = E||mu(M s) - M mu(s)|| over the "
              "visited states; SI inst. = instantaneous left/right torque symmetry index, SI Robinson = "
-             "phase-free one (both in [0, 2], 0 symmetric); mean ± standard deviation over seeds." % args.episodes,
+             "phase-free one (both in [0, 2], 0 symmetric); mean ± standard deviation over seeds." % episode_counts(groups),
              "", "| task | batch | condition | seeds | mirror error | SI inst. | SI Robinson | mean return | best episode |",
              "|---|---|---|---|---|---|---|---|---|"]
     for (task, batch, condition) in sorted(groups, key=lambda k: (k[0] != "walk", k[1], k[2] != "normal")):

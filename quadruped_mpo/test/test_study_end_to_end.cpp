@@ -267,11 +267,15 @@ TEST_F(StudyEndToEnd, TheSmallGridRunsPlotsAndResumesWithoutRedoingFinishedRuns)
   }
   EXPECT_EQ(rows, 8);
 
-  // A finished run with no policy kept is named as not measured; the table is the same.
+  EXPECT_NE(quadruped_common::readWholeFile(study + "/gait_symmetry.md").find(": 1 evaluation episodes"),
+            std::string::npos);
+
+  // Again at 2 episodes: the kept 1-episode outputs are measured again from the checkpoints, and a
+  // finished run with no policy kept is named as not measured.
   const std::string lost = study + "/walk_normal_b256_s9";
   ASSERT_EQ(::mkdir(lost.c_str(), 0755), 0);
   std::ofstream(lost + "/done") << "done\n";
-  ASSERT_EQ(run(kPython + " " + shellQuote(kGaitStudy) + " " + shellQuote(study) + " --episodes 1 --gait-symmetry " +
+  ASSERT_EQ(run(kPython + " " + shellQuote(kGaitStudy) + " " + shellQuote(study) + " --episodes 2 --gait-symmetry " +
                     shellQuote(kGaitSymmetry),
                 dir_ + "/gait_study_lost.log"),
             0)
@@ -280,6 +284,8 @@ TEST_F(StudyEndToEnd, TheSmallGridRunsPlotsAndResumesWithoutRedoingFinishedRuns)
   EXPECT_NE(with_lost.find("Not measured"), std::string::npos) << with_lost;
   EXPECT_NE(with_lost.find("walk_normal_b256_s9"), std::string::npos) << with_lost;
   EXPECT_NE(with_lost.find("| walk | 256 | normal | 2 |"), std::string::npos) << with_lost;
+  EXPECT_NE(with_lost.find(": 2 evaluation episodes"), std::string::npos) << with_lost;
+  EXPECT_NE(quadruped_common::readWholeFile(victim + "/gait_symmetry.txt").find("episodes: 2 x"), std::string::npos);
 }
 
 // paired_study.py on curves whose answer is known: normal returns 100 for every seed, augmented
