@@ -21,6 +21,8 @@ import sys
 
 RUN_NAME = re.compile(r"^(walk|run)_(normal|augmented|mirror_loss|equivariant)_b(\d+)_s(\d+)$")
 METRICS = ("policy_mirror_error", "torque_symmetry_index_instantaneous", "torque_symmetry_index_robinson")
+GAIT_OUTPUT = "gait_symmetry.txt"             # gait_symmetry's output, kept in the run directory
+POLICY_FILES = ("checkpoint.bin", "policy.bin")  # what gait_symmetry --run-dir reads, in that order
 
 
 def find_gait_symmetry(explicit):
@@ -51,14 +53,19 @@ def parse(text):
     return values
 
 
+def keeps_policy(run_dir):
+    """Whether the run keeps a policy gait_symmetry can measure: its checkpoint or policy file."""
+    return any(os.path.exists(os.path.join(run_dir, f)) for f in POLICY_FILES)
+
+
 def measurable(run_dir):
     """Whether the run has a gait output or a policy to measure."""
-    return any(os.path.exists(os.path.join(run_dir, f)) for f in ("gait_symmetry.txt", "checkpoint.bin", "policy.bin"))
+    return os.path.exists(os.path.join(run_dir, GAIT_OUTPUT)) or keeps_policy(run_dir)
 
 
 def measure(tool, run_dir, episodes):
-    out_path = os.path.join(run_dir, "gait_symmetry.txt")
-    has_policy = any(os.path.exists(os.path.join(run_dir, f)) for f in ("checkpoint.bin", "policy.bin"))
+    out_path = os.path.join(run_dir, GAIT_OUTPUT)
+    has_policy = keeps_policy(run_dir)
     if os.path.exists(out_path):
         with open(out_path) as f:
             text = f.read()
