@@ -49,6 +49,7 @@ set(quadruped_mpo_core_sources
     src/core/sum_tree.cpp
     src/core/n_step_adder.cpp
     src/core/product_precision.cpp
+    src/core/openblas_sgemm.cpp
     )
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
@@ -60,6 +61,9 @@ target_compile_features(quadruped_mpo_core PUBLIC cxx_std_17)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(quadruped_mpo_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
+# OpenBLAS (Debian: libopenblas0-pthread), optional and loaded at run time (openblas_sgemm.h):
+# the large products of --matmul-precision float32_mixed.
+target_link_libraries(quadruped_mpo_core PRIVATE ${CMAKE_DL_LIBS})
 # oneDNN (Debian: libdnnl-dev), optional: the bfloat16 matrix products behind --matmul-precision
 # (product_precision.h). Found by its header and library, not its CMake config, which would
 # require the OpenCL headers of its GPU runtime. Without it bfloat16 is refused by name.
@@ -79,7 +83,7 @@ target_link_libraries(bench_mpo_step quadruped_mpo_core)
 install(TARGETS bench_mpo_step RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # The GEMM ceiling of one step: its products alone, through Eigen, oneDNN's and OpenBLAS's sgemm.
 add_executable(bench_gemm_ceiling bench/bench_gemm_ceiling.cpp)
-target_link_libraries(bench_gemm_ceiling quadruped_mpo_core ${CMAKE_DL_LIBS})
+target_link_libraries(bench_gemm_ceiling quadruped_mpo_core)
 if(DNNL_INCLUDE_DIR AND DNNL_LIBRARY)
   target_include_directories(bench_gemm_ceiling PRIVATE ${DNNL_INCLUDE_DIR})
   target_link_libraries(bench_gemm_ceiling ${DNNL_LIBRARY})

@@ -4,10 +4,11 @@
 // transposes on one thread with Eigen (as the layers call it), oneDNN's sgemm and OpenBLAS's sgemm
 // (loaded at run time when present). The sum of each product's best time is the step's products-only
 // ceiling: the step (bench_mpo_step) can at best reach it, and its share of it says how much of
-// the step the products are. --help lists the options.
+// the step the products are. The column "mixed" names the kernel float32_mixed's shape rule gives
+// each product (product_precision.h), and the last line sums its times: how close the rule comes
+// to the best kernel per product on this CPU. --help lists the options.
 #include <Eigen/Core>
 
-#include <dlfcn.h>
 #include <malloc.h>
 
 #include <algorithm>
@@ -27,6 +28,8 @@
 
 #include "quadruped_mpo/core/mpo_config.h"
 #include "quadruped_mpo/core/mpo_fields.h"
+#include "quadruped_mpo/core/openblas_sgemm.h"
+#include "quadruped_mpo/core/product_precision.h"
 
 namespace {
 
@@ -109,21 +112,6 @@ double bestSeconds(const std::function<void()>& f, int repeats) {
   return best;
 }
 
-// OpenBLAS's cblas_sgemm, from libopenblas.so.0 when it can be loaded (Debian: libopenblas0).
-using CblasSgemm = void (*)(int, int, int, int, int, int, float, const float*, int, const float*, int, float, float*, int);
-CblasSgemm loadOpenBlas(std::string* found) {
-  for (const char* name : {"libopenblas.so.0", "libopenblas.so"}) {
-    void* handle = dlopen(name, RTLD_NOW | RTLD_LOCAL);
-    if (handle == nullptr) continue;
-    auto set_threads = reinterpret_cast<void (*)(int)>(dlsym(handle, "openblas_set_num_threads"));
-    if (set_threads != nullptr) set_threads(1);
-    auto config = reinterpret_cast<char* (*)()>(dlsym(handle, "openblas_get_config"));
-    *found = std::string(name) + (config != nullptr ? std::string(" (") + config() + ")" : "");
-    return reinterpret_cast<CblasSgemm>(dlsym(handle, "cblas_sgemm"));
-  }
-  return nullptr;
-}
-
 std::string usage() {
   const quadruped_mpo::MpoConfig d;
   return "usage: bench_gemm_ceiling [options]   (the matrix products of one MPO step, each timed alone)\n"
@@ -187,8 +175,7 @@ int main(int argc, char** argv) {
 #ifdef _OPENMP
   omp_set_num_threads(1);
 #endif
-  std::string openblas_name;
-  const CblasSgemm openblas = loadOpenBlas(&openblas_name);
+  const quadruped_mpo::CblasSgemm openblas = quadruped_mpo::openBlasSgemm();
   std::printf("Eigen %d.%d.%d (%s); oneDNN sgemm: %s; OpenBLAS: %s\n", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
               EIGEN_MINOR_VERSION, Eigen::SimdInstructionSetsInUse(),
 #ifdef QUADRUPED_HAVE_ONEDNN
@@ -196,18 +183,18 @@ int main(int argc, char** argv) {
 #else
               "not in this build",
 #endif
-              openblas != nullptr ? openblas_name.c_str() : "not found");
+              quadruped_mpo::openBlasDescription().c_str());
   std::printf("policy %s, critic %s, batch %d, N %d: one thread, best of %d rounds per product\n\n",
               quadruped_mpo::fieldText(config.policy_layers).c_str(), quadruped_mpo::fieldText(config.critic_layers).c_str(),
               config.batch_size, config.num_samples, repeats);
-  std::printf("%-38s %5s %5s %5s %3s %3s %5s %9s %9s %9s %9s\n", "product", "m", "n", "k", "tA", "tB", "count",
-              "MFLOP", "Eigen us", "oneDNN us", "OpenBLAS", "best");
+  std::printf("%-38s %5s %5s %5s %3s %3s %5s %9s %9s %9s %9s %9s %9s\n", "product", "m", "n", "k", "tA", "tB", "count",
+              "MFLOP", "Eigen us", "oneDNN us", "OpenBLAS", "best", "mixed");
 
   // Each kernel's peak first: one 2048^3 product, the figure the step's shares are taken of.
   std::vector<Product> products{{"peak: 2048^3 (not a step's)", 2048, 2048, 2048, false, false, 1}};
   const std::vector<Product> step = stepProducts(config);
   products.insert(products.end(), step.begin(), step.end());
-  double flop = 0, eigen_total = 0, best_total = 0, dnnl_total = 0, openblas_total = 0;
+  double flop = 0, eigen_total = 0, best_total = 0, dnnl_total = 0, openblas_total = 0, mixed_total = 0;
   for (std::size_t index = 0; index < products.size(); ++index) {
     const Product& p = products[index];
     const bool peak = index == 0;
@@ -234,12 +221,18 @@ int main(int argc, char** argv) {
     }, repeats);
 #endif
     if (openblas != nullptr) {
-      constexpr int kColMajor = 102, kNoTrans = 111, kTrans = 112;
+      using quadruped_mpo::kCblasNoTrans, quadruped_mpo::kCblasTrans;
       blas = bestSeconds([&] {
-        openblas(kColMajor, p.transpose_a ? kTrans : kNoTrans, p.transpose_b ? kTrans : kNoTrans, p.m, p.n, p.k, 1.0f,
-                 a.data(), a.rows(), b.data(), b.rows(), p.transpose_b ? 1.0f : 0.0f, out.data(), p.m);
+        openblas(quadruped_mpo::kCblasColMajor, p.transpose_a ? kCblasTrans : kCblasNoTrans,
+                 p.transpose_b ? kCblasTrans : kCblasNoTrans, p.m, p.n, p.k, 1.0f, a.data(), a.rows(), b.data(),
+                 b.rows(), p.transpose_b ? 1.0f : 0.0f, out.data(), p.m);
       }, repeats);
     }
+    // The kernel float32_mixed's rule gives this shape, and its time.
+    const quadruped_mpo::ProductKernel rule = quadruped_mpo::mixedProductKernel(p.m, p.n, p.k);
+    const double mixed = rule == quadruped_mpo::ProductKernel::kOpenBlas ? blas
+                         : rule == quadruped_mpo::ProductKernel::kOneDnn ? dnnl
+                                                                         : eigen;
     double best = eigen;
     if (dnnl > 0) best = std::min(best, dnnl);
     if (blas > 0) best = std::min(best, blas);
@@ -254,10 +247,11 @@ int main(int argc, char** argv) {
     dnnl_total += dnnl * p.count;
     openblas_total += blas * p.count;
     best_total += best * p.count;
-    std::printf("%-38s %5d %5d %5d %3s %3s %5d %9.3f %9.2f %9.2f %9.2f %9s\n", p.what.c_str(), p.m, p.n, p.k,
+    mixed_total += mixed * p.count;
+    std::printf("%-38s %5d %5d %5d %3s %3s %5d %9.3f %9.2f %9.2f %9.2f %9s %9s\n", p.what.c_str(), p.m, p.n, p.k,
                 p.transpose_a ? "T" : "", p.transpose_b ? "T" : "", p.count, p.flop() / 1e6, eigen * p.count * 1e6,
                 dnnl * p.count * 1e6, blas * p.count * 1e6,
-                best == eigen ? "Eigen" : best == dnnl ? "oneDNN" : "OpenBLAS");
+                best == eigen ? "Eigen" : best == dnnl ? "oneDNN" : "OpenBLAS", quadruped_mpo::productKernelName(rule));
   }
   std::printf("\nproducts of one step: %.4f GFLOP\n", flop / 1e9);
   auto line = [&](const char* kernel, double seconds) {
@@ -269,5 +263,7 @@ int main(int argc, char** argv) {
   line("oneDNN sgemm alone", dnnl_total);
   line("OpenBLAS sgemm alone", openblas_total);
   line("best kernel per product", best_total);
+  // The rule's sum only where every kernel it names was timed.
+  if (dnnl_total > 0 && openblas_total > 0) line("float32_mixed's kernels", mixed_total);
   return 0;
 }

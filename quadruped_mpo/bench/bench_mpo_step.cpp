@@ -128,7 +128,7 @@ std::string usage() {
          "  --batch B,...             batch sizes (256,512)\n"
          "  --threads T,...           thread counts (1,2)\n"
          "  --mode M,...              normal,augmented,mirror_loss,equivariant (all four)\n"
-         "  --precision P,...         float32,float32_onednn,bfloat16 (float32)\n"
+         "  --precision P,...         " + quadruped_mpo::productPrecisionChoices(",") + " (float32)\n"
          "  --steps N                 timed steps per row, after 3 warm-up steps (30)\n"
          "  --gemm-peak               Eigen's float GEMM on one thread, 2048^3, best of 5 (GFLOP/s), and exit\n"
          "  --help                    this text\n";

@@ -5,7 +5,7 @@ PyTorch's (shared/bench/torch_mpo_step.py), interleaved, with every thread pool 
     bench_vs_pytorch.py [--runs 10] [--batches 256,512] [--steps 20] [--cpus 0,1]
                         [--bench devel/lib/quadruped_mpo/bench_mpo_step]
                         [--torch-script ../shared/bench/torch_mpo_step.py] [--markdown FILE]
-                        [--bfloat16] [--no-torch] [--precision float32|float32_onednn]
+                        [--bfloat16] [--no-torch] [--precision float32|float32_onednn|float32_mixed]
 
 What it measures, each figure as min / median / max over --runs runs:
 - one thread, per batch size: bench_mpo_step (normal) and the PyTorch step, alternately (run r of
@@ -24,7 +24,9 @@ What it measures, each figure as min / median / max over --runs runs:
   threads (the avx512_bf16 products of product_precision.h; needs such a CPU);
 - --no-torch leaves out PyTorch and the two-thread table (the bfloat16 table alone, quickly);
 - --precision float32_onednn: the project's step (against PyTorch and on two threads) with its
-  float32 products through oneDNN's sgemm, and its peak oneDNN's (bench_gemm_ceiling's 2048^3 row).
+  float32 products through oneDNN's sgemm, and its peak oneDNN's (bench_gemm_ceiling's 2048^3 row);
+  --precision float32_mixed: through each shape's kernel (OpenBLAS's for the large products,
+  oneDNN's for the rest), and the peak the higher of the two.
 The machine should be otherwise idle: the script cannot tell a busy machine from a slow one, but it
 prints the load average before and after.
 """
@@ -137,8 +139,9 @@ def main():
     parser.add_argument("--markdown", help="also write the table to this file")
     parser.add_argument("--bfloat16", action="store_true", help="also bfloat16 products against float32")
     parser.add_argument("--no-torch", action="store_true", help="no PyTorch rows and no two-thread table")
-    parser.add_argument("--precision", default="float32", choices=("float32", "float32_onednn"),
-                        help="the project's float32 products: Eigen's (float32) or oneDNN's sgemm")
+    parser.add_argument("--precision", default="float32", choices=("float32", "float32_onednn", "float32_mixed"),
+                        help="the project's float32 products: Eigen's (float32), oneDNN's sgemm, or each shape's "
+                        "kernel of OpenBLAS's and oneDNN's")
     parser.add_argument("--policy-layers", help="policy hidden sizes A,B,... (default: the default preset's, from "
                         "bench_mpo_step --help)")
     parser.add_argument("--critic-layers", help="critic hidden sizes (default: the default preset's)")
@@ -182,14 +185,16 @@ def main():
     eigen_peak = float(re.search(r"([0-9.]+) GFLOP/s", run([args.bench, "--gemm-peak"], cpus[0])).group(1))
     peak = eigen_peak if args.no_torch else max(blas_peak, eigen_peak)
     onednn_peak = None
-    if args.precision == "float32_onednn":
-        # bench_gemm_ceiling's first row: each kernel's 2048^3 rate, oneDNN's second.
+    if args.precision in ("float32_onednn", "float32_mixed"):
+        # bench_gemm_ceiling's first row: each kernel's 2048^3 rate, Eigen's, oneDNN's, OpenBLAS's.
         ceiling = os.path.join(os.path.dirname(args.bench), "bench_gemm_ceiling")
         found = re.search(r"peak: 2048\^3.*?([0-9.]+)\s+([0-9.]+)\s+([0-9.]+)\s+GFLOP/s", run([ceiling], cpus[0]))
         if not found:
             sys.exit("bench_vs_pytorch: no peak row in the output of %s" % ceiling)
         onednn_peak = float(found.group(2))
         peak = max(peak, onednn_peak)
+        if args.precision == "float32_mixed":
+            peak = max(peak, float(found.group(3)))
 
     rows, two, low = [], [], []
     for b in batches if args.bfloat16 else []:
@@ -227,7 +232,7 @@ def main():
 
     flags = " ".join(f for f, on in (("--bfloat16", args.bfloat16), ("--no-torch", args.no_torch),
                                       ("--reference", args.reference),
-                                      ("--precision float32_onednn", args.precision == "float32_onednn")) if on)
+                                      ("--precision " + args.precision, args.precision != "float32")) if on)
     lines = [
         "Measured %s by `quadruped_mpo/bench/bench_vs_pytorch.py --runs %d --steps %d%s` (load average %.2f before, "
         "%.2f after). Networks: policy %s, critic %s, N %d, normal MPO; "

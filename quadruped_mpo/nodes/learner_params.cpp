@@ -65,7 +65,7 @@ void LearnerNodeConfig::validate() const {
   try {
     quadruped_mpo::parseProductPrecision(matmul_precision);
   } catch (const std::invalid_argument&) {
-    bad("matmul_precision", "'" + matmul_precision + "'", "is not float32, float32_onednn or bfloat16");
+    bad("matmul_precision", "'" + matmul_precision + "'", "is not one of " + quadruped_mpo::productPrecisionChoices(", "));
   }
   if (!record_topics.empty() && record_bag.empty()) {
     std::string topics;

@@ -86,7 +86,7 @@ void forEachLearnerParam(Config& c, Visitor&& visit) {
                   ParamCheck::kNonNegative},
         c.statistics_period);
   visit(ParamInfo{"threads", "Eigen/OpenMP threads of the learner's products", ParamCheck::kPositive}, c.threads);
-  visit(ParamInfo{"matmul_precision", "float32 | float32_onednn | bfloat16 (product_precision.h; oneDNN; bfloat16 needs avx512_bf16)"},
+  visit(ParamInfo{"matmul_precision", "float32 | float32_onednn | float32_mixed | bfloat16 (product_precision.h; oneDNN; float32_mixed also OpenBLAS; bfloat16 needs avx512_bf16)"},
         c.matmul_precision);
   visit(ParamInfo{"wait_for_subscribers", "hold the first episode until this many listen to statistics",
                   ParamCheck::kNonNegative},

@@ -11,12 +11,13 @@ namespace quadruped_mpo {
 
 namespace {
 
-// out += a * b through oneDNN when float32_onednn is set (product_precision.h): the first layer's
-// two parts of the sampled forward. Not bfloat16's: that precision leaves them in float32.
+// out += a * b through the float32 kernel float32_onednn or float32_mixed gives it
+// (product_precision.h): the first layer's two parts of the sampled forward. Not bfloat16's: that
+// precision leaves them in float32.
 template <typename S>
-bool oneDnnFloatProduct(MatrixX<S>& out, const ConstMatrixRef<S>& a, const ConstMatrixRef<S>& b) {
+bool sampledFirstLayerProduct(MatrixX<S>& out, const ConstMatrixRef<S>& a, const ConstMatrixRef<S>& b) {
   if constexpr (std::is_same_v<S, float>) {
-    return oneDnnProduct(out, a, false, b, false, true);
+    return float32KernelProduct(out, a, false, b, false, true);
   } else {
     (void)out, (void)a, (void)b;
     return false;
@@ -127,7 +128,7 @@ const MatrixX<S>& Critic<S>::networkForwardSampled(Workspace& ws, const ConstMat
   ws.observation_part.colwise() = network_.bias(network_.parameters(), 0);
   if (!normalizer_.isIdentity()) normalizer_.apply<S>(observations, ws.normalized);
   const ConstMatrixRef<S> states = normalizer_.isIdentity() ? observations : ConstMatrixRef<S>(ws.normalized);
-  if (!oneDnnFloatProduct<S>(ws.observation_part, w0.leftCols(observation_size_), states)) {
+  if (!sampledFirstLayerProduct<S>(ws.observation_part, w0.leftCols(observation_size_), states)) {
     ws.observation_part.noalias() += w0.leftCols(observation_size_) * states;
   }
   ws.input.resize(action_size_, actions.cols());
@@ -138,7 +139,7 @@ const MatrixX<S>& Critic<S>::networkForwardSampled(Workspace& ws, const ConstMat
   for (Eigen::Index j = 0; j < observations.cols(); ++j) {
     pre.middleCols(j * samples_per_state, samples_per_state).colwise() = ws.observation_part.col(j);
   }
-  if (!oneDnnFloatProduct<S>(pre, w0.rightCols(action_size_), ws.input)) pre.noalias() += w0.rightCols(action_size_) * ws.input;
+  if (!sampledFirstLayerProduct<S>(pre, w0.rightCols(action_size_), ws.input)) pre.noalias() += w0.rightCols(action_size_) * ws.input;
   return network_.forwardFromFirstPreactivation(ws.net);
 }
 

@@ -5,6 +5,9 @@
 #include <map>
 #include <stdexcept>
 #include <tuple>
+#include <utility>
+
+#include "quadruped_mpo/core/openblas_sgemm.h"
 
 #ifdef QUADRUPED_HAVE_ONEDNN
 #include <oneapi/dnnl/dnnl.h>
@@ -20,6 +23,40 @@ namespace {
 
 std::atomic<ProductPrecision> g_precision{ProductPrecision::kFloat32};
 std::atomic<std::int64_t> g_onednn_products{0};
+std::atomic<std::int64_t> g_openblas_products{0};
+
+// The names and precisions parseProductPrecision knows, in the order the choices are listed.
+constexpr std::pair<const char*, ProductPrecision> kPrecisions[] = {
+    {"float32", ProductPrecision::kFloat32},
+    {"float32_onednn", ProductPrecision::kFloat32OneDnn},
+    {"float32_mixed", ProductPrecision::kFloat32Mixed},
+    {"bfloat16", ProductPrecision::kBfloat16},
+};
+
+// The sizes m, n, k of out (m x n) = op(a) (m x k) * op(b) (k x n); std::invalid_argument naming
+// `where` when the operands do not fit together or into out.
+std::tuple<Eigen::Index, Eigen::Index, Eigen::Index> productShape(const char* where, const MatrixRef<float>& out,
+                                                                  const ConstMatrixRef<float>& a, bool transpose_a,
+                                                                  const ConstMatrixRef<float>& b, bool transpose_b) {
+  const Eigen::Index m = transpose_a ? a.cols() : a.rows();
+  const Eigen::Index k = transpose_a ? a.rows() : a.cols();
+  const Eigen::Index n = transpose_b ? b.rows() : b.cols();
+  if (out.rows() != m || out.cols() != n || (transpose_b ? b.cols() : b.rows()) != k) {
+    throw std::invalid_argument(std::string(where) + ": shapes do not match");
+  }
+  return {m, n, k};
+}
+
+// out (+)= op(a) * op(b) through OpenBLAS's column-major cblas_sgemm (loaded: openblas_sgemm.h).
+void runOpenBlas(CblasSgemm sgemm, MatrixRef<float> out, const ConstMatrixRef<float>& a, bool transpose_a,
+                 const ConstMatrixRef<float>& b, bool transpose_b, bool accumulate, Eigen::Index m, Eigen::Index n,
+                 Eigen::Index k) {
+  sgemm(kCblasColMajor, transpose_a ? kCblasTrans : kCblasNoTrans, transpose_b ? kCblasTrans : kCblasNoTrans,
+        static_cast<int>(m), static_cast<int>(n), static_cast<int>(k), 1.0f, a.data(), static_cast<int>(a.outerStride()),
+        b.data(), static_cast<int>(b.outerStride()), accumulate ? 1.0f : 0.0f, out.data(),
+        static_cast<int>(out.outerStride()));
+  g_openblas_products.fetch_add(1, std::memory_order_relaxed);
+}
 
 #ifdef QUADRUPED_HAVE_ONEDNN
 
@@ -115,18 +152,21 @@ class TeamGuard {
   int saved_ = 1;
 };
 
-// The sizes m, n, k of out (m x n) = op(a) (m x k) * op(b) (k x n); std::invalid_argument naming
-// `where` when the operands do not fit together or into out.
-std::tuple<Eigen::Index, Eigen::Index, Eigen::Index> productShape(const char* where, const MatrixRef<float>& out,
-                                                                  const ConstMatrixRef<float>& a, bool transpose_a,
-                                                                  const ConstMatrixRef<float>& b, bool transpose_b) {
-  const Eigen::Index m = transpose_a ? a.cols() : a.rows();
-  const Eigen::Index k = transpose_a ? a.rows() : a.cols();
-  const Eigen::Index n = transpose_b ? b.rows() : b.cols();
-  if (out.rows() != m || out.cols() != n || (transpose_b ? b.cols() : b.rows()) != k) {
-    throw std::invalid_argument(std::string(where) + ": shapes do not match");
+// out (+)= op(a) * op(b) through oneDNN's sgemm on one thread (the learner spreads its chunks over
+// the cores itself, and a fixed team keeps the kernel's summation order whatever
+// Eigen::nbThreads() is).
+void runOneDnn(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool transpose_a, const ConstMatrixRef<float>& b,
+               bool transpose_b, bool accumulate, Eigen::Index m, Eigen::Index n, Eigen::Index k) {
+  const TeamGuard guard(1);
+  // oneDNN's sgemm is row-major: the column-major out (m x n) is a row-major out^T (n x m) =
+  // op(b)^T op(a)^T, each operand's column-major storage read as its row-major transpose.
+  const dnnl_status_t status =
+      dnnl_sgemm(transpose_b ? 'T' : 'N', transpose_a ? 'T' : 'N', n, m, k, 1.0f, b.data(), b.outerStride(), a.data(),
+                 a.outerStride(), accumulate ? 1.0f : 0.0f, out.data(), out.outerStride());
+  if (status != dnnl_success) {
+    throw std::runtime_error("oneDNN's dnnl_sgemm failed with status " + std::to_string(status));
   }
-  return {m, n, k};
+  g_onednn_products.fetch_add(1, std::memory_order_relaxed);
 }
 
 #endif  // QUADRUPED_HAVE_ONEDNN
@@ -134,19 +174,23 @@ std::tuple<Eigen::Index, Eigen::Index, Eigen::Index> productShape(const char* wh
 }  // namespace
 
 ProductPrecision parseProductPrecision(const std::string& text) {
-  if (text == "float32") return ProductPrecision::kFloat32;
-  if (text == "bfloat16") return ProductPrecision::kBfloat16;
-  if (text == "float32_onednn") return ProductPrecision::kFloat32OneDnn;
-  throw std::invalid_argument("matrix product precision '" + text + "' is not float32, float32_onednn or bfloat16");
+  for (const auto& [name, precision] : kPrecisions) {
+    if (text == name) return precision;
+  }
+  throw std::invalid_argument("matrix product precision '" + text + "' is not one of " + productPrecisionChoices(", "));
 }
 
 const char* productPrecisionName(ProductPrecision precision) {
-  switch (precision) {
-    case ProductPrecision::kFloat32: return "float32";
-    case ProductPrecision::kBfloat16: return "bfloat16";
-    case ProductPrecision::kFloat32OneDnn: return "float32_onednn";
+  for (const auto& [name, value] : kPrecisions) {
+    if (value == precision) return name;
   }
   return "float32";
+}
+
+std::string productPrecisionChoices(const std::string& separator) {
+  std::string choices;
+  for (const auto& entry : kPrecisions) choices += (choices.empty() ? "" : separator) + entry.first;
+  return choices;
 }
 
 std::string oneDnnUnavailable() {
@@ -175,11 +219,20 @@ std::string bf16Unavailable() {
 #endif
 }
 
+std::string mixedUnavailable() {
+  const std::string no_onednn = oneDnnUnavailable();
+  if (!no_onednn.empty()) return "float32_mixed products need oneDNN: " + no_onednn;
+  const std::string no_openblas = openBlasUnavailable();
+  if (!no_openblas.empty()) return "float32_mixed products need OpenBLAS's sgemm: " + no_openblas;
+  return "";
+}
+
 std::string precisionUnavailable(ProductPrecision precision) {
   switch (precision) {
     case ProductPrecision::kFloat32: return "";
     case ProductPrecision::kBfloat16: return bf16Unavailable();
     case ProductPrecision::kFloat32OneDnn: return oneDnnUnavailable();
+    case ProductPrecision::kFloat32Mixed: return mixedUnavailable();
   }
   return "";
 }
@@ -240,20 +293,60 @@ bool oneDnnProduct(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool tr
   const auto [m, n, k] = productShape("oneDnnProduct", out, a, transpose_a, b, transpose_b);
   if (g_precision != ProductPrecision::kFloat32OneDnn) return false;
   if (std::min(m, n) < kMinOneDnnOutputSide) return false;
-  // One thread always: the learner spreads its chunks over the cores itself, and a fixed team
-  // keeps the kernel's summation order, so the results, whatever Eigen::nbThreads() is.
-  const TeamGuard guard(1);
-  // oneDNN's sgemm is row-major: the column-major out (m x n) is a row-major out^T (n x m) =
-  // op(b)^T op(a)^T, each operand's column-major storage read as its row-major transpose.
-  const dnnl_status_t status =
-      dnnl_sgemm(transpose_b ? 'T' : 'N', transpose_a ? 'T' : 'N', n, m, k, 1.0f, b.data(), b.outerStride(), a.data(),
-                 a.outerStride(), accumulate ? 1.0f : 0.0f, out.data(), out.outerStride());
-  if (status != dnnl_success) {
-    throw std::runtime_error("oneDnnProduct: dnnl_sgemm failed with status " + std::to_string(status));
-  }
-  g_onednn_products.fetch_add(1, std::memory_order_relaxed);
+  runOneDnn(out, a, transpose_a, b, transpose_b, accumulate, m, n, k);
   return true;
 #endif
+}
+
+ProductKernel mixedProductKernel(Eigen::Index m, Eigen::Index n, Eigen::Index k) {
+  if (m >= kMinOpenBlasRows && std::min(n, k) >= kMinOpenBlasSide && m * n * k >= kMinOpenBlasVolume) {
+    return ProductKernel::kOpenBlas;
+  }
+  if (std::min(m, n) >= kMinOneDnnOutputSide) return ProductKernel::kOneDnn;
+  return ProductKernel::kEigen;
+}
+
+const char* productKernelName(ProductKernel kernel) {
+  switch (kernel) {
+    case ProductKernel::kEigen: return "Eigen";
+    case ProductKernel::kOneDnn: return "oneDNN";
+    case ProductKernel::kOpenBlas: return "OpenBLAS";
+  }
+  return "Eigen";
+}
+
+std::int64_t openBlasProductCount() { return g_openblas_products.load(std::memory_order_relaxed); }
+
+bool mixedProduct(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool transpose_a,
+                  const ConstMatrixRef<float>& b, bool transpose_b, bool accumulate) {
+  const auto [m, n, k] = productShape("mixedProduct", out, a, transpose_a, b, transpose_b);
+  if (g_precision != ProductPrecision::kFloat32Mixed) return false;
+  // The kernel the shape is given; setProductPrecision made sure both libraries are there.
+  switch (mixedProductKernel(m, n, k)) {
+    case ProductKernel::kEigen: return false;
+    case ProductKernel::kOpenBlas:
+      runOpenBlas(openBlasSgemm(), out, a, transpose_a, b, transpose_b, accumulate, m, n, k);
+      return true;
+    case ProductKernel::kOneDnn:
+#ifdef QUADRUPED_HAVE_ONEDNN
+      runOneDnn(out, a, transpose_a, b, transpose_b, accumulate, m, n, k);
+      return true;
+#else
+      return false;
+#endif
+  }
+  return false;
+}
+
+bool float32KernelProduct(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool transpose_a,
+                          const ConstMatrixRef<float>& b, bool transpose_b, bool accumulate) {
+  switch (productPrecision()) {
+    case ProductPrecision::kFloat32OneDnn: return oneDnnProduct(out, a, transpose_a, b, transpose_b, accumulate);
+    case ProductPrecision::kFloat32Mixed: return mixedProduct(out, a, transpose_a, b, transpose_b, accumulate);
+    case ProductPrecision::kFloat32:
+    case ProductPrecision::kBfloat16: return false;
+  }
+  return false;
 }
 
 }  // namespace quadruped_mpo

@@ -45,10 +45,12 @@ std::string runUsage() {
       << "                               on a worker thread while the next steps run (the acting policy one\n"
       << "                               round of updates behind; deterministic too) ("
       << toString(run.agent.schedule) << ")\n"
-      << "  --matmul-precision P         float32|float32_onednn|bfloat16: the networks' matrix products\n"
-      << "                               through Eigen, oneDNN's float32 sgemm or its bfloat16 matmul\n"
+      << "  --matmul-precision P         " << productPrecisionChoices("|") << ": the networks' matrix\n"
+      << "                               products through Eigen, oneDNN's float32 sgemm, each shape's\n"
+      << "                               fastest of OpenBLAS's and oneDNN's, or oneDNN's bfloat16 matmul\n"
       << "                               (" << productPrecisionName(arguments.matmul_precision)
-      << "; the oneDNN ones need it, bfloat16 a CPU with avx512_bf16)\n"
+      << "; the oneDNN ones need it, float32_mixed also\n"
+      << "                               OpenBLAS, bfloat16 a CPU with avx512_bf16)\n"
       << "  --quiet                      no progress lines\n"
       << "  --help                       this text\n"
       << "the agent's hyper-parameters (agent_fields.h; defaults of the preset default):\n";
