@@ -2,22 +2,30 @@
 """Gait symmetry of a study's final policies: gait_symmetry on every finished run of a
 run_study.py directory, summarised per task, batch and condition.
 
-    gait_study.py STUDY_DIR [--episodes N] [--gait-symmetry PATH]
+    gait_study.py STUDY_DIR [--episodes N] [--gait-symmetry PATH] [--resamples 10000] [--seed 0]
 
 Writes STUDY_DIR/gait_symmetry.md (mean and standard deviation over seeds of the policy mirror
-error, the two torque symmetry indices and the evaluation returns; per-run values below) and
+error, the two torque symmetry indices and the evaluation returns; then, per task and batch, each
+measure's augmented - normal difference paired by seed, with its 95% bootstrap interval, the
+smallest difference the design detects and a sign test, as paired_study.py gives the curves') and
 STUDY_DIR/<run>/gait_symmetry.txt (gait_symmetry's own output, kept so a rerun skips the run).
 A finished run with none of the three (no gait_symmetry.txt, checkpoint.bin or policy.bin: a
 committed run whose checkpoint was not kept) is listed under the table as not measured.
 """
 
 import argparse
+import math
 import os
 import re
 import shutil
 import statistics
 import subprocess
 import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import paired_study  # noqa: E402  (one definition of a paired row: interval and detectable size)
 
 RUN_NAME = re.compile(r"^(walk|run)_(normal|augmented|mirror_loss|equivariant)_b(\d+)_s(\d+)$")
 METRICS = ("policy_mirror_error", "torque_symmetry_index_instantaneous", "torque_symmetry_index_robinson")
@@ -100,12 +108,49 @@ def spread(values):
     return "%.3f ± %.3f" % (mean, sd)
 
 
+def sign_test(lower, higher):
+    """Two-sided sign test p of `lower` differences below zero against `higher` above (ties left out)."""
+    n = lower + higher
+    if n == 0:
+        return 1.0
+    tail = sum(math.comb(n, k) for k in range(max(lower, higher), n + 1)) / 2.0 ** n
+    return min(1.0, 2 * tail)
+
+
+def paired_lines(groups, resamples, seed):
+    """Per task and batch with both conditions on 2 seeds or more: augmented - normal of each measure."""
+    lines = []
+    for task, batch in sorted({(t, b) for t, b, _ in groups}, key=lambda k: (k[0] != "walk", k[1])):
+        normal, augmented = (dict(groups.get((task, batch, c), [])) for c in ("normal", "augmented"))
+        seeds = sorted(set(normal) & set(augmented))
+        if len(seeds) < 2:
+            continue
+        # Each panel's bootstrap from its own stream of --seed, as paired_study.py's.
+        rng = np.random.default_rng(seed)
+        lines += ["", "## %s, batch %d: augmented - normal, paired by seed (%d seeds: %s)" %
+                  (task, batch, len(seeds), ", ".join(str(s) for s in seeds)), "",
+                  "| measure | normal | augmented | augmented - normal [95% bootstrap] | sd of the differences | "
+                  "detectable (80% power) | seeds where augmented is lower (sign test p, ties left out) |",
+                  "|---|---|---|---|---|---|---|"]
+        for metric, label in zip(METRICS, ("mirror error", "SI inst.", "SI Robinson")):
+            base = [normal[s][metric] for s in seeds]
+            treat = [augmented[s][metric] for s in seeds]
+            lower, higher = sum(t < b for b, t in zip(base, treat)), sum(t > b for b, t in zip(base, treat))
+            lines.append(paired_study.paired_line(label, base, treat, ("normal", "augmented"), rng, resamples, 3,
+                                                  " %d of %d (%.3f) |" % (lower, len(seeds), sign_test(lower, higher))))
+    return lines
+
+
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("study_dir")
     parser.add_argument("--episodes", type=int, default=10, help="evaluation episodes per policy (10)")
     parser.add_argument("--gait-symmetry", help="path of the gait_symmetry executable")
+    parser.add_argument("--resamples", type=int, default=10000, help="bootstrap resamples of the paired rows")
+    parser.add_argument("--seed", type=int, default=0, help="of the bootstrap")
     args = parser.parse_args(argv)
+    if args.resamples < 100:
+        parser.error("--resamples must be at least 100, got %d" % args.resamples)
     tool = find_gait_symmetry(args.gait_symmetry)
 
     # Every finished run (a done marker), grouped by task, batch and condition.
@@ -143,6 +188,7 @@ def main(argv):
             task, batch, condition, len(runs), spread([v[METRICS[0]] for _, v in runs]),
             spread([v[METRICS[1]] for _, v in runs]), spread([v[METRICS[2]] for _, v in runs]),
             statistics.mean(returns), statistics.stdev(returns) if len(returns) > 1 else 0.0, best))
+    lines += paired_lines(groups, args.resamples, args.seed)
     if unmeasured:
         lines += ["", "Not measured (finished, but neither a checkpoint nor a policy file is kept): %s." %
                   ", ".join(unmeasured)]

@@ -342,6 +342,48 @@ TEST_F(StudyEndToEnd, PairedStudyGivesTheKnownDifferenceItsIntervalAndTheDetecta
   EXPECT_NE(quadruped_common::readWholeFile(dir_ + "/empty.log").find("no runs"), std::string::npos);
 }
 
+// gait_study.py's paired rows on kept gait outputs whose answer is known: normal mirror error 1.0
+// for seeds 1-3, augmented 1 - 0.1 s, so the differences are -0.1, -0.2, -0.3 (mean -0.200, sd
+// 0.100, detectable (t_0.975 + t_0.8 at 2 degrees of freedom) * 0.1 / sqrt 3 = 0.310), lower on
+// all three seeds (sign test p = 0.25); the instantaneous index higher on all three, Robinson's
+// tied on all three (p = 1). Seed 4 has only a normal run and stays out of the pairs.
+TEST_F(StudyEndToEnd, GaitStudyPairsTheGaitMeasuresBySeedWithTheKnownDifference) {
+  const std::string study = dir_ + "/gait_pairs";
+  ASSERT_EQ(::mkdir(study.c_str(), 0755), 0);
+  for (const char* condition : {"normal", "augmented"}) {
+    for (int seed = 1; seed <= 4; ++seed) {
+      const bool normal = std::string(condition) == "normal";
+      if (!normal && seed == 4) continue;
+      const std::string run_dir = study + "/walk_" + condition + "_b256_s" + std::to_string(seed);
+      ASSERT_EQ(::mkdir(run_dir.c_str(), 0755), 0);
+      std::ofstream(run_dir + "/done") << "done\n";
+      // A kept output and no policy: gait_study reads it as it is (the tool is never run).
+      std::ofstream(run_dir + "/gait_symmetry.txt")
+          << "run: " << run_dir << "\nepisodes: 1 x 1000 steps, returns: 500.0\n"
+          << "policy_mirror_error: " << (seed == 4 ? 100.0 : normal ? 1.0 : 1.0 - 0.1 * seed) << "\n"
+          << "torque_symmetry_index_instantaneous: " << (normal ? 1.0 : 1.0 + 0.1 * seed) << "\n"
+          << "torque_symmetry_index_robinson: 0.5\n";
+    }
+  }
+  ASSERT_EQ(run(kPython + " " + shellQuote(kGaitStudy) + " " + shellQuote(study) + " --episodes 1 --gait-symmetry /bin/false",
+                dir_ + "/gait_pairs.log"),
+            0)
+      << quadruped_common::readWholeFile(dir_ + "/gait_pairs.log");
+  const std::string text = quadruped_common::readWholeFile(study + "/gait_symmetry.md");
+  EXPECT_NE(text.find("## walk, batch 256: augmented - normal, paired by seed (3 seeds: 1, 2, 3)"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("| mirror error | 1.000 | 0.800 | -0.200 ["), std::string::npos) << text;
+  EXPECT_NE(text.find("] | 0.100 | 0.310 | 3 of 3 (0.250) |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| SI inst. | 1.000 | 1.200 | 0.200 ["), std::string::npos) << text;
+  EXPECT_NE(text.find("| 0 of 3 (0.250) |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| SI Robinson | 0.500 | 0.500 | 0.000 [0.000, 0.000] | 0.000 | 0.000 | 0 of 3 (1.000) |"),
+            std::string::npos)
+      << text;
+  // The per-condition table still counts every seed: four normal, three augmented.
+  EXPECT_NE(text.find("| walk | 256 | normal | 4 |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| walk | 256 | augmented | 3 |"), std::string::npos) << text;
+}
+
 // righting_analysis.py on a curve whose answer is known: 20 training episodes of 1000 steps, the
 // odd ones upright starts, the even ones back starts that end on the back (episodes 2-6), on the
 // side (8-12) and upright (14-20, the first at 14,000 env steps); temperature 0.1 in the first
