@@ -1,0 +1,60 @@
+# This run's settings: the agent's (train_move --config FILE takes them) and, under run:, the driver's
+observation_dim: 78
+action_dim: 12
+policy_layers: [64, 64]
+critic_layers: [128, 128]
+init_scale: 0.333
+output_init_scale: 1e-04
+init_stddev: 0.7
+min_stddev: 1e-06
+num_samples: 20
+epsilon: 0.1
+epsilon_mean: 0.01
+divide_epsilon_mean_by_action_dim: false
+epsilon_stddev: 1e-06
+action_penalization: true
+epsilon_penalty: 0.001
+init_log_temperature: 10
+init_log_alpha_mean: 10
+init_log_alpha_stddev: 1000
+dual_floor: -18
+policy_learning_rate: 3e-04
+critic_learning_rate: 3e-04
+dual_learning_rate: 0.01
+adam_beta1: 0.9
+adam_beta2: 0.999
+adam_epsilon: 1e-08
+max_gradient_norm: 40
+target_update_period: 100
+reset_period: 0
+reset_layers: 1
+batch_size: 256
+discount: 0.99
+n_step: 5
+replay_size: 1000000
+min_replay_size: 1000
+seed: 502
+mirror_loss_weight: 1
+critic_layer_norm: false
+critic_atoms: 0
+critic_value_min: 0
+critic_value_max: 100
+observation_normalization: false
+priority_exponent: 0
+importance_exponent: 0.4
+learner_steps_per_env_step: 0.5
+evaluation_interval: 20
+evaluation_episodes: 20
+upright_index: 47
+exploration_correlation: 0
+action_repeat: 1
+condition: augmented
+run:
+  task: run
+  episode_steps: 1000
+  action_space: canonical
+  environment_step_budget: 500000
+  gradient_step_budget: 0
+  checkpoint_every_steps: 20000
+  schedule: lockstep
+  matmul_precision: float32
