@@ -48,13 +48,13 @@ std::tuple<Eigen::Index, Eigen::Index, Eigen::Index> productShape(const char* wh
 }
 
 // out (+)= op(a) * op(b) through OpenBLAS's column-major cblas_sgemm (loaded: openblas_sgemm.h).
-void runOpenBlas(CblasSgemm sgemm, MatrixRef<float> out, const ConstMatrixRef<float>& a, bool transpose_a,
-                 const ConstMatrixRef<float>& b, bool transpose_b, bool accumulate, Eigen::Index m, Eigen::Index n,
-                 Eigen::Index k) {
-  sgemm(kCblasColMajor, transpose_a ? kCblasTrans : kCblasNoTrans, transpose_b ? kCblasTrans : kCblasNoTrans,
-        static_cast<int>(m), static_cast<int>(n), static_cast<int>(k), 1.0f, a.data(), static_cast<int>(a.outerStride()),
-        b.data(), static_cast<int>(b.outerStride()), accumulate ? 1.0f : 0.0f, out.data(),
-        static_cast<int>(out.outerStride()));
+void runOpenBlas(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool transpose_a, const ConstMatrixRef<float>& b,
+                 bool transpose_b, bool accumulate, Eigen::Index m, Eigen::Index n, Eigen::Index k) {
+  openBlasSgemm()(kCblasColMajor, transpose_a ? kCblasTrans : kCblasNoTrans,
+                  transpose_b ? kCblasTrans : kCblasNoTrans, static_cast<int>(m), static_cast<int>(n),
+                  static_cast<int>(k), 1.0f, a.data(), static_cast<int>(a.outerStride()), b.data(),
+                  static_cast<int>(b.outerStride()), accumulate ? 1.0f : 0.0f, out.data(),
+                  static_cast<int>(out.outerStride()));
   g_openblas_products.fetch_add(1, std::memory_order_relaxed);
 }
 
@@ -325,7 +325,7 @@ bool mixedProduct(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool tra
   switch (mixedProductKernel(m, n, k)) {
     case ProductKernel::kEigen: return false;
     case ProductKernel::kOpenBlas:
-      runOpenBlas(openBlasSgemm(), out, a, transpose_a, b, transpose_b, accumulate, m, n, k);
+      runOpenBlas(out, a, transpose_a, b, transpose_b, accumulate, m, n, k);
       return true;
     case ProductKernel::kOneDnn:
 #ifdef QUADRUPED_HAVE_ONEDNN

@@ -106,13 +106,10 @@ bool reducedPrecisionProduct(MatrixRef<S>, const ConstMatrixRef<S>&, bool, const
 template <>
 inline bool reducedPrecisionProduct<float>(MatrixRef<float> out, const ConstMatrixRef<float>& a, bool transpose_a,
                                            const ConstMatrixRef<float>& b, bool transpose_b, bool accumulate) {
-  switch (productPrecision()) {
-    case ProductPrecision::kFloat32: return false;
-    case ProductPrecision::kBfloat16: return bf16Product(out, a, transpose_a, b, transpose_b, accumulate);
-    case ProductPrecision::kFloat32OneDnn: return oneDnnProduct(out, a, transpose_a, b, transpose_b, accumulate);
-    case ProductPrecision::kFloat32Mixed: return mixedProduct(out, a, transpose_a, b, transpose_b, accumulate);
+  if (productPrecision() == ProductPrecision::kBfloat16) {
+    return bf16Product(out, a, transpose_a, b, transpose_b, accumulate);
   }
-  return false;
+  return float32KernelProduct(out, a, transpose_a, b, transpose_b, accumulate);
 }
 
 }  // namespace quadruped_mpo
